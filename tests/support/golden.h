@@ -1,0 +1,31 @@
+#pragma once
+// Golden-image comparison for render tests (in the manner of Filament's renderdiff).
+// Goldens live in tests/goldens/NAME.png and change only through scripts/update-goldens.sh, which
+// sets VITRINE_UPDATE_GOLDENS=1; then matchesGolden() writes the golden instead of comparing.
+// On a failed comparison the render and an amplified difference image are written to
+// build/.../test-output/goldens/ and their paths are part of the failure message.
+#include "vitrine/image.h"
+
+#include <gtest/gtest.h>
+#include <string>
+
+namespace vitrine::test {
+
+struct ImageTolerance {
+    int maxChannelDiff = 5;           // in 1/255 units (for 16-bit images, compared at 8-bit scale)
+    double maxFractionOver = 0.001;   // fraction of pixels allowed beyond maxChannelDiff (0.1 %)
+};
+
+struct ImageDiff {
+    int maxDiff = 0;          // largest channel difference, 1/255 units
+    double fractionOver = 0;  // fraction of pixels with any channel beyond the tolerance
+    double psnr = 0;          // dB over RGB(A), 8-bit scale; infinity for identical images
+    bool sizeMismatch = false;
+};
+
+ImageDiff compareImages(const ImageData& a, const ImageData& b, int channelTolerance);
+
+::testing::AssertionResult matchesGolden(const std::string& name, const ImageData& image,
+                                         const ImageTolerance& tolerance = {});
+
+} // namespace vitrine::test

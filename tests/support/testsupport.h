@@ -1,0 +1,33 @@
+#pragma once
+// Paths and small helpers every test binary shares. The paths come from the environment that
+// tests/CMakeLists.txt sets for ctest (VITRINE_SOURCE_DIR, VITRINE_SHARED_DATA, VITRINE_TEST_OUTPUT).
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace vitrine::test {
+
+std::filesystem::path sourceDir();      // the repository root
+std::filesystem::path sharedDataDir();  // ../shared/data (reference colour data)
+std::filesystem::path outputDir();      // build/test-output: renders and diffs of failed tests
+std::filesystem::path vitrineBinary();  // the built `vitrine` executable
+// A fresh, empty folder under outputDir() for one test (removed and re-created on each call).
+std::filesystem::path scratchDir(const std::string& name);
+
+// A CSV file with a header row; fields may be double-quoted.
+struct Csv {
+    std::vector<std::string> header;
+    std::vector<std::vector<std::string>> rows;
+    int column(const std::string& name) const; // -1 when absent
+};
+Csv readCsv(const std::filesystem::path& path);
+
+// Writes text to a file (for building malformed inputs in tests).
+void writeText(const std::filesystem::path& path, const std::string& text);
+void writeBytes(const std::filesystem::path& path, const std::vector<unsigned char>& bytes);
+
+// Runs a shell command; returns its exit code and puts stdout+stderr into `output`.
+int runCommand(const std::string& command, std::string* output = nullptr);
+
+} // namespace vitrine::test
