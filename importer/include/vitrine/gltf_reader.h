@@ -1,0 +1,27 @@
+#pragma once
+// glTF 2.0 reader (.gltf with external or data-URI buffers and images, and .glb) into the asset model.
+// Supported: meshes (triangles), node hierarchy, metallic-roughness materials and textures, cameras,
+// KHR_lights_punctual, KHR_materials_specular, KHR_materials_ior, KHR_materials_pbrSpecularGlossiness,
+// KHR_materials_unlit, KHR_texture_transform. Images are decoded with OpenImageIO.
+//
+// Positions, translations, clip planes and light ranges are converted from metres to millimetres.
+// Everything is validated: accessor and buffer-view bounds, index values, attribute types, image and
+// buffer references, URIs (none may leave the asset's folder), counts and sizes. Any problem is an
+// error naming the file and the element ("scene.glb: accessor 3: ..."); there is no partial load.
+#include "vitrine/asset.h"
+#include "vitrine/result.h"
+
+#include <filesystem>
+
+namespace vitrine {
+
+struct GltfReadOptions {
+    size_t maxFileBytes = size_t(2) << 30;     // .glb / .gltf file and each external buffer
+    size_t maxVertices = size_t(1) << 28;      // per primitive
+    size_t maxTotalTriangles = size_t(1) << 28;
+    bool loadImages = true;                    // false: textures keep their indices, images stay empty
+};
+
+Result<asset::Scene> readGltf(const std::filesystem::path& path, const GltfReadOptions& options = {});
+
+} // namespace vitrine
