@@ -21,10 +21,8 @@ Result<asset::Scene> readScene(const std::filesystem::path& path, const MeshRead
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) return makeError(path.string() + ": no such file");
     if (ext == ".stl") return readStl(path, options);
-#ifdef VITRINE_HAVE_PLY_OBJ
     if (ext == ".ply") return readPly(path, options);
     if (ext == ".obj") return readObj(path, options);
-#endif
     if (ext == ".gltf" || ext == ".glb") {
 #ifndef VITRINE_HAVE_GLTF_READER
         return makeError(path.string() + ": glTF reading is not in this build yet");

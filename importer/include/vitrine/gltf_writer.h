@@ -1,0 +1,24 @@
+#pragma once
+// Binary glTF 2.0 (.glb) writer for the asset model. glTF is in metres (glTF 2.0 §3.4 "Coordinate
+// System and Units"): positions and node translations are converted from the asset model's
+// millimetres here, exactly once. Writes POSITION (with min/max), NORMAL, TANGENT, TEXCOORD_0/1,
+// COLOR_0 (float RGBA, linear), uint32 indices, the node hierarchy, metal-rough materials with their
+// textures (images embedded as PNG in the binary chunk), samplers, KHR_materials_unlit.
+// Validation: the output passes the Khronos glTF-Validator with no errors (tests/master).
+// The file appears atomically. Bad input (an index out of range, a texture without an image,
+// NaN positions) is an error naming the file; nothing is written.
+#include "vitrine/asset.h"
+#include "vitrine/result.h"
+
+#include <filesystem>
+
+namespace vitrine {
+
+struct GltfWriteOptions {
+    std::string generator = "vitrine";
+    std::string copyright;
+};
+
+Result<void> writeGlb(const std::filesystem::path& path, const asset::Scene& scene, const GltfWriteOptions& options = {});
+
+} // namespace vitrine

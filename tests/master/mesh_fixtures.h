@@ -1,0 +1,72 @@
+#pragma once
+// Generated test meshes (mm): spheres, subdivided cubes, and ways to damage them.
+#include "vitrine/asset.h"
+
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+#include <map>
+#include <utility>
+
+namespace vitrine::test {
+
+// Icosphere of the given radius, subdivided `levels` times (20 * 4^levels triangles), outward faces.
+inline asset::Primitive icosphere(float radius, int levels, glm::vec3 centre = glm::vec3(0)) {
+    const float t = (1.0f + std::sqrt(5.0f)) / 2.0f;
+    std::vector<glm::vec3> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                                {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+    std::vector<std::uint32_t> f = {0, 11, 5, 0, 5, 1, 0, 1, 7, 0, 7, 10, 0, 10, 11, 1, 5, 9, 5, 11, 4, 11, 10, 2, 10, 7, 6, 7, 1, 8,
+                                    3, 9, 4, 3, 4, 2, 3, 2, 6, 3, 6, 8, 3, 8, 9, 4, 9, 5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8, 1};
+    for (auto& p : v) p = glm::normalize(p);
+    for (int l = 0; l < levels; ++l) {
+        std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> mid;
+        auto m = [&](std::uint32_t a, std::uint32_t b) {
+            auto key = std::minmax(a, b);
+            auto it = mid.find(key);
+            if (it != mid.end()) return it->second;
+            v.push_back(glm::normalize(v[a] + v[b]));
+            return mid[key] = std::uint32_t(v.size() - 1);
+        };
+        std::vector<std::uint32_t> g;
+        for (size_t i = 0; i < f.size(); i += 3) {
+            const auto a = f[i], b = f[i + 1], c = f[i + 2], ab = m(a, b), bc = m(b, c), ca = m(c, a);
+            g.insert(g.end(), {a, ab, ca, b, bc, ab, c, ca, bc, ab, bc, ca});
+        }
+        f = std::move(g);
+    }
+    asset::Primitive p;
+    for (auto& q : v) p.positions.push_back(centre + q * radius);
+    p.indices = f;
+    return p;
+}
+
+// Axis-aligned cube [-h, h]^3 with each face split into n x n quads (2 n^2 triangles), outward faces.
+inline asset::Primitive gridCube(float h, int n) {
+    asset::Primitive p;
+    std::map<std::tuple<int, int, int>, std::uint32_t> ids;
+    auto vid = [&](int i, int j, int k) {
+        auto key = std::make_tuple(i, j, k);
+        auto it = ids.find(key);
+        if (it != ids.end()) return it->second;
+        p.positions.push_back(glm::vec3(-h + 2 * h * i / n, -h + 2 * h * j / n, -h + 2 * h * k / n));
+        return ids[key] = std::uint32_t(p.positions.size() - 1);
+    };
+    for (int axis = 0; axis < 3; ++axis)
+        for (int side = 0; side < 2; ++side)
+            for (int a = 0; a < n; ++a)
+                for (int b = 0; b < n; ++b) {
+                    auto corner = [&](int da, int db) {
+                        int c[3];
+                        c[axis] = side * n;
+                        c[(axis + 1) % 3] = a + da;
+                        c[(axis + 2) % 3] = b + db;
+                        return vid(c[0], c[1], c[2]);
+                    };
+                    std::uint32_t q[4] = {corner(0, 0), corner(1, 0), corner(1, 1), corner(0, 1)};
+                    if (side == 0) std::swap(q[1], q[3]);
+                    p.indices.insert(p.indices.end(), {q[0], q[1], q[2], q[0], q[2], q[3]});
+                }
+    return p;
+}
+
+} // namespace vitrine::test
