@@ -1,6 +1,6 @@
 // The fit on synthetic chart photographs (issue 8, "Quality"): the leave-one-out mean ΔE00 after
 // correction must be at most 1.0 for a camera with every defect the issue lists.
-#include "synthetic_chart.h"
+#include "test_helpers.h"
 
 #include "vitrine/pipeline/colour/calibrate.h"
 
@@ -16,29 +16,9 @@ using namespace vitrine::pipeline::colour;
 
 namespace {
 
-ChartReference reference(ReferenceSet set = ReferenceSet::XRite2014) {
-    auto r = loadReference(set, test::sharedDataDir() / "colorchecker_refs.csv");
-    EXPECT_TRUE(r.ok()) << (r ? "" : r.message());
-    return r.ok() ? *r : ChartReference{};
-}
-
-LinearImage decode(const ImageData& img) {
-    LinearImage out(img.width, img.height);
-    for (int y = 0; y < img.height; ++y)
-        for (int x = 0; x < img.width; ++x)
-            for (int c = 0; c < 3; ++c) out.pixel(x, y)[c] = float(colour::srgbDecode(img.get(x, y, c)));
-    return out;
-}
-
-ChartCorners truthCorners(const test::Mat3& h) {
-    ChartCorners c;
-    int i = 0;
-    for (auto [u, v] : {std::pair{0.0, 0.0}, {5.0, 0.0}, {5.0, 3.0}, {0.0, 3.0}}) {
-        const auto p = test::project(h, u, v);
-        c[i++] = {p[0], p[1]};
-    }
-    return c;
-}
+ChartReference reference() { return test::colourReference(); }
+LinearImage decode(const ImageData& img) { return test::decodeSrgb(img); }
+ChartCorners truthCorners(const test::Mat3& h) { return test::truthCorners(h); }
 
 } // namespace
 
