@@ -12,6 +12,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include <array>
+#include <limits>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -144,6 +145,7 @@ struct Node {
 
 struct Scene {
     std::string sourcePath; // for messages
+    std::vector<std::string> warnings; // things read but not used (e.g. line primitives), for the user
     std::vector<Node> nodes;
     std::vector<int> roots;  // the default scene's root nodes
     std::vector<Mesh> meshes;

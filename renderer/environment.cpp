@@ -1,0 +1,144 @@
+#include "vitrine/renderer/environment.h"
+
+#include "../shaders/shared_types.h"
+
+#include <cmath>
+#include <numbers>
+
+namespace vitrine::render {
+namespace {
+constexpr float kPi = std::numbers::pi_v<float>;
+
+// Real SH basis, l <= 2 (Ramamoorthi & Hanrahan 2001, Eq. 3); order matches environment.glsl.
+std::array<float, 9> shBasis(const glm::vec3& n) {
+    return {0.282095f,
+            0.488603f * n.y,
+            0.488603f * n.z,
+            0.488603f * n.x,
+            1.092548f * n.x * n.y,
+            1.092548f * n.y * n.z,
+            0.315392f * (3.0f * n.z * n.z - 1.0f),
+            1.092548f * n.x * n.z,
+            0.546274f * (n.x * n.x - n.y * n.y)};
+}
+
+float radicalInverse(uint32_t bits) {
+    bits = (bits << 16u) | (bits >> 16u);
+    bits = ((bits & 0x55555555u) << 1u) | ((bits & 0xAAAAAAAAu) >> 1u);
+    bits = ((bits & 0x33333333u) << 2u) | ((bits & 0xCCCCCCCCu) >> 2u);
+    bits = ((bits & 0x0F0F0F0Fu) << 4u) | ((bits & 0xF0F0F0F0u) >> 4u);
+    bits = ((bits & 0x00FF00FFu) << 8u) | ((bits & 0xFF00FF00u) >> 8u);
+    return float(bits) * 2.3283064365386963e-10f;
+}
+
+} // namespace
+
+std::array<glm::vec3, 9> irradianceSh(const ImageData& img) {
+    std::array<double, 27> acc{};
+    const int w = img.width, h = img.height;
+    for (int y = 0; y < h; ++y) {
+        const float theta = (y + 0.5f) / h * kPi;
+        // Solid angle of one texel of the latitude-longitude map.
+        const float dOmega = (2.0f * kPi / w) * (kPi / h) * std::sin(theta);
+        for (int x = 0; x < w; ++x) {
+            const float phi = ((x + 0.5f) / w - 0.5f) * 2.0f * kPi;
+            // Inverse of environment.glsl's equirectUv().
+            const glm::vec3 d(std::sin(theta) * std::sin(phi), std::cos(theta), -std::sin(theta) * std::cos(phi));
+            const auto basis = shBasis(d);
+            for (int c = 0; c < 3; ++c) {
+                const double L = img.get(x, y, c) * dOmega;
+                for (int k = 0; k < 9; ++k) acc[k * 3 + c] += L * basis[k];
+            }
+        }
+    }
+    // Convolution with the clamped cosine: A0 = pi, A1 = 2pi/3, A2 = pi/4 (Eq. 8), then / pi.
+    const float band[9] = {1.0f, 2.0f / 3.0f, 2.0f / 3.0f, 2.0f / 3.0f, 0.25f, 0.25f, 0.25f, 0.25f, 0.25f};
+    std::array<glm::vec3, 9> sh{};
+    for (int k = 0; k < 9; ++k)
+        sh[k] = glm::vec3(float(acc[k * 3]), float(acc[k * 3 + 1]), float(acc[k * 3 + 2])) * band[k];
+    return sh;
+}
+
+std::vector<glm::vec2> dfgTable(int size, int samples) {
+    std::vector<glm::vec2> out(size_t(size) * size);
+    for (int j = 0; j < size; ++j) {
+        const float r = (j + 0.5f) / size;
+        const float alpha = std::max(r * r, 1e-4f), a2 = alpha * alpha;
+        for (int i = 0; i < size; ++i) {
+            const float NoV = (i + 0.5f) / size;
+            const glm::vec3 V(std::sqrt(1.0f - NoV * NoV), 0.0f, NoV);
+            double A = 0, B = 0;
+            for (int s = 0; s < samples; ++s) {
+                // GGX importance sampling of H (Karis 2013, "ImportanceSampleGGX").
+                const float u1 = (s + 0.5f) / samples, u2 = radicalInverse(uint32_t(s));
+                const float phi = 2.0f * kPi * u2;
+                const float cosT = std::sqrt((1.0f - u1) / (1.0f + (a2 - 1.0f) * u1));
+                const float sinT = std::sqrt(1.0f - cosT * cosT);
+                const glm::vec3 H(sinT * std::cos(phi), sinT * std::sin(phi), cosT);
+                const float VoH = glm::dot(V, H);
+                const glm::vec3 L = 2.0f * VoH * H - V;
+                const float NoL = L.z, NoH = H.z;
+                if (NoL <= 0.0f || VoH <= 0.0f) continue;
+                const float gv = NoL * std::sqrt(NoV * NoV * (1.0f - a2) + a2);
+                const float gl = NoV * std::sqrt(NoL * NoL * (1.0f - a2) + a2);
+                const float vis = 0.5f / (gv + gl);
+                // pdf(L) = D NoH / (4 VoH)  =>  f cos / pdf = F * 4 * vis * NoL * VoH / NoH.
+                const float gVis = 4.0f * vis * NoL * VoH / NoH;
+                const float fc = std::pow(1.0f - VoH, 5.0f);
+                A += (1.0f - fc) * gVis;
+                B += fc * gVis;
+            }
+            out[size_t(j) * size + i] = glm::vec2(float(A / samples), float(B / samples));
+        }
+    }
+    return out;
+}
+
+Result<EnvironmentData> loadEnvironment(const EnvironmentSpec& spec, bool useDefault) {
+    EnvironmentData env;
+    env.intensity = spec.intensity;
+    env.rotation = spec.rotationDeg * kPi / 180.0f;
+    if (!std::isfinite(spec.intensity) || spec.intensity < 0) return makeError("environment intensity must be a finite number >= 0");
+    EnvironmentSpec::Kind kind = spec.kind;
+    glm::vec3 radiance = spec.radiance;
+    if (kind == EnvironmentSpec::Kind::Default) {
+        kind = useDefault ? EnvironmentSpec::Kind::Uniform : EnvironmentSpec::Kind::None;
+        radiance = glm::vec3(kDefaultAmbient);
+    }
+    switch (kind) {
+    case EnvironmentSpec::Kind::None:
+    case EnvironmentSpec::Kind::Default: env.mode = gpu::kEnvNone; return env;
+    case EnvironmentSpec::Kind::Uniform:
+        for (int c = 0; c < 3; ++c)
+            if (!std::isfinite(radiance[c]) || radiance[c] < 0) return makeError("uniform environment radiance must be finite and >= 0");
+        env.mode = gpu::kEnvUniform;
+        env.uniformRadiance = radiance;
+        for (auto& c : env.sh) c = glm::vec3(0.0f);
+        env.sh[0] = radiance / 0.282095f; // a constant L projects onto the DC term only
+        return env;
+    case EnvironmentSpec::Kind::Map: break;
+    }
+    auto img = readImage(spec.file);
+    if (!img) return img.error();
+    if (img->width != 2 * img->height)
+        return makeError(spec.file.string() + ": an equirectangular environment must be twice as wide as it is high (got " +
+                         std::to_string(img->width) + "x" + std::to_string(img->height) + ")");
+    ImageData rgba(img->width, img->height, 4, PixelType::F32);
+    for (int y = 0; y < img->height; ++y)
+        for (int x = 0; x < img->width; ++x) {
+            for (int c = 0; c < 3; ++c) {
+                const float v = img->get(x, y, std::min(c, img->channels - 1));
+                if (!std::isfinite(v) || v < 0)
+                    return makeError(spec.file.string() + ": pixel (" + std::to_string(x) + "," + std::to_string(y) +
+                                     ") has a NaN, infinite or negative radiance");
+                rgba.set(x, y, c, v);
+            }
+            rgba.set(x, y, 3, 1.0f);
+        }
+    env.mode = gpu::kEnvMap;
+    env.sh = irradianceSh(rgba);
+    env.map = std::move(rgba);
+    return env;
+}
+
+} // namespace vitrine::render

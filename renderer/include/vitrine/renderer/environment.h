@@ -1,0 +1,33 @@
+#pragma once
+// CPU side of environment lighting: the uniform colour or the equirectangular map, its 9 SH irradiance
+// coefficients (Ramamoorthi & Hanrahan 2001), and the split-sum DFG table (Karis 2013).
+#include "vitrine/image.h"
+#include "vitrine/renderer/render_settings.h"
+#include "vitrine/result.h"
+
+#include <array>
+
+namespace vitrine::render {
+
+struct EnvironmentData {
+    int mode = 0;                   // gpu::kEnvNone / kEnvUniform / kEnvMap
+    glm::vec3 uniformRadiance{0.0f};
+    ImageData map;                  // RGBA F32, equirectangular (mode == kEnvMap)
+    std::array<glm::vec3, 9> sh{};  // irradiance / pi (so that diffuse radiance = albedo * sum)
+    float intensity = 1.0f;
+    float rotation = 0.0f;          // radians about +Y
+};
+
+// `useDefault`: what EnvironmentSpec::Kind::Default resolves to (the dim studio ambient, or none).
+// Errors: unreadable map, a map that is not 2:1, NaN/negative radiance.
+Result<EnvironmentData> loadEnvironment(const EnvironmentSpec& spec, bool useDefault);
+
+// Projects an equirectangular radiance map onto 9 SH coefficients of irradiance/pi.
+std::array<glm::vec3, 9> irradianceSh(const ImageData& equirect);
+
+// The split-sum DFG table: for (NoV, perceptual roughness) in [0,1]^2 at texel centres, the scale A and
+// bias B with  integral(f_spec cos) = F0 * A + F90 * B  for GGX with height-correlated Smith visibility.
+// Returned as size*size pairs, NoV along x, roughness along y.
+std::vector<glm::vec2> dfgTable(int size, int samples);
+
+} // namespace vitrine::render

@@ -1,0 +1,57 @@
+#pragma once
+// What `vitrine render` (and the viewer, which shares the render path) is asked to draw.
+#include <glm/glm.hpp>
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace vitrine::render {
+
+enum class ToneMapping { Calibrated, Neutral, Aces };
+enum class OutputFormat { Png8, Png16, Exr };
+
+struct CameraSpec {
+    enum class Kind { Default, Gltf, Orbit } kind = Kind::Default; // Default: the file's camera 0, else orbit 0,15
+    int gltfIndex = 0;
+    float azimuthDeg = 0.0f;   // orbit: 0 looks from +Z towards -Z; positive moves the camera towards +X
+    float elevationDeg = 15.0f; // orbit: positive looks down from above
+    std::optional<float> distanceMm; // orbit: absent frames the model automatically
+    float yfovDeg = 35.0f;     // orbit: vertical field of view
+};
+
+struct DirectionalLightSpec {
+    glm::vec3 direction{0.0f, 0.0f, -1.0f}; // the direction the light travels, world space
+    float lux = 3.14159265f;
+    glm::vec3 color{1.0f};                  // linear
+};
+
+struct EnvironmentSpec {
+    enum class Kind { Default, None, Uniform, Map } kind = Kind::Default;
+    glm::vec3 radiance{1.0f};          // Uniform
+    std::filesystem::path file;        // Map: equirectangular .hdr or .exr
+    float intensity = 1.0f;
+    float rotationDeg = 0.0f;          // about +Y
+};
+
+struct RenderSettings {
+    int width = 1280;
+    int height = 960;
+    CameraSpec camera;
+    std::vector<DirectionalLightSpec> lights; // in addition to the file's KHR_lights_punctual
+    EnvironmentSpec environment;
+    ToneMapping toneMapping = ToneMapping::Calibrated;
+    float exposureStops = 0.0f;               // output = 2^stops * radiance
+    OutputFormat format = OutputFormat::Png8;
+};
+
+// The lighting used when neither the file nor the settings bring any light and no environment was
+// asked for, so that an unlit scan still renders recognisably: a key light of pi lux from the upper
+// left of the camera and a dim uniform environment (radiance 0.25).
+inline constexpr float kDefaultKeyLux = 3.14159265f;
+inline constexpr float kDefaultAmbient = 0.25f;
+
+inline constexpr int kMaxRenderSide = 16384;
+
+} // namespace vitrine::render

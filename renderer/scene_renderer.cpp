@@ -1,0 +1,419 @@
+// Pipelines and frames of the one render path (see scene_renderer.h).
+#include "scene_renderer_impl.h"
+
+#include "vitrine/renderer/vk_check.h"
+#include "vitrine/shaders.h"
+
+#include <cmath>
+#include <cstring>
+
+namespace vitrine::render {
+namespace {
+
+struct PipelineDesc {
+    VkShaderModule vert, frag;
+    VkPipelineLayout layout;
+    VkFormat colorFormat;
+    VkFormat depthFormat = VK_FORMAT_UNDEFINED;
+    bool vertexInput = false;
+    bool depthTest = false, depthWrite = false, blend = false;
+};
+
+vk::UniquePipeline createPipeline(vk::Context& ctx, const PipelineDesc& d) {
+    VkPipelineShaderStageCreateInfo stages[2]{{VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO},
+                                              {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO}};
+    stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
+    stages[0].module = d.vert;
+    stages[0].pName = "main";
+    stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
+    stages[1].module = d.frag;
+    stages[1].pName = "main";
+
+    VkVertexInputBindingDescription binding{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
+    const VkVertexInputAttributeDescription attrs[] = {
+        {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)},
+        {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)},
+        {2, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(Vertex, tangent)},
+        {3, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv0)},
+        {4, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv1)},
+        {5, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(Vertex, color)}};
+    VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+    if (d.vertexInput) {
+        vi.vertexBindingDescriptionCount = 1;
+        vi.pVertexBindingDescriptions = &binding;
+        vi.vertexAttributeDescriptionCount = uint32_t(std::size(attrs));
+        vi.pVertexAttributeDescriptions = attrs;
+    }
+    VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+    ia.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+    VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+    vp.viewportCount = 1;
+    vp.scissorCount = 1;
+    VkPipelineRasterizationStateCreateInfo rs{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+    rs.polygonMode = VK_POLYGON_MODE_FILL;
+    rs.cullMode = VK_CULL_MODE_NONE; // dynamic (Vulkan 1.3 core) for mesh pipelines
+    rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE; // glTF 2.0 §3.7.2.1
+    rs.lineWidth = 1.0f;
+    VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+    ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+    VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+    ds.depthTestEnable = d.depthTest;
+    ds.depthWriteEnable = d.depthWrite;
+    ds.depthCompareOp = VK_COMPARE_OP_LESS;
+    VkPipelineColorBlendAttachmentState att{};
+    att.colorWriteMask = 0xF;
+    if (d.blend) { // premultiplied "over" in linear light (glTF alphaMode BLEND)
+        att.blendEnable = VK_TRUE;
+        att.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
+        att.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+        att.colorBlendOp = VK_BLEND_OP_ADD;
+        att.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+        att.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+        att.alphaBlendOp = VK_BLEND_OP_ADD;
+    }
+    VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+    cb.attachmentCount = 1;
+    cb.pAttachments = &att;
+    std::vector<VkDynamicState> dyn = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+    if (d.vertexInput) dyn.push_back(VK_DYNAMIC_STATE_CULL_MODE);
+    VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+    dy.dynamicStateCount = uint32_t(dyn.size());
+    dy.pDynamicStates = dyn.data();
+    VkPipelineRenderingCreateInfo rendering{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
+    rendering.colorAttachmentCount = 1;
+    rendering.pColorAttachmentFormats = &d.colorFormat;
+    rendering.depthAttachmentFormat = d.depthFormat;
+
+    VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, &rendering};
+    ci.stageCount = 2;
+    ci.pStages = stages;
+    ci.pVertexInputState = &vi;
+    ci.pInputAssemblyState = &ia;
+    ci.pViewportState = &vp;
+    ci.pRasterizationState = &rs;
+    ci.pMultisampleState = &ms;
+    ci.pDepthStencilState = &ds;
+    ci.pColorBlendState = &cb;
+    ci.pDynamicState = &dy;
+    ci.layout = d.layout;
+    VkPipeline p;
+    VK_CHECK(vkCreateGraphicsPipelines(ctx.device(), VK_NULL_HANDLE, 1, &ci, nullptr, &p));
+    return vk::UniquePipeline(ctx.device(), p);
+}
+
+void setViewport(VkCommandBuffer cmd, VkExtent2D e) {
+    VkViewport v{0, 0, float(e.width), float(e.height), 0.0f, 1.0f};
+    VkRect2D s{{0, 0}, e};
+    vkCmdSetViewport(cmd, 0, 1, &v);
+    vkCmdSetScissor(cmd, 0, 1, &s);
+}
+
+bool supportsBlendedAttachment(vk::Context& ctx, VkFormat f) {
+    VkFormatProperties p;
+    vkGetPhysicalDeviceFormatProperties(ctx.physicalDevice(), f, &p);
+    return p.optimalTilingFeatures & VK_FORMAT_FEATURE_COLOR_ATTACHMENT_BLEND_BIT;
+}
+
+VkFormat outputFormat(OutputFormat f) {
+    switch (f) {
+    case OutputFormat::Png16: return VK_FORMAT_R16G16B16A16_UNORM;
+    case OutputFormat::Exr: return VK_FORMAT_R32G32B32A32_SFLOAT;
+    default: return VK_FORMAT_R8G8B8A8_UNORM;
+    }
+}
+
+} // namespace
+
+void SceneRenderer::Impl::createPipelines() {
+    VkDevice d = ctx.device();
+    VkPushConstantRange push{VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(gpu::DrawPush)};
+    VkDescriptorSetLayout sets[2] = {frameLayout, materialLayout};
+    VkPipelineLayoutCreateInfo li{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+    li.setLayoutCount = 2;
+    li.pSetLayouts = sets;
+    li.pushConstantRangeCount = 1;
+    li.pPushConstantRanges = &push;
+    VkPipelineLayout l;
+    VK_CHECK(vkCreatePipelineLayout(d, &li, nullptr, &l));
+    sceneLayout = vk::UniquePipelineLayout(d, l);
+
+    VkPushConstantRange tpush{VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(glm::vec4)};
+    VkPipelineLayoutCreateInfo tli{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+    tli.setLayoutCount = 1;
+    tli.pSetLayouts = tonemapLayout.ptr();
+    tli.pushConstantRangeCount = 1;
+    tli.pPushConstantRanges = &tpush;
+    VK_CHECK(vkCreatePipelineLayout(d, &tli, nullptr, &l));
+    tonemapPipelineLayout = vk::UniquePipelineLayout(d, l);
+
+    auto fullscreen = vk::createShaderModule(ctx, shaders::spirv("fullscreen.vert"));
+    auto skyFrag = vk::createShaderModule(ctx, shaders::spirv("sky.frag"));
+    auto meshVert = vk::createShaderModule(ctx, shaders::spirv("mesh.vert"));
+    auto meshFrag = vk::createShaderModule(ctx, shaders::spirv("mesh.frag"));
+    sky = createPipeline(ctx, {fullscreen, skyFrag, sceneLayout, hdrFormat, kDepthFormat});
+    opaque = createPipeline(ctx, {meshVert, meshFrag, sceneLayout, hdrFormat, kDepthFormat, true, true, true, false});
+    blended = createPipeline(ctx, {meshVert, meshFrag, sceneLayout, hdrFormat, kDepthFormat, true, true, false, true});
+}
+
+VkPipeline SceneRenderer::Impl::tonemapPipeline(VkFormat format) {
+    auto it = tonemap.find(format);
+    if (it != tonemap.end()) return it->second;
+    auto fullscreen = vk::createShaderModule(ctx, shaders::spirv("fullscreen.vert"));
+    auto frag = vk::createShaderModule(ctx, shaders::spirv("tonemap.frag"));
+    auto p = createPipeline(ctx, {fullscreen, frag, tonemapPipelineLayout, format});
+    return tonemap.emplace(format, std::move(p)).first->second;
+}
+
+gpu::FrameUniforms SceneRenderer::Impl::frameUniformsFor(const RenderSettings& settings, const CameraState& cam) const {
+    gpu::FrameUniforms u{};
+    u.viewProj = cam.projection * cam.view;
+    u.invViewProj = glm::inverse(u.viewProj);
+    u.cameraPosition = glm::vec4(cam.position, cam.orthographic ? 1.0f : 0.0f);
+    u.cameraForward = glm::vec4(cam.forward, 0.0f);
+    u.env = glm::vec4(float(environment.mode), environment.intensity, environment.rotation,
+                      environment.mode == gpu::kEnvMap ? float(envMap.mipLevels) : 1.0f);
+    u.envColor = glm::vec4(environment.uniformRadiance, 1.0f);
+    for (int k = 0; k < 9; ++k) u.sh[k] = glm::vec4(environment.sh[size_t(k)], 0.0f);
+    u.outputParams = glm::vec4(std::exp2(settings.exposureStops), 0.0f, 0.0f, 0.0f);
+    std::vector<gpu::GpuLight> lights = sceneLights;
+    for (const auto& l : settings.lights) {
+        gpu::GpuLight g{};
+        g.positionType = glm::vec4(0.0f, 0.0f, 0.0f, float(gpu::kLightDirectional));
+        g.directionRange = glm::vec4(glm::normalize(l.direction), 0.0f);
+        g.colorIntensity = glm::vec4(l.color, l.lux);
+        lights.push_back(g);
+    }
+    if (defaultLighting) { // key light from the camera's upper left (render_settings.h)
+        const glm::mat3 camToWorld = glm::transpose(glm::mat3(cam.view));
+        const glm::vec3 dir = glm::normalize(camToWorld * glm::vec3(0.5f, -0.6f, -1.0f));
+        gpu::GpuLight g{};
+        g.positionType = glm::vec4(0.0f, 0.0f, 0.0f, float(gpu::kLightDirectional));
+        g.directionRange = glm::vec4(dir, 0.0f);
+        g.colorIntensity = glm::vec4(1.0f, 1.0f, 1.0f, kDefaultKeyLux);
+        lights.push_back(g);
+    }
+    const size_t n = std::min(lights.size(), size_t(gpu::kMaxLights));
+    for (size_t i = 0; i < n; ++i) u.lights[i] = lights[i];
+    u.counts = glm::ivec4(int(n), 0, 0, 0);
+    return u;
+}
+
+void SceneRenderer::Impl::recordScene(VkCommandBuffer cmd, VkImageView hdr, VkImageView depth, VkExtent2D extent,
+                                      FrameStats* stats) const {
+    VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    color.imageView = hdr;
+    color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    VkRenderingAttachmentInfo dep{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    dep.imageView = depth;
+    dep.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    dep.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    dep.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    dep.clearValue.depthStencil = {1.0f, 0};
+    VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    ri.renderArea = {{0, 0}, extent};
+    ri.layerCount = 1;
+    ri.colorAttachmentCount = 1;
+    ri.pColorAttachments = &color;
+    ri.pDepthAttachment = &dep;
+    vkCmdBeginRendering(cmd, &ri);
+    setViewport(cmd, extent);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sceneLayout, 0, 1, &frameSet, 0, nullptr);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sky);
+    vkCmdDraw(cmd, 3, 1, 0, 0);
+
+    for (int pass = 0; pass < 2; ++pass) { // opaque and masked first, then blended
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pass == 0 ? opaque : blended);
+        for (const Draw& draw : draws) {
+            const GpuMaterial& mat = materials[size_t(draw.primitive->material)];
+            if (mat.blend != (pass == 1)) continue;
+            vkCmdSetCullMode(cmd, mat.doubleSided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT);
+            vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sceneLayout, 1, 1, &mat.set, 0, nullptr);
+            gpu::DrawPush push{};
+            push.model = draw.model;
+            const glm::mat3 nm = glm::transpose(glm::inverse(glm::mat3(draw.model)));
+            for (int c = 0; c < 3; ++c) push.normalCol[c] = glm::vec4(nm[c], 0.0f);
+            vkCmdPushConstants(cmd, sceneLayout, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof push, &push);
+            VkDeviceSize offset = 0;
+            VkBuffer vb = draw.primitive->vertices.buffer;
+            vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
+            vkCmdBindIndexBuffer(cmd, draw.primitive->indices.buffer, 0, VK_INDEX_TYPE_UINT32);
+            vkCmdDrawIndexed(cmd, draw.primitive->indexCount, 1, 0, 0, 0);
+            if (stats) {
+                stats->drawCalls++;
+                stats->triangles += draw.primitive->indexCount / 3;
+            }
+        }
+    }
+    vkCmdEndRendering(cmd);
+}
+
+void SceneRenderer::Impl::recordOutput(VkCommandBuffer cmd, VkDescriptorSet hdrSet, VkImageView target, VkFormat format,
+                                       VkExtent2D extent, const RenderSettings& settings) const {
+    VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    color.imageView = target;
+    color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+    color.loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+    color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    ri.renderArea = {{0, 0}, extent};
+    ri.layerCount = 1;
+    ri.colorAttachmentCount = 1;
+    ri.pColorAttachments = &color;
+    vkCmdBeginRendering(cmd, &ri);
+    setViewport(cmd, extent);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, tonemap.at(format));
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, tonemapPipelineLayout, 0, 1, &hdrSet, 0, nullptr);
+    int mode = gpu::kToneCalibrated;
+    if (settings.format == OutputFormat::Exr) mode = gpu::kToneLinear;
+    else if (settings.toneMapping == ToneMapping::Neutral) mode = gpu::kToneNeutral;
+    else if (settings.toneMapping == ToneMapping::Aces) mode = gpu::kToneAces;
+    const glm::vec4 push(std::exp2(settings.exposureStops), float(mode), 0.0f, 0.0f);
+    vkCmdPushConstants(cmd, tonemapPipelineLayout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof push, &push);
+    vkCmdDraw(cmd, 3, 1, 0, 0);
+    vkCmdEndRendering(cmd);
+}
+
+SceneRenderer::SceneRenderer(std::unique_ptr<Impl> impl) : m_impl(std::move(impl)) {}
+SceneRenderer::~SceneRenderer() {
+    if (m_impl) vkDeviceWaitIdle(m_impl->ctx.device());
+}
+
+Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(vk::Context& ctx, const asset::Scene& scene,
+                                                             const RenderSettings& settings) {
+    auto impl = std::make_unique<Impl>(ctx);
+    bool anyLight = !settings.lights.empty();
+    for (const auto& n : scene.nodes) anyLight |= n.light >= 0;
+    const bool useDefault = !anyLight && settings.environment.kind == EnvironmentSpec::Kind::Default;
+    auto env = loadEnvironment(settings.environment, useDefault);
+    if (!env) return env.error();
+    impl->environment = std::move(*env);
+    impl->defaultLighting = useDefault;
+    try {
+        if (settings.format != OutputFormat::Png8 && supportsBlendedAttachment(ctx, VK_FORMAT_R32G32B32A32_SFLOAT))
+            impl->hdrFormat = VK_FORMAT_R32G32B32A32_SFLOAT; // full float precision for 16-bit and EXR output
+        impl->framing = framingOf(scene);
+        impl->upload(scene);
+        impl->createPipelines();
+    } catch (const vk::VulkanError& e) {
+        return makeError(std::string("renderer: ") + e.what());
+    }
+    return std::unique_ptr<SceneRenderer>(new SceneRenderer(std::move(impl)));
+}
+
+Result<ImageData> SceneRenderer::renderToImage(const RenderSettings& settings, FrameStats* stats) {
+    Impl& r = *m_impl;
+    vk::Context& ctx = r.ctx;
+    if (settings.width <= 0 || settings.height <= 0 || settings.width > kMaxRenderSide || settings.height > kMaxRenderSide)
+        return makeError("render size " + std::to_string(settings.width) + "x" + std::to_string(settings.height) +
+                         " is out of range (1.." + std::to_string(kMaxRenderSide) + ")");
+    auto cam = resolveCamera(r.framing, settings.camera, float(settings.width) / float(settings.height));
+    if (!cam) return cam.error();
+    try {
+        const VkExtent2D extent{uint32_t(settings.width), uint32_t(settings.height)};
+        const gpu::FrameUniforms u = r.frameUniformsFor(settings, *cam);
+        std::memcpy(r.frameUniforms.mapped, &u, sizeof u);
+
+        const VkFormat outFormat = outputFormat(settings.format);
+        r.tonemapPipeline(outFormat);
+        vk::Image hdr = vk::createImage(ctx, extent.width, extent.height, r.hdrFormat,
+                                        VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
+        vk::Image depth = vk::createImage(ctx, extent.width, extent.height, Impl::kDepthFormat,
+                                          VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, 1, VK_IMAGE_ASPECT_DEPTH_BIT);
+        vk::Image out = vk::createImage(ctx, extent.width, extent.height, outFormat,
+                                        VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
+        const size_t texel = outFormat == VK_FORMAT_R8G8B8A8_UNORM ? 4 : outFormat == VK_FORMAT_R16G16B16A16_UNORM ? 8 : 16;
+        vk::Buffer readback = vk::createBuffer(ctx, VkDeviceSize(extent.width) * extent.height * texel,
+                                               VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
+
+        // The output pass samples the HDR target through its own small descriptor pool.
+        VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1};
+        VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+        pci.maxSets = 1;
+        pci.poolSizeCount = 1;
+        pci.pPoolSizes = &size;
+        VkDescriptorPool rawPool;
+        VK_CHECK(vkCreateDescriptorPool(ctx.device(), &pci, nullptr, &rawPool));
+        vk::UniqueDescriptorPool pool(ctx.device(), rawPool);
+        VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+        ai.descriptorPool = pool;
+        ai.descriptorSetCount = 1;
+        ai.pSetLayouts = r.tonemapLayout.ptr();
+        VkDescriptorSet hdrSet;
+        VK_CHECK(vkAllocateDescriptorSets(ctx.device(), &ai, &hdrSet));
+        VkDescriptorImageInfo ii{r.clampSampler, hdr.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+        VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+        w.dstSet = hdrSet;
+        w.descriptorCount = 1;
+        w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+        w.pImageInfo = &ii;
+        vkUpdateDescriptorSets(ctx.device(), 1, &w, 0, nullptr);
+
+        ctx.submitAndWait([&](VkCommandBuffer cmd) {
+            using namespace vk;
+            imageBarrier(cmd, hdr.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE,
+                         VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+            imageBarrier(cmd, depth.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE,
+                         VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                         VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT,
+                         VK_IMAGE_ASPECT_DEPTH_BIT);
+            r.recordScene(cmd, hdr.view, depth.view, extent, stats);
+            imageBarrier(cmd, hdr.image, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                         VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                         VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+            imageBarrier(cmd, out.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE,
+                         VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+            r.recordOutput(cmd, hdrSet, out.view, outFormat, extent, settings);
+            imageBarrier(cmd, out.image, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                         VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                         VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+            VkBufferImageCopy copy{};
+            copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+            copy.imageExtent = {extent.width, extent.height, 1};
+            vkCmdCopyImageToBuffer(cmd, out.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback.buffer, 1, &copy);
+            VkBufferMemoryBarrier2 hb{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2};
+            hb.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+            hb.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+            hb.dstStageMask = VK_PIPELINE_STAGE_2_HOST_BIT;
+            hb.dstAccessMask = VK_ACCESS_2_HOST_READ_BIT;
+            hb.srcQueueFamilyIndex = hb.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+            hb.buffer = readback.buffer;
+            hb.size = VK_WHOLE_SIZE;
+            VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+            dep.bufferMemoryBarrierCount = 1;
+            dep.pBufferMemoryBarriers = &hb;
+            vkCmdPipelineBarrier2(cmd, &dep);
+        });
+
+        // RGBA on the GPU -> RGB on disk.
+        const PixelType type = settings.format == OutputFormat::Png8    ? PixelType::U8
+                               : settings.format == OutputFormat::Png16 ? PixelType::U16
+                                                                        : PixelType::F32;
+        ImageData img(settings.width, settings.height, 3, type);
+        const size_t bps = bytesPerSample(type);
+        const auto* src = static_cast<const uint8_t*>(readback.mapped);
+        for (size_t i = 0, n = size_t(settings.width) * settings.height; i < n; ++i)
+            std::memcpy(&img.bytes[i * 3 * bps], src + i * 4 * bps, 3 * bps);
+        return img;
+    } catch (const vk::VulkanError& e) {
+        return makeError(std::string("renderer: ") + e.what());
+    }
+}
+
+Result<ImageData> renderOffscreen(const asset::Scene& scene, const RenderSettings& settings, int* validationMessages,
+                                  std::string* deviceName) {
+    auto ctx = vk::Context::create();
+    if (!ctx) return ctx.error();
+    Result<ImageData> result = makeError("not rendered");
+    {
+        auto renderer = SceneRenderer::create(**ctx, scene, settings);
+        if (!renderer) return renderer.error();
+        result = (*renderer)->renderToImage(settings);
+    }
+    if (validationMessages) *validationMessages = (*ctx)->validationMessages();
+    if (deviceName) *deviceName = (*ctx)->deviceName();
+    return result;
+}
+
+} // namespace vitrine::render

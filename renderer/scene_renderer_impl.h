@@ -1,0 +1,79 @@
+#pragma once
+// Private state of SceneRenderer, shared by gpu_scene.cpp (uploads) and scene_renderer.cpp (frames).
+#include "vitrine/renderer/scene_renderer.h"
+
+#include "../shaders/shared_types.h"
+
+#include <map>
+
+namespace vitrine::render {
+
+struct Vertex {
+    glm::vec3 position; // mm (the draw's model matrix scales to metres)
+    glm::vec3 normal;
+    glm::vec4 tangent;
+    glm::vec2 uv0;
+    glm::vec2 uv1;
+    glm::vec4 color;
+};
+
+struct GpuPrimitive {
+    vk::Buffer vertices;
+    vk::Buffer indices;
+    uint32_t indexCount = 0;
+    int material = 0; // index into materials (the default material is last)
+};
+
+struct GpuMaterial {
+    vk::Buffer uniforms;
+    VkDescriptorSet set = VK_NULL_HANDLE;
+    bool blend = false;
+    bool doubleSided = false;
+};
+
+struct Draw {
+    const GpuPrimitive* primitive;
+    glm::mat4 model; // object (mm) -> world (m)
+};
+
+struct SceneRenderer::Impl {
+    vk::Context& ctx;
+    explicit Impl(vk::Context& c) : ctx(c) {}
+
+    // Scene resources (gpu_scene.cpp).
+    std::vector<std::vector<GpuPrimitive>> meshes;
+    std::vector<GpuMaterial> materials;
+    std::map<std::pair<int, bool>, vk::Image> textures; // (image index, sRGB) -> uploaded image
+    std::vector<vk::UniqueSampler> samplers;            // one per asset sampler, then the default
+    vk::Image white, flatNormal, envMap, dfgLut;
+    vk::UniqueSampler clampSampler;
+    std::vector<Draw> draws;
+    std::vector<gpu::GpuLight> sceneLights;
+    EnvironmentData environment;
+    SceneFraming framing;
+    bool defaultLighting = false;
+
+    vk::UniqueDescriptorSetLayout frameLayout, materialLayout, tonemapLayout;
+    vk::UniqueDescriptorPool pool;
+    VkDescriptorSet frameSet = VK_NULL_HANDLE;
+    vk::Buffer frameUniforms;
+
+    // Pipelines (scene_renderer.cpp).
+    vk::UniquePipelineLayout sceneLayout, tonemapPipelineLayout;
+    vk::UniquePipeline sky, opaque, blended;
+    std::map<VkFormat, vk::UniquePipeline> tonemap;
+    VkFormat hdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+    static constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
+
+    void upload(const asset::Scene& scene);
+    void createLayouts(size_t materialCount);
+    void createPipelines();
+    VkPipeline tonemapPipeline(VkFormat format);
+    gpu::FrameUniforms frameUniformsFor(const RenderSettings& settings, const CameraState& cam) const;
+    // Records sky + meshes into hdr/depth (both must be in attachment layouts).
+    void recordScene(VkCommandBuffer cmd, VkImageView hdr, VkImageView depth, VkExtent2D extent, FrameStats* stats) const;
+    void recordOutput(VkCommandBuffer cmd, VkDescriptorSet hdrSet, VkImageView target, VkFormat format, VkExtent2D extent,
+                      const RenderSettings& settings) const;
+};
+
+} // namespace vitrine::render

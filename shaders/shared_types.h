@@ -1,0 +1,82 @@
+// Structures shared by GLSL and C++ (niagara style): one definition, std140 layout, vec4-aligned members.
+// Units: positions in metres (the renderer's world space), light intensity in lux (directional) or
+// candela (point, spot), radiance in W·sr⁻¹·m⁻² scaled so that a white Lambertian surface lit head-on by
+// pi lux has radiance 1 (DESIGN.md).
+#ifndef VITRINE_SHARED_TYPES_H
+#define VITRINE_SHARED_TYPES_H
+
+#ifdef __cplusplus
+#include <glm/glm.hpp>
+namespace vitrine::gpu {
+using vec2 = glm::vec2;
+using vec4 = glm::vec4;
+using ivec4 = glm::ivec4;
+using mat4 = glm::mat4;
+#define VITRINE_CONST constexpr int
+#else
+#define VITRINE_CONST const int
+#endif
+
+VITRINE_CONST kMaxLights = 8;
+VITRINE_CONST kLightDirectional = 0;
+VITRINE_CONST kLightPoint = 1;
+VITRINE_CONST kLightSpot = 2;
+
+VITRINE_CONST kEnvNone = 0;
+VITRINE_CONST kEnvUniform = 1;
+VITRINE_CONST kEnvMap = 2;
+
+VITRINE_CONST kToneCalibrated = 0; // exact sRGB of clamp(2^EV * L), no curve
+VITRINE_CONST kToneNeutral = 1;    // Khronos PBR Neutral
+VITRINE_CONST kToneAces = 2;       // ACES (Hill's RRT+ODT fit)
+VITRINE_CONST kToneLinear = 3;     // 2^EV * L, no clamp, no encoding (EXR output)
+
+VITRINE_CONST kTextureSlots = 7;
+VITRINE_CONST kSlotBaseColor = 0;  // base colour or spec-gloss diffuse (sRGB)
+VITRINE_CONST kSlotMetalRough = 1; // metallic-roughness (linear) or specular-glossiness (sRGB rgb, linear a)
+VITRINE_CONST kSlotNormal = 2;
+VITRINE_CONST kSlotOcclusion = 3;
+VITRINE_CONST kSlotEmissive = 4;
+VITRINE_CONST kSlotSpecular = 5;      // KHR_materials_specular specularTexture (A)
+VITRINE_CONST kSlotSpecularColor = 6; // KHR_materials_specular specularColorTexture (sRGB)
+
+struct GpuLight {
+    vec4 positionType;    // xyz position (m), w type
+    vec4 directionRange;  // xyz unit direction the light travels, w range (m; 0 = infinite)
+    vec4 colorIntensity;  // rgb linear colour, w intensity (lux or cd)
+    vec4 spot;            // x angle scale, y angle offset (KHR_lights_punctual spot attenuation)
+};
+
+struct FrameUniforms {
+    mat4 viewProj;
+    mat4 invViewProj;
+    vec4 cameraPosition;  // xyz (m), w: 1 when orthographic
+    vec4 cameraForward;   // xyz unit view direction
+    vec4 env;             // x mode, y intensity, z rotation about +Y (radians), w mip count of the map
+    vec4 envColor;        // uniform environment radiance (rgb)
+    vec4 sh[9];           // diffuse irradiance / pi as 9 SH coefficients (Ramamoorthi & Hanrahan 2001)
+    vec4 outputParams;    // x exposure scale 2^EV, y tone mapping mode
+    ivec4 counts;         // x light count
+    GpuLight lights[kMaxLights];
+};
+
+struct MaterialUniforms {
+    vec4 baseColorFactor;  // linear rgba (spec-gloss: diffuseFactor)
+    vec4 emissive;         // rgb emissive factor, w alpha cutoff
+    vec4 params;           // x metallic, y roughness, z normal scale, w occlusion strength
+    vec4 specular;         // rgb KHR_materials_specular colour factor, w specular factor
+    vec4 flags;            // x workflow (0 metal-rough, 1 spec-gloss), y alpha mode (0 opaque, 1 mask, 2 blend), z unlit, w ior
+    vec4 specGloss;        // rgb spec-gloss specularFactor, w glossinessFactor
+    // Per texture slot: uv' = (dot(row0.xyz, (u,v,1)), dot(row1.xyz, (u,v,1))); row0.w = UV set, row1.w = 1 if bound.
+    vec4 uvTransform[2 * kTextureSlots];
+};
+
+struct DrawPush {
+    mat4 model;         // object -> world (m)
+    vec4 normalCol[3];  // inverse-transpose of the model's 3x3, as three columns
+};
+
+#ifdef __cplusplus
+} // namespace vitrine::gpu
+#endif
+#endif
