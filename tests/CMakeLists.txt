@@ -2,14 +2,13 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# Environment every test runs in: lavapipe unless VITRINE_DEVICE says otherwise, the Khronos validation
-# layer forced on (any message fails the test), a private XDG_RUNTIME_DIR (the loader wants one).
-set(VITRINE_TEST_RUNTIME_DIR ${CMAKE_BINARY_DIR}/xdg-runtime)
-file(MAKE_DIRECTORY ${VITRINE_TEST_RUNTIME_DIR})
-file(CHMOD ${VITRINE_TEST_RUNTIME_DIR} DIRECTORY_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE)
+# What every test needs to know is compiled into the test support library (tests/support), so the test
+# binaries run the same under ctest and by hand: the source, shared-data and output folders and the
+# `vitrine` executable. tests/support/test_main.cpp also forces the Vulkan validation layer on and gives
+# the loader a private XDG_RUNTIME_DIR. (Passing a list through gtest_discover_tests' ENVIRONMENT
+# property does not work in CMake 3.25: only its first entry arrives.)
 set(VITRINE_TEST_ENV
   "VITRINE_VALIDATION=1"
-  "XDG_RUNTIME_DIR=${VITRINE_TEST_RUNTIME_DIR}"
   "VITRINE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   "VITRINE_SHARED_DATA=${PROJECT_SOURCE_DIR}/../shared/data"
   "VITRINE_TEST_OUTPUT=${CMAKE_BINARY_DIR}/test-output"
@@ -19,9 +18,10 @@ set(VITRINE_TEST_ENV
 function(vitrine_add_test_binary name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} vitrine_testsupport GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} vitrine_testsupport vitrine_testmain GTest::gtest)
   vitrine_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${VITRINE_TEST_ENV}")
+  add_dependencies(${name} vitrine) # CLI tests run the built executable
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 add_subdirectory(support)

@@ -1,4 +1,14 @@
 add_library(vitrine_testsupport STATIC testsupport.cpp golden.cpp)
 target_include_directories(vitrine_testsupport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vitrine_testsupport PUBLIC vitrine_importer GTest::gtest)
+target_compile_definitions(vitrine_testsupport PRIVATE
+  VITRINE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  VITRINE_TEST_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+  VITRINE_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output"
+  VITRINE_TEST_BIN="$<TARGET_FILE:vitrine>")
 vitrine_warnings(vitrine_testsupport)
+
+# main() for test binaries: sets the test environment, then runs GoogleTest.
+add_library(vitrine_testmain OBJECT test_main.cpp)
+target_link_libraries(vitrine_testmain PUBLIC GTest::gtest)
+target_compile_definitions(vitrine_testmain PRIVATE VITRINE_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output")

@@ -10,20 +10,20 @@
 namespace vitrine::test {
 namespace fs = std::filesystem;
 
-static fs::path envPath(const char* name) {
+// The environment overrides the paths compiled in by tests/support/CMakeLists.txt.
+static fs::path envPath(const char* name, const char* compiled) {
     const char* v = std::getenv(name);
-    if (!v || !*v) throw std::runtime_error(std::string("test environment variable ") + name + " is not set (run through ctest)");
-    return fs::path(v);
+    return fs::path(v && *v ? v : compiled);
 }
 
-fs::path sourceDir() { return envPath("VITRINE_SOURCE_DIR"); }
-fs::path sharedDataDir() { return envPath("VITRINE_SHARED_DATA"); }
+fs::path sourceDir() { return envPath("VITRINE_SOURCE_DIR", VITRINE_TEST_SOURCE_DIR); }
+fs::path sharedDataDir() { return envPath("VITRINE_SHARED_DATA", VITRINE_TEST_SHARED_DATA); }
 fs::path outputDir() {
-    fs::path p = envPath("VITRINE_TEST_OUTPUT");
+    fs::path p = envPath("VITRINE_TEST_OUTPUT", VITRINE_TEST_OUTPUT_DIR);
     fs::create_directories(p);
     return p;
 }
-fs::path vitrineBinary() { return envPath("VITRINE_BIN"); }
+fs::path vitrineBinary() { return envPath("VITRINE_BIN", VITRINE_TEST_BIN); }
 
 fs::path scratchDir(const std::string& name) {
     fs::path p = outputDir() / "scratch" / name;
