@@ -108,7 +108,9 @@ TEST(Cbm3d, outputIsBitIdenticalForOneTwoAndThreeThreads) {
 // Issue 9 "Quality": chroma is kept. A synthetic ColorChecker with sigma 10 noise, stored as a 16-bit
 // image: the mean CIEDE2000 between each patch's mean colour before and after denoising is <= 0.3.
 TEST(Cbm3d, flatPatchMeansMoveUnderPointThreeDeltaE00) {
-    const SyntheticChart chart = makeChart(40, 32);
+    // 56 px patches, measured on their inner 32 px: BM3D's ringing at an edge reaches under one patch
+    // width (8 px) into a flat area, and the chart in a photograph has patches of 100 px and more.
+    const SyntheticChart chart = makeChart(64, 56);
     ImageData noisy16(chart.clean.width, chart.clean.height, 3, PixelType::U16);
     const ImageData noisyF = addGaussianNoise(chart.clean, 10.0, 5u);
     for (int y = 0; y < noisy16.height; ++y)
@@ -119,16 +121,22 @@ TEST(Cbm3d, flatPatchMeansMoveUnderPointThreeDeltaE00) {
     auto out = denoiseCbm3d(noisy16, s);
     ASSERT_TRUE(out.ok()) << out.message();
     ASSERT_EQ(out->image.type, PixelType::U16);
-    double sum = 0, worst = 0;
+    // "Before" is the noisy image as stored (its 16-bit clipping at 1.0 already moves the white patch),
+    // "after" the denoised one; the clean chart is reported beside it.
+    double sum = 0, worst = 0, sumClean = 0;
+    int worstPatch = -1;
     for (int i = 0; i < 24; ++i) {
         const auto c = chart.centre(i);
-        const int x0 = int(c[0]) - 10, y0 = int(c[1]) - 10; // inner 20x20 of each 32 px patch
-        const double de = colour::deltaE2000(labOfMean(chart.clean, x0, y0, 20), labOfMean(out->image, x0, y0, 20));
+        const int x0 = int(c[0]) - 16, y0 = int(c[1]) - 16; // inner 32x32 of each 56 px patch
+        const colour::Vec3 after = labOfMean(out->image, x0, y0, 32);
+        const double de = colour::deltaE2000(labOfMean(noisy16, x0, y0, 32), after);
+        sumClean += colour::deltaE2000(labOfMean(chart.clean, x0, y0, 32), after);
         sum += de;
-        worst = std::max(worst, de);
+        if (de > worst) worst = de, worstPatch = i;
     }
-    std::printf("flat patches: mean dE00 %.3f, worst %.3f\n", sum / 24, worst);
-    EXPECT_LE(sum / 24, 0.3) << "worst patch " << worst;
+    std::printf("flat patches: mean dE00 before/after %.3f (worst %.3f, patch %d); against the clean chart %.3f\n",
+                sum / 24, worst, worstPatch, sumClean / 24);
+    EXPECT_LE(sum / 24, 0.3) << "worst patch " << worstPatch << ": " << worst;
     // And the noise is gone: the residual on the patches is a small fraction of sigma.
     EXPECT_GE(psnrDb(out->image, chart.clean) - psnrDb(noisy16, chart.clean), 8.0);
 }
