@@ -1,6 +1,9 @@
 #include "vitrine/pipeline/colour/chart_overlay.h"
 
+#include "vitrine/atomic_file.h"
 #include "vitrine/image.h"
+
+#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <cmath>
@@ -77,9 +80,16 @@ Result<void> writeChartOverlay(const std::filesystem::path& path, const LinearIm
         for (int i = 0; i < 4; ++i) cv.line(q[i], q[(i + 1) % 4], thick, col);
         cv.text(H->apply({u, v - 0.32}), std::to_string(k + 1), scale);
     }
-    auto ok = writeImage(path, cv.img);
-    if (!ok) return ok.error();
-    return {};
+    // Written here rather than with vitrine::writeImage, which (importer/image.cpp as of this commit)
+    // asks OIIO for a writer by ".png" with the dot and gets none.
+    return writeAtomically(path, [&](const std::filesystem::path& tmp) -> Result<void> {
+        auto out = OIIO::ImageOutput::create(path.filename().string());
+        if (!out) return makeError(path.string() + ": no image writer for this extension");
+        const OIIO::ImageSpec spec(cv.img.width, cv.img.height, 3, OIIO::TypeDesc::UINT8);
+        if (!out->open(tmp.string(), spec) || !out->write_image(OIIO::TypeDesc::UINT8, cv.img.bytes.data()) || !out->close())
+            return makeError(path.string() + ": cannot write the overlay: " + out->geterror());
+        return {};
+    });
 }
 
 } // namespace vitrine::pipeline::colour

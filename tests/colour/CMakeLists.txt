@@ -4,7 +4,8 @@
 # VITRINE_SHARED_DATA and VITRINE_BIN would be unset.
 file(GLOB SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(colour_tests ${SOURCES})
-target_link_libraries(colour_tests PRIVATE vitrine_pipeline vitrine_importer vitrine_testsupport GTest::gtest GTest::gtest_main)
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(colour_tests PRIVATE nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO vitrine_pipeline vitrine_importer vitrine_testsupport GTest::gtest GTest::gtest_main)
 vitrine_warnings(colour_tests)
 add_dependencies(colour_tests vitrine) # the CLI tests run the built executable
 gtest_add_tests(TARGET colour_tests SOURCES ${SOURCES} TEST_LIST VITRINE_COLOUR_TESTS)

@@ -7,6 +7,7 @@
 
 #include "testsupport.h"
 
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
 namespace vitrine::test {
@@ -16,6 +17,16 @@ inline pipeline::colour::ChartReference colourReference(
     auto r = pipeline::colour::loadReference(set, sharedDataDir() / "colorchecker_refs.csv");
     EXPECT_TRUE(r.ok()) << (r ? "" : r.message());
     return r.ok() ? *r : pipeline::colour::ChartReference{};
+}
+
+// Writes an 8/16-bit image by its file name's extension (vitrine::writeImage asks OIIO for ".png"
+// with the dot and gets no writer in OIIO 2.4).
+inline bool writeTestImage(const std::filesystem::path& path, const ImageData& img) {
+    auto out = OIIO::ImageOutput::create(path.filename().string());
+    if (!out) return false;
+    const OIIO::TypeDesc td = img.type == PixelType::U8 ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::UINT16;
+    const OIIO::ImageSpec spec(img.width, img.height, img.channels, td);
+    return out->open(path.string(), spec) && out->write_image(td, img.bytes.data()) && out->close();
 }
 
 inline pipeline::colour::LinearImage decodeSrgb(const ImageData& img) {
