@@ -36,8 +36,13 @@ bool insideRoot(const fs::path& root, const fs::path& p) {
 
 bool fsFileExists(const std::string& path, void* user) {
     auto* ctx = static_cast<FsContext*>(user);
+    if (!insideRoot(ctx->root, path)) {
+        if (ctx->firstError.empty())
+            ctx->firstError = "URI '" + fs::path(path).lexically_relative(ctx->root).string() + "' leaves the asset's folder " + ctx->root.string();
+        return false;
+    }
     std::error_code ec;
-    return insideRoot(ctx->root, path) && fs::is_regular_file(path, ec);
+    return fs::is_regular_file(path, ec);
 }
 
 // Identity: no "~" or environment-variable expansion of URIs (tinygltf's default does wordexp).

@@ -165,6 +165,12 @@ Result<std::unique_ptr<Context>> Context::create(const ContextSettings& settings
         VkPhysicalDeviceVulkan13Features f13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
         f13.dynamicRendering = VK_TRUE;
         f13.synchronization2 = VK_TRUE;
+        // maintenance4 relaxes interface matching (a fullscreen vertex shader may write outputs that a
+        // fragment shader does not read) where the device has it; lavapipe does.
+        VkPhysicalDeviceVulkan13Features have13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
+        VkPhysicalDeviceFeatures2 have{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &have13};
+        vkGetPhysicalDeviceFeatures2(ctx->m_physical, &have);
+        f13.maintenance4 = have13.maintenance4;
         VkPhysicalDeviceFeatures supported{};
         vkGetPhysicalDeviceFeatures(ctx->m_physical, &supported);
         VkPhysicalDeviceFeatures2 features{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2, &f13};

@@ -195,7 +195,7 @@ TEST(GltfReader, loadsBoxTexturedWithItsImage) {
         auto r = readGltf(kModels / f);
         ASSERT_TRUE(r.ok()) << f << ": " << r.message();
         ASSERT_EQ(r->images.size(), 1u) << f;
-        EXPECT_EQ(r->images[0].width, 256) << f;
+        EXPECT_EQ(r->images[0].width, 211) << f; // CesiumLogoFlat.png is 211 x 211
         ASSERT_EQ(r->materials.size(), 1u);
         EXPECT_TRUE(r->materials[0].baseColorTexture.valid());
         EXPECT_EQ(r->meshes[0].primitives[0].triangleCount(), 12u);
