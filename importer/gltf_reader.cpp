@@ -36,6 +36,9 @@ bool insideRoot(const fs::path& root, const fs::path& p) {
 
 bool fsFileExists(const std::string& path, void* user) {
     auto* ctx = static_cast<FsContext*>(user);
+    // tinygltf probes the bare URI as well as the URI joined to the asset folder (absolute here);
+    // only the joined path says where the URI really points.
+    if (!fs::path(path).is_absolute()) return false;
     if (!insideRoot(ctx->root, path)) {
         if (ctx->firstError.empty())
             ctx->firstError = "URI '" + fs::path(path).lexically_relative(ctx->root).string() + "' leaves the asset's folder " + ctx->root.string();

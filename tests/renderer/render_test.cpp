@@ -140,17 +140,20 @@ TEST_F(RenderTest, lambertianSphereInUniformEnvironmentReflectsAlbedoTimesRadian
 }
 
 TEST_F(RenderTest, toneMappersDifferOnlyWhereTheyShould) {
-    const asset::Scene s = patches({0.02f, 0.18f, 0.9f, 1.0f});
+    // Radiances 0.3, 0.9, 1.8 and 3.0.
+    const asset::Scene s = patches({0.1f, 0.3f, 0.6f, 1.0f});
     RenderSettings cal = headOn(64, 16, 3.14159265f * 3.0f);
     RenderSettings neutral = cal, aces = cal;
     neutral.toneMapping = ToneMapping::Neutral;
     aces.toneMapping = ToneMapping::Aces;
     const ImageData a = render(s, cal), b = render(s, neutral), c = render(s, aces);
-    EXPECT_EQ(u8(a, 56, 8, 0), 255);           // radiance 3 clips in calibrated mode
-    EXPECT_LT(u8(b, 56, 8, 0), 255);           // PBR Neutral compresses highlights
-    EXPECT_GT(u8(b, 56, 8, 0), u8(b, 40, 8, 0)); // and stays monotonic
+    EXPECT_EQ(u8(a, 40, 8, 0), 255);             // 1.8 and 3.0 clip in calibrated mode
+    EXPECT_EQ(u8(a, 56, 8, 0), 255);
+    EXPECT_LT(u8(b, 56, 8, 0), 255);             // PBR Neutral compresses highlights...
+    EXPECT_GT(u8(b, 56, 8, 0), u8(b, 40, 8, 0)); // ...monotonically
+    EXPECT_NEAR(u8(a, 8, 8, 0), u8(b, 8, 8, 0), 12); // mid-tones change little (its 0.04 offset)
     EXPECT_LT(u8(c, 56, 8, 0), 255);
-    EXPECT_NEAR(u8(a, 8, 8, 0), u8(b, 8, 8, 0), 8); // dark values pass PBR Neutral almost unchanged
+    EXPECT_GT(u8(c, 56, 8, 0), u8(c, 40, 8, 0));
 }
 
 TEST_F(RenderTest, rendersAreByteIdenticalAcrossRuns) {
