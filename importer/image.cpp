@@ -107,7 +107,7 @@ Result<void> writeImage(const std::filesystem::path& path, const ImageData& imag
         return makeError(path.string() + ": refusing to write an empty or inconsistent image");
     return writeAtomically(path, [&](const std::filesystem::path& tmp) -> Result<void> {
         // The temporary keeps the final extension so that OIIO picks the right format.
-        auto out = OIIO::ImageOutput::create(path.extension().string());
+        auto out = OIIO::ImageOutput::create(tmp.string());
         if (!out) return makeError(path.string() + ": no image writer for '" + path.extension().string() + "'");
         const OIIO::TypeDesc td = image.type == PixelType::U8    ? OIIO::TypeDesc::UINT8
                                   : image.type == PixelType::U16 ? OIIO::TypeDesc::UINT16
