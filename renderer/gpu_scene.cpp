@@ -167,12 +167,14 @@ void SceneRenderer::Impl::upload(const asset::Scene& scene) {
         vk::uploadImage(ctx, dfgLut, half.data(), half.size() * 2);
     }
 
-    // Materials: the scene's, then a default (white, roughness 0.5, dielectric) for primitives without one.
+    // Materials: the scene's, then a default for primitives without one. glTF's own default (white,
+    // fully metallic, rough) suits no scan; a matte plaster grey shows a bare scan's shape best.
     std::vector<asset::Material> mats = scene.materials;
     asset::Material def;
     def.name = "default";
+    def.baseColorFactor = glm::vec4(kDefaultAlbedo, kDefaultAlbedo, kDefaultAlbedo, 1.0f);
     def.metallicFactor = 0.0f;
-    def.roughnessFactor = 0.5f;
+    def.roughnessFactor = 0.6f;
     mats.push_back(def);
     createLayouts(mats.size());
 

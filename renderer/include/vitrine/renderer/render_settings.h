@@ -51,6 +51,9 @@ struct RenderSettings {
 // left of the camera and a dim uniform environment (radiance 0.25).
 inline constexpr float kDefaultKeyLux = 3.14159265f;
 inline constexpr float kDefaultAmbient = 0.25f;
+// Base colour of geometry without a material (a scan read from STL or PLY): a matte plaster grey
+// (dielectric, roughness 0.6).
+inline constexpr float kDefaultAlbedo = 0.6f;
 
 inline constexpr int kMaxRenderSide = 16384;
 
