@@ -22,7 +22,9 @@ Result<Calibration> calibrateChart(const LinearImage& image, const CalibrateSett
         corners = *settings.corners;
         how = "given corners";
     } else {
-        auto found = detectChart(image);
+        DetectSettings ds;
+        ds.referenceCsv = settings.referenceCsv;
+        auto found = detectChart(image, ds);
         if (!found) return found.error();
         corners = *found;
         how = "detected";

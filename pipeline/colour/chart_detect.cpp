@@ -83,18 +83,22 @@ double scoreCorners(const LinearImage& img, const ChartCorners& c, const ChartRe
     return sum / kPatchCount;
 }
 
-// Evenness of the patches under a large sample square: the sum of the brightness spreads. It is
-// smallest when every sample square lies inside its patch.
+// Unevenness of the patches under a sample square nearly as large as a patch (0.38 of the 0.42
+// half-pitch): the sum of the relative brightness deviations. It is smallest when every square
+// lies inside its patch; a standard deviation (not a percentile spread) so that the few pixels
+// a small misplacement brings in from the frame count.
 double unevenness(const LinearImage& img, const ChartCorners& c) {
-    auto H = chartHomography(c, img.width, img.height, 4, 0.32);
+    auto H = chartHomography(c, img.width, img.height, 4, 0.38);
     if (!H) return std::numeric_limits<double>::infinity();
     SamplingSettings s;
-    s.halfSize = 0.32;
+    s.halfSize = 0.38;
     s.trim = 0.0;
     auto samples = samplePatches(img, *H, s);
     if (!samples) return std::numeric_limits<double>::infinity();
+    const auto& w = (*samples)[kWhitePatch].rgb;
+    const double white = w[0] + w[1] + w[2];
     double sum = 0;
-    for (const auto& p : *samples) sum += p.spread;
+    for (const auto& p : *samples) sum += p.deviation / (p.rgb[0] + p.rgb[1] + p.rgb[2] + 0.1 * white);
     return sum;
 }
 
@@ -124,7 +128,7 @@ ChartCorners refineCorners(const LinearImage& img, ChartCorners c) {
 
 Result<Detection> detectChartDetailed(const LinearImage& image, const DetectSettings& settings) {
     if (image.empty()) return makeError("no ColorChecker found: the image is empty");
-    auto ref = loadReference(ReferenceSet::XRite2014);
+    auto ref = loadReference(ReferenceSet::XRite2014, settings.referenceCsv);
     if (!ref) return ref.error();
     const cv::Mat bgr = toDetectorImage(image);
     auto detector = cv::mcc::CCheckerDetector::create();

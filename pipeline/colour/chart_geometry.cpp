@@ -127,6 +127,10 @@ Result<std::array<PatchSample, kPatchCount>> samplePatches(const LinearImage& im
         auto& o = out[k];
         for (int c = 0; c < 3; ++c) o.rgb[c] = sum[c] / double(hi - lo);
         o.pixels = int(n);
+        double m1 = 0, m2 = 0;
+        for (const auto& q : px) m1 += q.lum, m2 += q.lum * q.lum;
+        m1 /= double(n);
+        o.deviation = std::sqrt(std::max(0.0, m2 / double(n) - m1 * m1));
         o.saturated = clipped > s.saturatedFraction * n;
         median[k] = px[n / 2].lum;
         o.spread = px[std::min(n - 1, size_t(0.9 * n))].lum - px[size_t(0.1 * n)].lum;

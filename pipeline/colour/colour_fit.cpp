@@ -1,6 +1,7 @@
 #include "vitrine/pipeline/colour/colour_fit.h"
 
 #include <Eigen/Dense>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -284,16 +285,23 @@ Result<FitResult> fitColourModel(const std::array<Vec3, kPatchCount>& camera, co
         s.looDe.fill(std::numeric_limits<double>::quiet_NaN());
         auto full = fitOne(m, camera, use, reference, settings.refine, tone);
         if (!full) return full.error();
+        // The 24 leave-one-out fits are independent: run them in parallel.
+        std::array<std::optional<Error>, kPatchCount> errors;
+        tbb::parallel_for(0, kPatchCount, [&](int k) {
+            if (!use[k]) return;
+            auto without = use;
+            without[k] = false;
+            auto loo = fitOne(m, camera, without, reference, settings.refine, tone);
+            if (!loo) errors[k] = loo.error();
+            else s.looDe[k] = vc::deltaE2000(loo->toLabD50(camera[k]), reference.labD50[k]);
+        });
+        for (const auto& e : errors)
+            if (e) return *e;
         int count = 0;
         for (int k = 0; k < kPatchCount; ++k) {
             if (!use[k]) continue;
             const double de = vc::deltaE2000(full->toLabD50(camera[k]), reference.labD50[k]);
             s.trainMean += de, s.trainMax = std::max(s.trainMax, de), ++count;
-            auto without = use;
-            without[k] = false;
-            auto loo = fitOne(m, camera, without, reference, settings.refine, tone);
-            if (!loo) return loo.error();
-            s.looDe[k] = vc::deltaE2000(loo->toLabD50(camera[k]), reference.labD50[k]);
             s.looMean += s.looDe[k], s.looMax = std::max(s.looMax, s.looDe[k]);
         }
         s.trainMean /= count, s.looMean /= count;

@@ -45,6 +45,7 @@ struct SamplingSettings {
 struct PatchSample {
     vitrine::colour::Vec3 rgb{};  // trimmed mean, camera-linear
     double spread = 0;            // (p90 - p10) / (median + 0.1 white median), brightness
+    double deviation = 0;         // standard deviation of brightness (sum of channels), all pixels
     int pixels = 0;               // pixels in the sample square
     bool saturated = false;       // clipped pixels: the patch is left out of the fit
     bool glare = false;           // uneven or brighter than the white patch: left out of the fit
