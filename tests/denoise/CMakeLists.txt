@@ -9,3 +9,5 @@ target_compile_definitions(denoise_tests PRIVATE
   VITRINE_DENOISE_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
   VITRINE_DENOISE_BIN="$<TARGET_FILE:vitrine>"
   VITRINE_DENOISE_OUTPUT="${CMAKE_BINARY_DIR}/test-output")
+find_package(nlohmann_json REQUIRED)
+target_link_libraries(denoise_tests PRIVATE nlohmann_json::nlohmann_json)

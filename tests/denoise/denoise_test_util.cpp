@@ -65,7 +65,7 @@ double psnrDb(const ImageData& a, const ImageData& b) {
 
 namespace vitrine::test::denoise {
 
-SyntheticChart makeChart(int pitch, int patch, double gradient) {
+SyntheticChart makeChart(int pitch, int patch, double gradient, double gain) {
     SyntheticChart chart;
     chart.pitch = pitch;
     chart.patch = patch;
@@ -81,7 +81,7 @@ SyntheticChart makeChart(int pitch, int patch, double gradient) {
             const int px = x - chart.margin, py = y - chart.margin;
             if (px >= 0 && py >= 0 && px % pitch < patch && py % pitch < patch && px / pitch < 6 && py / pitch < 4)
                 lin = colour::labD50ToLinearSrgb(chart.lab[size_t(py / pitch * 6 + px / pitch)]);
-            const double g = 1.0 + gradient * (double(x) / (w - 1) - 0.5);
+            const double g = gain * (1.0 + gradient * (double(x) / (w - 1) - 0.5));
             for (int c = 0; c < 3; ++c) chart.clean.set(x, y, c, float(colour::srgbEncode(std::clamp(lin[size_t(c)], 0.0, 1.0)) * g));
         }
     return chart;

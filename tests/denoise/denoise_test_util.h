@@ -31,7 +31,8 @@ namespace vitrine::test::denoise {
 
 // A synthetic ColorChecker Classic: 6 x 4 flat patches of `patch` px on a `pitch` grid over a dark
 // grey surround, the 24 BabelColor references (../shared/data) as sRGB-encoded values, optionally a
-// slow horizontal illumination gradient (fraction of the value across the image). F32, [0,1].
+// slow horizontal illumination gradient (fraction of the value across the image) and an exposure
+// gain on the encoded values. F32, [0,1]. Corner patch centres: centre(0), centre(5), centre(23), centre(18).
 struct SyntheticChart {
     ImageData clean;
     int pitch = 0, patch = 0, margin = 0;
@@ -41,6 +42,6 @@ struct SyntheticChart {
         return {margin + (i % 6) * pitch + (patch - 1) / 2.0, margin + (i / 6) * pitch + (patch - 1) / 2.0};
     }
 };
-SyntheticChart makeChart(int pitch, int patch, double gradient = 0.0);
+SyntheticChart makeChart(int pitch, int patch, double gradient = 0.0, double gain = 1.0);
 
 } // namespace vitrine::test::denoise
