@@ -194,7 +194,7 @@ TEST_F(RenderTest, bunnySampleWithDefaultLightingMatchesGolden) {
     EXPECT_TRUE(test::matchesGolden("bunny_default", render(*scene, r)));
 }
 
-TEST_F(RenderTest, equirectangularEnvironmentLightsAndBackgroundMatchGolden) {
+TEST_F(RenderTest, equirectangularEnvironmentMatchesGolden) {
     // A small synthetic sky: blue above, warm ground below, a bright sun patch; written as EXR.
     ImageData sky(64, 32, 3, PixelType::F32);
     for (int y = 0; y < 32; ++y)
