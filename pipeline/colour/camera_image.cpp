@@ -55,6 +55,8 @@ Result<CameraImage> readRaw(const std::filesystem::path& path) {
     p.highlight = 0;
     p.user_flip = 0;
     p.user_qual = 3; // AHD demosaic
+    // Unit channel multipliers: no camera or daylight white balance either; the fit's gains do it.
+    for (float& m : p.user_mul) m = 1.0f;
     if (int rc = raw->open_file(name.c_str()); rc != LIBRAW_SUCCESS)
         return makeError(name + ": cannot open RAW file: " + libraw_strerror(rc));
     const auto& s = raw->imgdata.sizes;

@@ -45,7 +45,9 @@ bool isRawFile(const std::filesystem::path& path);
 
 // Reads any supported file into camera-linear RGB. Grey images are replicated to RGB, alpha is
 // dropped. RAW/DNG: LibRaw with the camera's raw colour (output_color = 0: no camera matrix or
-// profile), no auto-brightness, gamma 1, no denoise, no highlight recovery, 16-bit.
+// profile), unit channel multipliers (no camera white balance), no auto-brightness, gamma 1, no
+// denoise, no highlight recovery, 16-bit. Values stay proportional to the raw data (LibRaw scales
+// them by one constant to fill 16 bits).
 // Errors name the file: missing, unreadable, corrupt, absurd size, NaN/Inf samples.
 Result<CameraImage> readCameraImage(const std::filesystem::path& path, const InputSettings& settings = {});
 
