@@ -139,7 +139,7 @@ void refineDe00(ColourModel& model, const Training& t) {
     residuals(x, r);
     double cost = r.squaredNorm(), mu = -1, nu = 2;
     Eigen::MatrixXd J(N, p);
-    for (int iter = 0; iter < 60; ++iter) {
+    for (int iter = 0; iter < 30; ++iter) {
         for (int j = 0; j < p; ++j) {
             const double h = 1e-7 * std::max(1.0, std::abs(x[j]));
             xNew = x;
@@ -163,7 +163,7 @@ void refineDe00(ColourModel& model, const Training& t) {
                 const double rho = predicted > 0 ? (cost - newCost) / predicted : 0;
                 mu *= std::max(1.0 / 3.0, 1.0 - std::pow(2 * rho - 1, 3));
                 nu = 2;
-                const bool tiny = cost - newCost < 1e-9 * cost;
+                const bool tiny = cost - newCost < 1e-5 * cost;
                 x = xNew, r = rNew, cost = newCost;
                 improved = true;
                 if (tiny) iter = 1 << 20;
