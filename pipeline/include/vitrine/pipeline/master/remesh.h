@@ -1,0 +1,61 @@
+#pragma once
+// Isotropic remeshing with a verified bound on the distance to the input (Botsch & Kobbelt 2004,
+// "A Remeshing Approach to Multiresolution Modeling", §3: split edges longer than 4/3 L, collapse
+// edges shorter than 4/5 L, flip edges toward valence 6 (4 on the boundary), tangential relaxation,
+// projection back onto the input surface).
+//
+// Extensions over CGAL 5.5's isotropic_remeshing (uniform, unbounded; see bench/remesh):
+//   - curvature-adaptive target: L(x) = clamp(2 sqrt(2 r e - e^2), minEdge, maxEdge) with r = 1/kappa
+//     the local radius of curvature of the input and e = maxDistance / 2: the chord length whose
+//     sagitta is e, so that the faces' deviation stays inside the bound;
+//   - a bound on the distance to the input (mm): collapses and flips whose new faces or edges move
+//     away from the input by more than maxDistance are refused; after the iterations, the distance is
+//     MEASURED both ways (input vertices and face centroids to the result, result vertices and
+//     centroids to the input) and faces that exceed it are split (the new vertices lie on the input)
+//     until the measurement passes or refineRounds is spent. The report says whether it passed.
+//   - sharp features (dihedral angle above featureAngleDeg) and boundaries are kept: such edges are
+//     never flipped, their vertices are not relaxed and only collapse along them; corners stay.
+//   - vertex colours are carried: every vertex takes the input's colour at its projection.
+#include "vitrine/pipeline/master/tri_mesh.h"
+
+namespace vitrine::pipeline::master {
+
+struct RemeshSettings {
+    double targetEdge = 0;       // mm; required (> 0). The uniform target and the default maxEdge.
+    double minEdge = 0;          // mm; 0: targetEdge / 4
+    double maxEdge = 0;          // mm; 0: targetEdge
+    bool adaptive = true;        // false: uniform targetEdge everywhere (as CGAL)
+    double maxDistance = 0.05;   // mm; <= 0 disables the bound (and its refinement)
+    double featureAngleDeg = 45; // dihedral angle above which an edge is a sharp feature
+    int iterations = 5;
+    int refineRounds = 10;
+};
+
+struct EdgeStats {
+    double mean = 0, stddev = 0, min = 0, max = 0; // mm
+    double relStddev = 0;      // stddev / mean
+    double withinTarget = 0;   // fraction of edges within [4/5, 4/3] of their local target
+};
+
+struct RemeshReport {
+    size_t inputFaces = 0, outputFaces = 0, outputVertices = 0;
+    size_t splits = 0, collapses = 0, flips = 0;
+    size_t collapsesRefused = 0, flipsRefused = 0; // refused because of the distance bound
+    size_t refinementSplits = 0, refinementRounds = 0;
+    size_t featureEdges = 0, boundaryEdges = 0;
+    EdgeStats edges;
+    double inputToOutputMax = 0, inputToOutputMean = 0, inputToOutputRms = 0; // mm
+    double outputToInputMax = 0, outputToInputMean = 0, outputToInputRms = 0; // mm
+    double maxDistance = 0;    // the bound used, mm
+    bool boundMet = true;      // both measured maxima <= maxDistance
+    double seconds = 0;
+};
+
+// Edge-length statistics of a mesh; `target` (mm, > 0) for withinTarget, else the mean.
+EdgeStats edgeStats(const TriMesh& mesh, double target = 0);
+
+// Remeshes `input` (an oriented manifold: repairMesh's output). Error on invalid settings or a
+// non-manifold input.
+Result<TriMesh> remesh(const TriMesh& input, const RemeshSettings& settings, RemeshReport* report = nullptr);
+
+} // namespace vitrine::pipeline::master

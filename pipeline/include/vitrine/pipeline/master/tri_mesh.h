@@ -1,0 +1,46 @@
+#pragma once
+// TriMesh: the master stage's working mesh. Double-precision positions in millimetres, optional
+// linear RGBA vertex colours, triangles as vertex triplets. Plain data; the stage functions
+// (repair, scale, classify, remesh) take and return it.
+#include "vitrine/asset.h"
+#include "vitrine/result.h"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace vitrine::pipeline::master {
+
+struct TriMesh {
+    std::vector<glm::dvec3> positions;          // mm
+    std::vector<glm::vec4> colors;              // linear RGBA; empty or one per vertex
+    std::vector<std::array<std::uint32_t, 3>> faces;
+
+    bool hasColors() const { return !colors.empty() && colors.size() == positions.size(); }
+};
+
+struct Box {
+    glm::dvec3 min{1e300}, max{-1e300};
+    void extend(const glm::dvec3& p) { min = glm::min(min, p), max = glm::max(max, p); }
+    glm::dvec3 size() const { return max - min; }
+    double diagonal() const { return min.x > max.x ? 0.0 : glm::length(max - min); }
+};
+
+// Every mesh instance of the scene, in world coordinates (mm), merged into one TriMesh. Primitives'
+// colours are kept when every primitive has them; texture coordinates are dropped (the master is a
+// geometry + vertex colour model; a textured scan's texture is re-baked downstream).
+// Error when the scene has no triangles.
+Result<TriMesh> meshFromScene(const asset::Scene& scene);
+
+// One primitive (float positions, smooth normals, colours) and a scene holding it.
+asset::Primitive toPrimitive(const TriMesh& mesh);
+
+Box bounds(const TriMesh& mesh);
+double meanEdgeLength(const TriMesh& mesh);   // over unique undirected edges, mm
+double surfaceArea(const TriMesh& mesh);      // mm^2
+double signedVolume(const TriMesh& mesh);     // mm^3 (divergence theorem; meaningful when closed)
+
+// Removes vertices no face uses, renumbering faces (colours follow).
+void compactVertices(TriMesh& mesh);
+
+} // namespace vitrine::pipeline::master

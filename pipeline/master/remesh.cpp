@@ -1,0 +1,383 @@
+// Botsch & Kobbelt 2004 isotropic remeshing with a measured distance bound (see remesh.h).
+#include "vitrine/pipeline/master/remesh.h"
+
+#include "halfedge_mesh.h"
+#include "vitrine/pipeline/master/aabb_tree.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <unordered_set>
+
+namespace vitrine::pipeline::master {
+namespace {
+
+using detail::HalfedgeMesh;
+
+glm::dvec3 faceNormalRaw(const HalfedgeMesh& m, int f) {
+    const int h = m.faceHalfedge(f);
+    const glm::dvec3 &a = m.pos[m.from(h)], &b = m.pos[m.to(h)], &c = m.pos[m.to(m.next(h))];
+    return glm::cross(b - a, c - a);
+}
+
+// Per-vertex curvature of the input: the largest normal curvature along its edges,
+// kappa_ij = 2 |n_i . (p_j - p_i)| / |p_j - p_i|^2 (the osculating circle through p_j tangent at p_i),
+// smoothed twice over the one-ring to tame scan noise.
+std::vector<double> inputCurvature(const TriMesh& in) {
+    const size_t n = in.positions.size();
+    std::vector<glm::dvec3> normal(n, glm::dvec3(0.0));
+    for (const auto& f : in.faces) {
+        const glm::dvec3 fn = glm::cross(in.positions[f[1]] - in.positions[f[0]], in.positions[f[2]] - in.positions[f[0]]);
+        for (auto v : f) normal[v] += fn;
+    }
+    for (auto& v : normal) { const double l = glm::length(v); v = l > 0 ? v / l : glm::dvec3(0, 0, 1); }
+    std::vector<double> k(n, 0.0);
+    for (const auto& f : in.faces)
+        for (int e = 0; e < 3; ++e) {
+            const auto i = f[e], j = f[(e + 1) % 3];
+            const glm::dvec3 d = in.positions[j] - in.positions[i];
+            const double l2 = glm::dot(d, d);
+            if (l2 <= 0) continue;
+            k[i] = std::max(k[i], 2 * std::abs(glm::dot(normal[i], d)) / l2);
+            k[j] = std::max(k[j], 2 * std::abs(glm::dot(normal[j], d)) / l2);
+        }
+    for (int pass = 0; pass < 2; ++pass) {
+        std::vector<double> sum(n, 0.0), cnt(n, 0.0);
+        for (const auto& f : in.faces)
+            for (int e = 0; e < 3; ++e) {
+                const auto i = f[e], j = f[(e + 1) % 3];
+                sum[i] += k[j]; cnt[i] += 1;
+                sum[j] += k[i]; cnt[j] += 1;
+            }
+        for (size_t i = 0; i < n; ++i) k[i] = 0.5 * k[i] + 0.5 * (cnt[i] > 0 ? sum[i] / cnt[i] : k[i]);
+    }
+    return k;
+}
+
+class Remesher {
+public:
+    Remesher(const TriMesh& input, const RemeshSettings& s, HalfedgeMesh& m, RemeshReport& r)
+        : m_in(input), m_tree(input), m_s(s), m_m(m), m_r(r) {
+        m_kappa = inputCurvature(input);
+        m_bound = s.maxDistance > 0 ? s.maxDistance : 0.0;
+        m_minEdge = s.minEdge > 0 ? s.minEdge : s.targetEdge / 4;
+        m_maxEdge = s.maxEdge > 0 ? s.maxEdge : s.targetEdge;
+        m_target.resize(m.vertexCount());
+        tbb::parallel_for(0, m.vertexCount(), [&](int v) { m_target[v] = sizeAt(m_tree.closest(m_m.pos[v])); });
+    }
+
+    void markFeatures() {
+        const double cosMax = std::cos(m_s.featureAngleDeg * M_PI / 180.0);
+        for (int e = 0; e < m_m.edgeCount(); ++e) {
+            if (m_m.edgeDeleted(e)) continue;
+            if (m_m.isBoundaryEdge(e)) { m_m.edgeFeature[e] = 1; ++m_r.boundaryEdges; continue; }
+            const glm::dvec3 n0 = glm::normalize(faceNormalRaw(m_m, m_m.face(2 * e))), n1 = glm::normalize(faceNormalRaw(m_m, m_m.face(2 * e + 1)));
+            if (glm::dot(n0, n1) < cosMax) { m_m.edgeFeature[e] = 1; ++m_r.featureEdges; }
+        }
+        for (int v = 0; v < m_m.vertexCount(); ++v) {
+            int n = 0;
+            m_m.forOutgoing(v, [&](int h) { n += m_m.edgeFeature[h >> 1]; });
+            m_m.vertexLock[v] = n == 0 ? 0 : n == 2 ? 1 : 2;
+        }
+    }
+
+    void run() {
+        for (int it = 0; it < m_s.iterations; ++it) {
+            splitLong();
+            collapseShort();
+            equalizeValences();
+            relax();
+        }
+        if (m_bound > 0) enforceBound();
+    }
+
+private:
+    // Target edge length at a point of the input (remesh.h: chord with sagitta maxDistance/2).
+    double sizeAt(const ClosestPoint& c) const {
+        if (!m_s.adaptive) return m_s.targetEdge;
+        const auto& f = m_in.faces[c.face];
+        const double k = c.bary.x * m_kappa[f[0]] + c.bary.y * m_kappa[f[1]] + c.bary.z * m_kappa[f[2]];
+        double l = m_maxEdge;
+        if (m_bound > 0 && k > 0) {
+            const double e = 0.5 * m_bound, r = 1.0 / k;
+            l = 2.0 * std::sqrt(std::max(2 * r * e - e * e, 0.0));
+        }
+        return std::clamp(l, m_minEdge, m_maxEdge);
+    }
+    double edgeTarget(int h) const { return 0.5 * (m_target[m_m.from(h)] + m_target[m_m.to(h)]); }
+    double length(int h) const { return glm::length(m_m.pos[m_m.to(h)] - m_m.pos[m_m.from(h)]); }
+    double distToInput(const glm::dvec3& p) const { return std::sqrt(m_tree.closest(p).distance2); }
+
+    void place(int v, const glm::dvec3& p) {
+        const ClosestPoint c = m_tree.closest(p);
+        m_m.pos[v] = c.point;
+        if (m_m.hasColor) m_m.color[v] = m_tree.colorAt(c);
+        if (v >= int(m_target.size())) m_target.resize(v + 1);
+        m_target[v] = sizeAt(c);
+    }
+
+    int split(int h) {
+        const glm::dvec3 mid = 0.5 * (m_m.pos[m_m.from(h)] + m_m.pos[m_m.to(h)]);
+        const bool feature = m_m.edgeFeature[h >> 1];
+        const int v = m_m.splitEdge(h, mid);
+        m_m.vertexLock[v] = feature ? 1 : 0;
+        place(v, mid);
+        ++m_r.splits;
+        return v;
+    }
+
+    void splitLong() {
+        for (int pass = 0; pass < 10; ++pass) {
+            size_t n = 0;
+            const int edges = m_m.edgeCount();
+            for (int e = 0; e < edges; ++e) {
+                if (m_m.edgeDeleted(e)) continue;
+                if (length(2 * e) > 4.0 / 3.0 * edgeTarget(2 * e)) { split(2 * e); ++n; }
+            }
+            if (!n) break;
+        }
+    }
+
+    bool collapseAllowed(int h) {
+        const int a = m_m.from(h), b = m_m.to(h);
+        const int la = m_m.vertexLock[a], lb = m_m.vertexLock[b];
+        if (la == 2) return false;
+        if (la == 1 && !(m_m.edgeFeature[h >> 1] && lb >= 1)) return false;
+        if (la == 0 && m_m.isBoundaryVertex(a)) return false;
+        if (!m_m.collapseOk(h)) return false;
+        const glm::dvec3 pb = m_m.pos[b];
+        if (la == 1 && m_bound > 0) {
+            // Along a feature curve or boundary: a may go only if it lies within the bound of the
+            // new curve edge b-x (x: a's other feature neighbour), so the curve keeps its shape.
+            int x = -1;
+            m_m.forOutgoing(a, [&](int o) { if (m_m.edgeFeature[o >> 1] && m_m.to(o) != b) x = m_m.to(o); });
+            if (x >= 0) {
+                const glm::dvec3 bx = m_m.pos[x] - pb, pa = m_m.pos[a];
+                const double t = std::clamp(glm::dot(pa - pb, bx) / std::max(glm::dot(bx, bx), 1e-300), 0.0, 1.0);
+                if (glm::length(pa - (pb + t * bx)) > 0.5 * m_bound) { ++m_r.collapsesRefused; return false; }
+            }
+        }
+        const double maxLen = 4.0 / 3.0 * edgeTarget(h);
+        bool ok = true, distanceRefused = false;
+        m_m.forOutgoing(a, [&](int x) {
+            if (!ok) return;
+            const int w = m_m.to(x);
+            if (w != b && glm::length(m_m.pos[w] - pb) > maxLen) ok = false;
+            const int f = m_m.face(x);
+            if (f < 0) return;
+            const int y = m_m.next(x), c1 = m_m.to(x), c2 = m_m.to(y);
+            if (c1 == b || c2 == b) return; // removed with the edge
+            const glm::dvec3 before = glm::cross(m_m.pos[c1] - m_m.pos[a], m_m.pos[c2] - m_m.pos[a]);
+            const glm::dvec3 after = glm::cross(m_m.pos[c1] - pb, m_m.pos[c2] - pb);
+            const double la2 = glm::length(after);
+            if (la2 <= 1e-14 || glm::dot(before, after) <= 0.2 * glm::length(before) * la2) { ok = false; return; }
+            if (m_bound > 0) {
+                const glm::dvec3 centroid = (pb + m_m.pos[c1] + m_m.pos[c2]) / 3.0;
+                if (distToInput(centroid) > m_bound || distToInput(0.5 * (pb + m_m.pos[c1])) > m_bound) { ok = false; distanceRefused = true; }
+            }
+        });
+        if (distanceRefused) ++m_r.collapsesRefused;
+        return ok;
+    }
+
+    void collapseShort() {
+        for (int pass = 0; pass < 4; ++pass) {
+            size_t n = 0;
+            for (int e = 0; e < m_m.edgeCount(); ++e) {
+                if (m_m.edgeDeleted(e)) continue;
+                int h = 2 * e;
+                if (length(h) >= 4.0 / 5.0 * edgeTarget(h)) continue;
+                // Remove the vertex that is freer; try the other direction if the first is refused.
+                if (m_m.vertexLock[m_m.from(h)] > m_m.vertexLock[m_m.to(h)]) h ^= 1;
+                if (!collapseAllowed(h)) {
+                    h ^= 1;
+                    if (!collapseAllowed(h)) continue;
+                }
+                m_m.collapse(h);
+                ++m_r.collapses;
+                ++n;
+            }
+            if (!n) break;
+        }
+    }
+
+    int targetValence(int v) const { return m_m.isBoundaryVertex(v) ? 4 : 6; }
+
+    void equalizeValences() {
+        for (int e = 0; e < m_m.edgeCount(); ++e) {
+            if (!m_m.flipOk(e)) continue;
+            const int h = 2 * e, o = h + 1;
+            const int a = m_m.from(h), b = m_m.to(h), c = m_m.to(m_m.next(h)), d = m_m.to(m_m.next(o));
+            const int va = m_m.valence(a), vb = m_m.valence(b), vc = m_m.valence(c), vd = m_m.valence(d);
+            auto dev = [&](int v, int val) { const int t = val - targetValence(v); return t * t; };
+            const int before = dev(a, va) + dev(b, vb) + dev(c, vc) + dev(d, vd);
+            const int after = dev(a, va - 1) + dev(b, vb - 1) + dev(c, vc + 1) + dev(d, vd + 1);
+            if (after >= before) continue;
+            // New faces (c, d, b) and (d, c, a) must keep the orientation of the old ones.
+            const glm::dvec3 &pa = m_m.pos[a], &pb = m_m.pos[b], &pc = m_m.pos[c], &pd = m_m.pos[d];
+            const glm::dvec3 n0 = glm::cross(pb - pa, pc - pa), n1 = glm::cross(pa - pb, pd - pb);
+            const glm::dvec3 m0 = glm::cross(pd - pc, pb - pc), m1 = glm::cross(pc - pd, pa - pd);
+            const glm::dvec3 navg = n0 + n1;
+            if (glm::dot(m0, navg) <= 0 || glm::dot(m1, navg) <= 0 || glm::dot(m0, m1) <= 0.2 * glm::length(m0) * glm::length(m1)) continue;
+            if (m_bound > 0 && distToInput(0.5 * (pc + pd)) > m_bound) { ++m_r.flipsRefused; continue; }
+            m_m.flip(e);
+            ++m_r.flips;
+        }
+    }
+
+    void relax() {
+        const int nv = m_m.vertexCount();
+        std::vector<glm::dvec3> next(nv);
+        std::vector<char> moved(nv, 0);
+        tbb::parallel_for(0, nv, [&](int v) {
+            if (m_m.vertexDeleted(v) || m_m.out(v) < 0 || m_m.vertexLock[v] != 0 || m_m.isBoundaryVertex(v)) return;
+            glm::dvec3 q(0.0), n(0.0);
+            double w = 0;
+            m_m.forOutgoing(v, [&](int h) {
+                // Area-weighted centroid of the one-ring (Botsch et al. 2010 §6.5.2 variant).
+                q += m_m.pos[m_m.to(h)];
+                w += 1;
+                if (m_m.face(h) >= 0) n += faceNormalRaw(m_m, m_m.face(h));
+            });
+            if (w == 0) return;
+            q /= w;
+            const double ln = glm::length(n);
+            if (ln <= 0) return;
+            n /= ln;
+            const glm::dvec3 p = m_m.pos[v], d = q - p;
+            next[v] = p + (d - glm::dot(d, n) * n);
+            moved[v] = 1;
+        });
+        tbb::parallel_for(0, nv, [&](int v) {
+            if (!moved[v]) return;
+            const ClosestPoint c = m_tree.closest(next[v]);
+            m_m.pos[v] = c.point;
+            if (m_m.hasColor) m_m.color[v] = m_tree.colorAt(c);
+            m_target[v] = sizeAt(c);
+        });
+    }
+
+    // Verification and repair of the bound (remesh.h): measure both ways, split offending faces.
+    void enforceBound() {
+        for (int round = 0; round < m_s.refineRounds; ++round) {
+            std::vector<int> origin;
+            const TriMesh cur = m_m.toTriMesh(&origin);
+            const AabbTree curTree(cur);
+            std::vector<char> bad(m_m.faceCount(), 0);
+            // Output -> input: vertices lie on the input; test centroids and edge midpoints.
+            tbb::parallel_for(size_t(0), cur.faces.size(), [&](size_t i) {
+                const auto& f = cur.faces[i];
+                const glm::dvec3 &a = cur.positions[f[0]], &b = cur.positions[f[1]], &c = cur.positions[f[2]];
+                for (const glm::dvec3& p : {(a + b + c) / 3.0, 0.5 * (a + b), 0.5 * (b + c), 0.5 * (c + a)})
+                    if (distToInput(p) > m_bound) { bad[origin[i]] = 1; break; }
+            });
+            // Input -> output: every input vertex and centroid.
+            const size_t nv = m_in.positions.size(), nf = m_in.faces.size();
+            std::vector<int> badInput(nv + nf, -1);
+            tbb::parallel_for(size_t(0), nv + nf, [&](size_t i) {
+                glm::dvec3 p;
+                if (i < nv) p = m_in.positions[i];
+                else {
+                    const auto& f = m_in.faces[i - nv];
+                    p = (m_in.positions[f[0]] + m_in.positions[f[1]] + m_in.positions[f[2]]) / 3.0;
+                }
+                const ClosestPoint c = curTree.closest(p);
+                if (c.distance2 > m_bound * m_bound) badInput[i] = origin[c.face];
+            });
+            for (int f : badInput) if (f >= 0) bad[f] = 1;
+            size_t n = 0;
+            for (int f = 0; f < int(bad.size()); ++f) {
+                if (!bad[f] || m_m.faceDeleted(f)) continue;
+                // Split the face's longest edge; the new vertex is projected onto the input.
+                int h = m_m.faceHalfedge(f), best = h;
+                for (int k = 0; k < 3; ++k, h = m_m.next(h)) if (length(h) > length(best)) best = h;
+                if (length(best) < 1e-6) continue;
+                split(best);
+                ++m_r.refinementSplits;
+                ++n;
+            }
+            m_r.refinementRounds = size_t(round + 1);
+            if (!n) break;
+            // A light relaxation-free flip pass keeps valences sane after the local refinement.
+            equalizeValences();
+        }
+    }
+
+    const TriMesh& m_in;
+    AabbTree m_tree;
+    const RemeshSettings& m_s;
+    HalfedgeMesh& m_m;
+    RemeshReport& m_r;
+    std::vector<double> m_kappa, m_target;
+    double m_bound = 0, m_minEdge = 0, m_maxEdge = 0;
+};
+
+} // namespace
+
+EdgeStats edgeStats(const TriMesh& mesh, double target) {
+    EdgeStats s;
+    std::unordered_set<std::uint64_t> seen;
+    seen.reserve(mesh.faces.size() * 2);
+    double sum = 0, sum2 = 0;
+    size_t n = 0, within = 0;
+    s.min = 1e300;
+    std::vector<double> lengths;
+    for (const auto& f : mesh.faces)
+        for (int k = 0; k < 3; ++k) {
+            std::uint32_t a = f[k], b = f[(k + 1) % 3];
+            if (a > b) std::swap(a, b);
+            if (!seen.insert((std::uint64_t(a) << 32) | b).second) continue;
+            const double l = glm::length(mesh.positions[a] - mesh.positions[b]);
+            lengths.push_back(l);
+            sum += l;
+            sum2 += l * l;
+            s.min = std::min(s.min, l);
+            s.max = std::max(s.max, l);
+            ++n;
+        }
+    if (!n) return EdgeStats{};
+    s.mean = sum / double(n);
+    s.stddev = std::sqrt(std::max(sum2 / double(n) - s.mean * s.mean, 0.0));
+    s.relStddev = s.mean > 0 ? s.stddev / s.mean : 0;
+    const double t = target > 0 ? target : s.mean;
+    for (double l : lengths) within += l >= 0.8 * t && l <= 4.0 / 3.0 * t;
+    s.withinTarget = double(within) / double(n);
+    return s;
+}
+
+Result<TriMesh> remesh(const TriMesh& input, const RemeshSettings& settings, RemeshReport* report) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!(settings.targetEdge > 0) || !std::isfinite(settings.targetEdge)) return makeError("remesh: target edge length must be positive");
+    if (settings.minEdge < 0 || settings.maxEdge < 0 || (settings.maxEdge > 0 && settings.minEdge > settings.maxEdge))
+        return makeError("remesh: minimum edge length exceeds the maximum");
+    if (settings.iterations < 0 || settings.iterations > 100) return makeError("remesh: iterations must be 0-100");
+    auto hm = detail::HalfedgeMesh::build(input);
+    if (!hm) return hm.error();
+    RemeshReport local;
+    RemeshReport& r = report ? *report : local;
+    r = RemeshReport{};
+    r.inputFaces = input.faces.size();
+    r.maxDistance = settings.maxDistance;
+    {
+        Remesher rm(input, settings, *hm, r);
+        rm.markFeatures();
+        rm.run();
+    }
+    TriMesh out = hm->toTriMesh();
+    if (out.faces.empty()) return makeError("remesh: nothing left");
+    r.outputFaces = out.faces.size();
+    r.outputVertices = out.positions.size();
+    r.edges = edgeStats(out, settings.adaptive ? 0.0 : settings.targetEdge);
+    // The verification (remesh.h): the distances are measured, not assumed.
+    const AabbTree inTree(input), outTree(out);
+    const DistanceStats io = distanceToSurface(input, outTree), oi = distanceToSurface(out, inTree);
+    r.inputToOutputMax = io.max; r.inputToOutputMean = io.mean; r.inputToOutputRms = io.rms;
+    r.outputToInputMax = oi.max; r.outputToInputMean = oi.mean; r.outputToInputRms = oi.rms;
+    r.boundMet = settings.maxDistance <= 0 || (io.max <= settings.maxDistance && oi.max <= settings.maxDistance);
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+}
+
+} // namespace vitrine::pipeline::master
