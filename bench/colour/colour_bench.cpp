@@ -68,6 +68,11 @@ int main(int argc, char** argv) {
         c.noise = 0.015, c.toneExponent = 0.85;
         variants.push_back({"noisy phone (noise 0.015, tone 0.85)", c, false});
     }
+    {
+        test::SyntheticCamera c;
+        c.encodedSaturation = 1.25;
+        variants.push_back({"vivid phone (all defects + 1.25x chroma on encoded values)", c, false});
+    }
     std::printf("1. leave-one-out ΔE00 per method (reference xrite2014; synthetic 1024x768 frames)\n");
     for (const auto& v : variants) {
         test::SyntheticScene scene;

@@ -17,14 +17,7 @@ namespace vc = vitrine::colour;
 
 LinearImage applyModel(const LinearImage& cam, const ColourModel& model) {
     LinearImage out(cam.width, cam.height);
-    tbb::parallel_for(0, cam.height, [&](int y) {
-        for (int x = 0; x < cam.width; ++x) {
-            const float* p = cam.pixel(x, y);
-            const vc::Vec3 s = model.toLinearSrgb({p[0], p[1], p[2]});
-            float* q = out.pixel(x, y);
-            for (int c = 0; c < 3; ++c) q[c] = float(s[c]);
-        }
-    });
+    tbb::parallel_for(0, cam.height, [&](int y) { model.toLinearSrgb(cam.pixel(0, y), out.pixel(0, y), size_t(cam.width)); });
     return out;
 }
 

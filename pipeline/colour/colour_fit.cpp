@@ -251,6 +251,27 @@ Vec3 ColourModel::toXyz(const Vec3& cam) const { return applyMatrix(method, matr
 Vec3 ColourModel::toLinearSrgb(const Vec3& cam) const { return vc::xyzToLinearSrgb(toXyz(cam)); }
 Vec3 ColourModel::toLabD50(const Vec3& cam) const { return xyzToLabD50(toXyz(cam)); }
 
+void ColourModel::toLinearSrgb(const float* in, float* out, size_t count) const {
+    const int n = termCount(method);
+    // C = M(XYZ -> linear sRGB) * matrix, so that each pixel costs one 3 x n product.
+    double C[3 * kMaxTerms];
+    for (int j = 0; j < n; ++j) {
+        const Vec3 col{matrix[size_t(j)], matrix[size_t(n) + j], matrix[size_t(2 * n) + j]};
+        const Vec3 s = vc::xyzToLinearSrgb(col);
+        for (int i = 0; i < 3; ++i) C[i * n + j] = s[i];
+    }
+    double t[kMaxTerms];
+    for (size_t p = 0; p < count; ++p) {
+        const Vec3 cam = linearise({in[3 * p], in[3 * p + 1], in[3 * p + 2]}, toneExponent);
+        expand(method, {cam[0] * gains[0], cam[1] * gains[1], cam[2] * gains[2]}, t);
+        for (int i = 0; i < 3; ++i) {
+            double v = 0;
+            for (int j = 0; j < n; ++j) v += C[i * n + j] * t[j];
+            out[3 * p + i] = float(v);
+        }
+    }
+}
+
 Result<ColourModel> fitOne(FitMethod method, const std::array<Vec3, kPatchCount>& camera,
                            const std::array<bool, kPatchCount>& use, const ChartReference& reference, bool refine,
                            bool tone) {

@@ -67,3 +67,27 @@ TEST(ColourFit, syntheticPhoneCameraIsCorrectedToUnderOneDeltaE00LeaveOneOut) {
         if (m.method == FitMethod::WhiteBalance && !m.tone) EXPECT_GT(m.looMean, 3.0);
     EXPECT_EQ(r.reference, "xrite2014");
 }
+
+TEST(ColourFit, aNonLinearSaturationBoostIsLeftToTheModelThatPredictsItBest) {
+    // A "vivid" phone pushes chroma on the encoded values: not a 3x3 of linear light. The 3x3 must
+    // then lose on leave-one-out, and the chosen model must still meet the target.
+    const auto ref = reference();
+    test::SyntheticCamera cam;
+    cam.encodedSaturation = 1.25;
+    test::SyntheticScene scene;
+    scene.chartToImage = test::chartPlacement(128, 128, 36, -4, 0.01, 0.01);
+    CalibrateSettings s;
+    s.referenceCsv = test::sharedDataDir() / "colorchecker_refs.csv";
+    s.corners = truthCorners(scene.chartToImage);
+    auto cal = calibrateChart(decode(test::renderChartPhoto(ref.labD50, cam, scene)), s);
+    ASSERT_TRUE(cal.ok()) << cal.message();
+    const auto& r = cal->report;
+    double linearLoo = 1e9;
+    for (const auto& m : r.scores)
+        if (m.method == FitMethod::Linear) linearLoo = std::min(linearLoo, m.looMean);
+    std::printf("chosen %s: LOO mean %.3f max %.3f; best linear LOO mean %.3f\n", r.method.c_str(), r.de00LooMean,
+                r.de00LooMax, linearLoo);
+    EXPECT_NE(r.method.rfind("linear", 0), 0u) << r.method;
+    EXPECT_LT(r.de00LooMean, linearLoo - 0.2);
+    EXPECT_LE(r.de00LooMean, 1.0);
+}

@@ -105,10 +105,13 @@ ImageData renderChartPhoto(const std::array<colour::Vec3, 24>& labD50, const Syn
             colour::Vec3 raw = mulVec(cam.mixing, scene3);
             for (int i = 0; i < 3; ++i) raw[i] *= irradiance * cam.whiteBalanceError[i];
             if (cam.p3Boost) raw = mulVec(kP3ToSrgb, raw);
+            colour::Vec3 encoded;
+            for (int i = 0; i < 3; ++i) encoded[i] = colour::srgbEncode(std::pow(std::clamp(raw[i], 0.0, 1.0), cam.toneExponent));
+            // A "vivid" look: chroma pushed away from the grey of the same encoded lightness.
+            const double grey = (encoded[0] + encoded[1] + encoded[2]) / 3.0;
             for (int i = 0; i < 3; ++i) {
-                const double toned = std::pow(std::clamp(raw[i], 0.0, 1.0), cam.toneExponent);
-                const double encoded = colour::srgbEncode(toned) + cam.noise * gauss(rng);
-                img.set(x, y, i, float(encoded));
+                const double boosted = grey + cam.encodedSaturation * (encoded[i] - grey);
+                img.set(x, y, i, float(boosted + cam.noise * gauss(rng)));
             }
         }
     return img;

@@ -20,6 +20,7 @@ struct SyntheticCamera {
     double exposure = 0.85;       // scene white (Y = 1) lands at this camera value
     bool p3Boost = true;          // camera values interpreted as Display P3 and converted to sRGB
     double toneExponent = 0.92;   // v -> v^e before the sRGB encoding (a phone's lift of the mid-tones)
+    double encodedSaturation = 1.0; // chroma gain applied to the encoded values (a non-linear boost)
     double noise = 0.006;         // Gaussian, in encoded units (0.006 = 1.5 codes at 8 bits)
     double vignetting = 0.25;     // irradiance 1 - k r^2, r = 1 at the frame corners
     bool sixteenBit = false;      // 16-bit output instead of 8-bit

@@ -48,6 +48,9 @@ struct ColourModel {
     vitrine::colour::Vec3 toXyz(const vitrine::colour::Vec3& cameraRgb) const;
     vitrine::colour::Vec3 toLinearSrgb(const vitrine::colour::Vec3& cameraRgb) const;
     vitrine::colour::Vec3 toLabD50(const vitrine::colour::Vec3& cameraRgb) const;
+    // toLinearSrgb over `count` interleaved RGB pixels, with the XYZ -> sRGB matrix folded into the
+    // model's (the fast path of colour_apply); in and out may not overlap.
+    void toLinearSrgb(const float* cameraRgb, float* linearSrgb, size_t count) const;
 };
 
 struct FitSettings {
