@@ -83,17 +83,15 @@ Result<DenoiseResult> denoiseCbm3d(const ImageData& image, const DenoiseSettings
         return makeError("denoise: sigma " + std::to_string(settings.sigma) + " is not in 0..255 (8-bit units)");
 
     const int colour = image.channels >= 3 ? 3 : 1;
-    const size_t pixels = size_t(image.width) * image.height;
-    // Samples on the 8-bit scale, planar.
-    std::vector<float> planes(size_t(image.channels) * pixels);
-    for (int y = 0; y < image.height; ++y)
-        for (int x = 0; x < image.width; ++x)
-            for (int c = 0; c < image.channels; ++c) {
-                const float v = image.get(x, y, c);
-                if (!std::isfinite(v)) return makeError("denoise: NaN or infinite sample at (" + std::to_string(x) + ", " +
-                                                        std::to_string(y) + ")");
-                planes[size_t(c) * pixels + size_t(y) * image.width + x] = v * 255.0f;
-            }
+    for (size_t i = 0; image.type == PixelType::F32 && i < image.sampleCount(); ++i) {
+        float v;
+        std::memcpy(&v, image.bytes.data() + 4 * i, 4);
+        if (!std::isfinite(v)) {
+            const size_t px = i / size_t(image.channels);
+            return makeError("denoise: NaN or infinite sample at (" + std::to_string(px % size_t(image.width)) + ", " +
+                             std::to_string(px / size_t(image.width)) + ")");
+        }
+    }
 
     DenoiseResult result;
     result.sigma = settings.sigma;
@@ -104,57 +102,53 @@ Result<DenoiseResult> denoiseCbm3d(const ImageData& image, const DenoiseSettings
     }
     result.profile = settings.profile == DenoiseProfile::Auto ? profileForSnr(snrDbForSigma(result.sigma)) : settings.profile;
 
-    std::vector<float> outPlanes = planes;
-    if (result.sigma > 1e-3) {
-        detail::CoreJob job;
-        job.params = cbm3dParams(result.profile, result.sigma, colour);
-        for (int c = 0; c < colour; ++c) job.sigma[size_t(c)] = float(colour == 3 ? result.sigma * rowNorm(c) : result.sigma);
-        job.wienerStep = settings.wienerStep;
-        job.threads = settings.threads;
-        job.progress = settings.progress;
-
-        const int pad = std::max(job.params.hard.searchRadius, job.params.wiener.searchRadius);
-        detail::PaddedPlanes noisy;
-        noisy.allocate(image.width, image.height, pad, colour);
-        for (int y = 0; y < image.height; ++y) {
-            const size_t row = size_t(y) * image.width;
-            for (int c = 0; c < colour; ++c) {
-                float* dst = noisy.plane(c) + size_t(y + pad) * noisy.stride + pad;
-                for (int x = 0; x < image.width; ++x) {
-                    if (colour == 1) {
-                        dst[x] = planes[row + x];
-                    } else {
-                        const float r = planes[row + x], g = planes[pixels + row + x], b = planes[2 * pixels + row + x];
-                        dst[x] = float(kOpp[c][0] * r + kOpp[c][1] * g + kOpp[c][2] * b);
-                    }
-                }
-            }
-        }
-        noisy.mirrorBorder();
-        detail::PaddedPlanes out;
-        detail::runCbm3d(noisy, out, job);
-        noisy = {}; // release before the output conversion
-        for (int y = 0; y < image.height; ++y) {
-            const size_t row = size_t(y) * image.width;
-            const size_t prow = size_t(y + pad) * out.stride + pad;
-            for (int x = 0; x < image.width; ++x) {
-                if (colour == 1) {
-                    outPlanes[row + x] = out.plane(0)[prow + x];
-                } else {
-                    const float yy = out.plane(0)[prow + x], u = out.plane(1)[prow + x], v = out.plane(2)[prow + x];
-                    for (int c = 0; c < 3; ++c)
-                        outPlanes[size_t(c) * pixels + row + x] = float(kOppInv[c][0] * yy + kOppInv[c][1] * u + kOppInv[c][2] * v);
-                }
-            }
-        }
-    }
-
     const PixelType outType = image.type == PixelType::F32 ? PixelType::F32 : PixelType::U16;
     result.image = ImageData(image.width, image.height, image.channels, outType);
+    // Alpha (channel 1 of grey+alpha, 3 of RGBA) and, for sigma 0, everything is copied as it is.
+    const int firstCopied = result.sigma > 1e-3 ? colour : 0;
     for (int y = 0; y < image.height; ++y)
         for (int x = 0; x < image.width; ++x)
-            for (int c = 0; c < image.channels; ++c)
-                result.image.set(x, y, c, outPlanes[size_t(c) * pixels + size_t(y) * image.width + x] / 255.0f);
+            for (int c = firstCopied; c < image.channels; ++c) result.image.set(x, y, c, image.get(x, y, c));
+    if (firstCopied == 0) return result;
+
+    detail::CoreJob job;
+    job.params = cbm3dParams(result.profile, result.sigma, colour);
+    for (int c = 0; c < colour; ++c) job.sigma[size_t(c)] = float(colour == 3 ? result.sigma * rowNorm(c) : result.sigma);
+    job.wienerStep = settings.wienerStep;
+    job.threads = settings.threads;
+    job.progress = settings.progress;
+
+    // Samples on the 8-bit scale, opponent-transformed in colour, into padded planes.
+    const int pad = std::max(job.params.hard.searchRadius, job.params.wiener.searchRadius);
+    detail::PaddedPlanes noisy;
+    noisy.allocate(image.width, image.height, pad, colour);
+    tbb::parallel_for(0, image.height, [&](int y) {
+        const size_t row = size_t(y + pad) * noisy.stride + pad;
+        for (int x = 0; x < image.width; ++x) {
+            if (colour == 1) {
+                noisy.plane(0)[row + x] = image.get(x, y, 0) * 255.0f;
+                continue;
+            }
+            const double r = image.get(x, y, 0) * 255.0, g = image.get(x, y, 1) * 255.0, b = image.get(x, y, 2) * 255.0;
+            for (int c = 0; c < 3; ++c) noisy.plane(c)[row + x] = float(kOpp[c][0] * r + kOpp[c][1] * g + kOpp[c][2] * b);
+        }
+    });
+    noisy.mirrorBorder();
+    detail::PaddedPlanes out;
+    detail::runCbm3d(noisy, out, job);
+    noisy = {}; // release before the output conversion
+    tbb::parallel_for(0, image.height, [&](int y) {
+        const size_t row = size_t(y + pad) * out.stride + pad;
+        for (int x = 0; x < image.width; ++x) {
+            if (colour == 1) {
+                result.image.set(x, y, 0, out.plane(0)[row + x] / 255.0f);
+                continue;
+            }
+            const double yy = out.plane(0)[row + x], u = out.plane(1)[row + x], v = out.plane(2)[row + x];
+            for (int c = 0; c < 3; ++c)
+                result.image.set(x, y, c, float((kOppInv[c][0] * yy + kOppInv[c][1] * u + kOppInv[c][2] * v) / 255.0));
+        }
+    });
     if (settings.progress) settings.progress("denoise", 1.0);
     return result;
 }

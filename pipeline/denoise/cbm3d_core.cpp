@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 
 namespace vitrine::pipeline::denoise::detail {
@@ -171,7 +172,7 @@ template <int K> struct Tables {
 
 // Forward 2D transform of the K x K patch at src (row stride `stride`) into dst (K*K, row-major in
 // (u, v)). Both passes are sums of scaled rows so that the compiler vectorises them over v.
-template <int K> void dctForward(const Tables<K>& t, const float* src, int stride, float* dst) {
+template <int K> [[gnu::always_inline]] inline void dctForward(const Tables<K>& t, const float* src, int stride, float* dst) {
     float tmp[K * K];
     for (int y = 0; y < K; ++y) { // tmp[y][v] = sum_x P[y][x] F[v][x]
         float acc[K] = {};
@@ -194,7 +195,7 @@ template <int K> void dctForward(const Tables<K>& t, const float* src, int strid
 }
 
 // Inverse: P = B X B^T, into dst (K*K, row-major).
-template <int K> void dctInverse(const Tables<K>& t, const float* src, float* dst) {
+template <int K> [[gnu::always_inline]] inline void dctInverse(const Tables<K>& t, const float* src, float* dst) {
     float tmp[K * K];
     for (int y = 0; y < K; ++y) { // tmp[y][v] = sum_u B[y][u] X[u][v]
         float acc[K] = {};
@@ -217,7 +218,7 @@ template <int K> void dctInverse(const Tables<K>& t, const float* src, float* ds
 
 // Orthonormal Walsh-Hadamard transform along the group: n patches of m coefficients each, in place,
 // n a power of two. Self-inverse.
-inline void hadamard(float* g, int n, int m) {
+[[gnu::always_inline]] inline void hadamard(float* g, int n, int m) {
     for (int h = 1; h < n; h *= 2)
         for (int i = 0; i < n; i += 2 * h)
             for (int j = i; j < i + h; ++j) {
@@ -235,7 +236,7 @@ inline void hadamard(float* g, int n, int m) {
     }
 }
 
-template <int K> float patchDistance(const float* a, const float* b, int stride) {
+template <int K> [[gnu::always_inline]] inline float patchDistance(const float* a, const float* b, int stride) {
     float acc[K] = {};
     for (int y = 0; y < K; ++y) {
         for (int x = 0; x < K; ++x) {
@@ -248,6 +249,61 @@ template <int K> float patchDistance(const float* a, const float* b, int stride)
     float s = 0;
     for (int x = 0; x < K; ++x) s += acc[x];
     return s;
+}
+
+// 8-float vectors (GCC vector extensions): one 8-pixel patch row, one ymm register with AVX2, two
+// xmm registers on the baseline. The K = 8 kernels below are written with them because GCC does not
+// vectorise the generic loops above well (fully unrolled 8-trip loops end up mostly scalar).
+using V8 = float __attribute__((vector_size(32)));
+[[gnu::always_inline]] inline V8 load8(const float* p) {
+    V8 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+[[gnu::always_inline]] inline void store8(float* p, V8 v) { std::memcpy(p, &v, sizeof v); }
+[[gnu::always_inline]] inline float sum8(V8 v) { return ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7])); }
+
+template <> [[gnu::always_inline]] inline float patchDistance<8>(const float* a, const float* b, int stride) {
+    V8 acc = {};
+    for (int y = 0; y < 8; ++y) {
+        const V8 d = load8(a + size_t(y) * stride) - load8(b + size_t(y) * stride);
+        acc += d * d;
+    }
+    return sum8(acc);
+}
+
+template <> [[gnu::always_inline]] inline void dctForward<8>(const Tables<8>& t, const float* src, int stride, float* dst) {
+    V8 ft[8], tmp[8];
+    for (int x = 0; x < 8; ++x) ft[x] = load8(t.fwdT + x * 8);
+    for (int y = 0; y < 8; ++y) {
+        const float* row = src + size_t(y) * stride;
+        V8 acc = row[0] * ft[0];
+        for (int x = 1; x < 8; ++x) acc += row[x] * ft[x];
+        tmp[y] = acc;
+    }
+    for (int u = 0; u < 8; ++u) {
+        const float* f = t.fwd + u * 8;
+        V8 acc = f[0] * tmp[0];
+        for (int y = 1; y < 8; ++y) acc += f[y] * tmp[y];
+        store8(dst + u * 8, acc);
+    }
+}
+
+template <> [[gnu::always_inline]] inline void dctInverse<8>(const Tables<8>& t, const float* src, float* dst) {
+    V8 x[8], tmp[8], bt[8];
+    for (int u = 0; u < 8; ++u) x[u] = load8(src + u * 8);
+    for (int v = 0; v < 8; ++v) bt[v] = load8(t.invT + v * 8);
+    for (int y = 0; y < 8; ++y) {
+        const float* b = t.inv + y * 8;
+        V8 acc = b[0] * x[0];
+        for (int u = 1; u < 8; ++u) acc += b[u] * x[u];
+        tmp[y] = acc;
+    }
+    for (int y = 0; y < 8; ++y) {
+        V8 acc = tmp[y][0] * bt[0];
+        for (int v = 1; v < 8; ++v) acc += tmp[y][v] * bt[v];
+        store8(dst + y * 8, acc);
+    }
 }
 
 struct Candidate {
@@ -267,7 +323,7 @@ struct Scratch {
 // distance < tau, closest first (ties broken by position, so the result never depends on threads),
 // the count rounded down to a power of two ([3] §2.3).
 template <int K>
-int matchGroup(const float* y, int stride, int ref, int radius, float tau, int maxGroup, Scratch& s) {
+[[gnu::always_inline]] inline int matchGroup(const float* y, int stride, int ref, int radius, float tau, int maxGroup, Scratch& s) {
     const float tauSum = tau * K * K; // compare sums, not means
     s.candidates.clear();
     const float* r = y + ref;
@@ -305,7 +361,7 @@ public:
         : m_noisy(noisy), m_basic(basic), m_acc(acc), m_job(job), m_sp(sp), m_tables(job.params.kaiserBeta, basic == nullptr && job.params.waveletStep1) {}
 
     // All reference patches of one row y (padded coordinates), left to right.
-    void row(int y, const std::vector<int>& xs, Scratch& s) const {
+    [[gnu::always_inline]] void row(int y, const std::vector<int>& xs, Scratch& s) const {
         constexpr int K2 = K * K;
         const int stride = m_noisy.stride;
         const int channels = m_noisy.channels;
@@ -326,11 +382,18 @@ public:
                 if (!m_basic) {
                     // Hard thresholding ([3] Eq. 2) and the weight of Eq. 3.
                     const float threshold = m_job.params.lambda3d * sigma;
-                    int nonZero = 0;
-                    for (int q = 0; q < n * K2; ++q) {
-                        if (std::abs(g[q]) < threshold) g[q] = 0;
-                        else ++nonZero;
+                    // n * K2 is a multiple of 8 (K2 = 64 or 144).
+                    using I8 = int __attribute__((vector_size(32)));
+                    I8 kept = {};
+                    const V8 thr8 = V8{} + threshold;
+                    for (int q = 0; q < n * K2; q += 8) {
+                        const V8 v = load8(g + q);
+                        const I8 keep = (v >= thr8) | (v <= -thr8);
+                        store8(g + q, keep ? v : V8{});
+                        kept -= keep; // true is -1
                     }
+                    int nonZero = 0;
+                    for (int l = 0; l < 8; ++l) nonZero += kept[l];
                     weight = nonZero > 0 ? 1.0f / (sigma * sigma * float(nonZero)) : 1.0f;
                 } else {
                     // Empirical Wiener shrinkage ([3] Eq. 6) and the weight of Eq. 7.
@@ -339,13 +402,16 @@ public:
                     for (int i = 0; i < n; ++i) dctForward<K>(m_tables, bsrc + s.group[i], stride, b + i * K2);
                     hadamard(b, n, K2);
                     const float s2 = sigma * sigma;
-                    float norm = 0;
-                    for (int q = 0; q < n * K2; ++q) {
-                        const float b2 = b[q] * b[q];
-                        const float w = b2 / (b2 + s2);
-                        g[q] *= w;
-                        norm += w * w;
+                    V8 norm8 = {};
+                    const V8 s2v = V8{} + s2;
+                    for (int q = 0; q < n * K2; q += 8) {
+                        const V8 bq = load8(b + q);
+                        const V8 b2 = bq * bq;
+                        const V8 w = b2 / (b2 + s2v);
+                        store8(g + q, load8(g + q) * w);
+                        norm8 += w * w;
                     }
+                    const float norm = sum8(norm8);
                     weight = norm > 0 ? 1.0f / (s2 * norm) : 1.0f;
                 }
                 hadamard(g, n, K2);
@@ -361,9 +427,15 @@ public:
                         float* dr = den + o + size_t(py) * stride;
                         const float* pr = s.patch.data() + py * K;
                         const float* wr = wk + py * K;
-                        for (int px = 0; px < K; ++px) {
-                            nr[px] += wr[px] * pr[px];
-                            dr[px] += wr[px];
+                        if constexpr (K == 8) {
+                            const V8 w8 = load8(wr);
+                            store8(nr, load8(nr) + w8 * load8(pr));
+                            store8(dr, load8(dr) + w8);
+                        } else {
+                            for (int px = 0; px < K; ++px) {
+                                nr[px] += wr[px] * pr[px];
+                                dr[px] += wr[px];
+                            }
                         }
                     }
                 }
@@ -380,6 +452,27 @@ private:
     Tables<K> m_tables;
 };
 
+// The same row code compiled twice: for AVX2 + FMA and for the baseline x86-64 (or any other
+// target). Everything row() calls is inlined into each copy; only library calls (sorting, vector
+// growth) stay shared, and those are compiled for the baseline. The choice is made once per run, so
+// the output still does not depend on the thread count (it can differ in the last bits between a
+// machine with FMA and one without).
+template <int K> void rowGeneric(const Stepper<K>& st, int y, const std::vector<int>& xs, Scratch& s) { st.row(y, xs, s); }
+#if defined(__x86_64__) && defined(__GNUC__)
+template <int K>
+__attribute__((target("avx2,fma"))) void rowAvx2(const Stepper<K>& st, int y, const std::vector<int>& xs, Scratch& s) {
+    st.row(y, xs, s);
+}
+bool haveAvx2Fma() { return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"); }
+#endif
+
+template <int K> auto rowFunction() {
+#if defined(__x86_64__) && defined(__GNUC__)
+    if (haveAvx2Fma()) return &rowAvx2<K>;
+#endif
+    return &rowGeneric<K>;
+}
+
 // One step over the whole image. Reference rows are cut into bands of H rows, H > 2n + k - 2, so
 // the pixels a band can write (its rows - n .. + n + k - 1) never meet those of the band after next:
 // even bands run concurrently, then odd bands; within a band the order is fixed. Every pixel's sum
@@ -391,6 +484,7 @@ void runStep(const PaddedPlanes& noisy, const PaddedPlanes* basic, PaddedPlanes&
     acc.num.allocate(noisy.width, noisy.height, noisy.pad, noisy.channels);
     acc.den.allocate(noisy.width, noisy.height, noisy.pad, noisy.channels);
     const Stepper<K> stepper(noisy, basic, acc, job, sp);
+    const auto rowFn = rowFunction<K>();
     const std::vector<int> ys = referencePositions(noisy.height, K, sp.step, noisy.pad);
     const std::vector<int> xs = referencePositions(noisy.width, K, sp.step, noisy.pad);
     const int bandRows = std::max(48, 2 * sp.searchRadius + K);
@@ -407,22 +501,23 @@ void runStep(const PaddedPlanes& noisy, const PaddedPlanes* basic, PaddedPlanes&
         for (size_t b = phase; b < bands.size(); b += 2) mine.push_back(b);
         tbb::parallel_for(size_t(0), mine.size(), [&](size_t i) {
             Scratch& s = scratch.local();
-            for (int y : bands[mine[i]]) stepper.row(y, xs, s);
+            for (int y : bands[mine[i]]) rowFn(stepper, y, xs, s);
             const size_t d = done.fetch_add(1) + 1;
             if (job.progress) job.progress("denoise", progressBase + progressSpan * double(d) / double(bands.size()));
         });
     }
-    // out = num / den on the image proper.
+    // out = num / den on the image proper, computed in place in num, which then becomes out (one
+    // plane set less at the peak: docs/denoise.md, "Memory").
     for (int c = 0; c < noisy.channels; ++c) {
-        const float* num = acc.num.plane(c);
+        float* num = acc.num.plane(c);
         const float* den = acc.den.plane(c);
-        float* o = out.plane(c);
         for (int y = noisy.pad; y < noisy.pad + noisy.height; ++y)
             for (int x = noisy.pad; x < noisy.pad + noisy.width; ++x) {
                 const size_t i = size_t(y) * noisy.stride + x;
-                o[i] = num[i] / den[i];
+                num[i] /= den[i];
             }
     }
+    out = std::move(acc.num);
 }
 
 void dispatchStep(const PaddedPlanes& noisy, const PaddedPlanes* basic, PaddedPlanes& out, const CoreJob& job,
@@ -436,13 +531,11 @@ void dispatchStep(const PaddedPlanes& noisy, const PaddedPlanes* basic, PaddedPl
 void runCbm3d(const PaddedPlanes& noisy, PaddedPlanes& out, const CoreJob& job) {
     static_assert(kMaxChannels == 3);
     auto body = [&] {
-        out.allocate(noisy.width, noisy.height, noisy.pad, noisy.channels);
         if (!job.wienerStep) {
             dispatchStep(noisy, nullptr, out, job, job.params.hard, 0.0, 1.0);
             return;
         }
         PaddedPlanes basic;
-        basic.allocate(noisy.width, noisy.height, noisy.pad, noisy.channels);
         dispatchStep(noisy, nullptr, basic, job, job.params.hard, 0.0, 0.4);
         basic.mirrorBorder();
         dispatchStep(noisy, &basic, out, job, job.params.wiener, 0.4, 0.6);
