@@ -24,9 +24,6 @@ Result<asset::Scene> readScene(const std::filesystem::path& path, const MeshRead
     if (ext == ".ply") return readPly(path, options);
     if (ext == ".obj") return readObj(path, options);
     if (ext == ".gltf" || ext == ".glb") {
-#ifndef VITRINE_HAVE_GLTF_READER
-        return makeError(path.string() + ": glTF reading is not in this build yet");
-#else
         GltfReadOptions g;
         g.maxFileBytes = options.maxFileBytes;
         g.maxTotalTriangles = options.maxTriangles;
@@ -39,7 +36,6 @@ Result<asset::Scene> readScene(const std::filesystem::path& path, const MeshRead
             for (const auto& p : m.primitives) triangles += p.triangleCount();
         if (triangles == 0) return makeError(path.string() + ": the glTF file holds no triangle mesh");
         return scene;
-#endif
     }
     return makeError(path.string() + ": unknown scan format '" + ext + "' (expected .stl, .ply, .obj, .gltf or .glb)");
 }
