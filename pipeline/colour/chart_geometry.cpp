@@ -150,7 +150,10 @@ Result<void> checkNeutralRow(const std::array<PatchSample, kPatchCount>& samples
     for (int k = kWhitePatch; k < kBlackPatch; ++k) {
         const auto& a = samples[k].rgb;
         const auto& b = samples[k + 1].rgb;
-        if (!(a[0] + a[1] + a[2] > 1.02 * (b[0] + b[1] + b[2])))
+        // Two clipped neutrals can read the same; otherwise each step is at least 2 % darker
+        // (the real steps are 20-60 % in reflectance).
+        const double margin = samples[k].saturated && samples[k + 1].saturated ? 1.0 : 1.02;
+        if (!(a[0] + a[1] + a[2] >= margin * (b[0] + b[1] + b[2])))
             return makeError("no ColorChecker at the given place: the bottom row does not darken from white to black "
                              "(patch " + std::to_string(k + 1) + " is not brighter than patch " + std::to_string(k + 2) +
                              "); check the corner order dark skin, bluish green, black, white");
