@@ -11,6 +11,7 @@
 #include <opencv2/core.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
@@ -99,6 +100,33 @@ int main(int argc, char** argv) {
                     cal->report.de00Max, cal->report.deltaLMean, cal->report.exposureErrorStops);
     }
     std::printf("   seed's figures (mean ΔE00 after correction): iPhone X 3.49, Nikon D5200 2.74\n\n");
+
+    // 1b. Detection on a 12 MP frame (4000x3000, chart at 10 % of it, rotated, tilted, warm cast).
+    {
+        test::SyntheticCamera c;
+        c.whiteBalanceError = {1.25, 1.0, 0.7};
+        test::SyntheticScene scene;
+        scene.width = 4000, scene.height = 3000;
+        const double pitch = std::sqrt(0.10 * 4000 * 3000 / 26.46);
+        scene.chartToImage = test::chartPlacement(2300, 1300, pitch, 31, 0.02, -0.015);
+        const LinearImage img = decode(test::renderChartPhoto(ref->labD50, c, scene));
+        CalibrateSettings s;
+        s.referenceCsv = csv;
+        const auto t0 = std::chrono::steady_clock::now();
+        auto cal = calibrateChart(img, s);
+        const double t = seconds(t0);
+        if (!cal) {
+            std::printf("1b. detection at 12 MP: FAILED: %s\n\n", cal.message().c_str());
+        } else {
+            const auto tc = truth(scene.chartToImage);
+            double worst = 0;
+            for (int i = 0; i < 4; ++i)
+                worst = std::max(worst, std::hypot(cal->report.corners[i].x - tc[i].x, cal->report.corners[i].y - tc[i].y));
+            std::printf("1b. detection + calibration at 12 MP (chart 10 %% of the frame): %.2f s; worst corner error %.3f pitch; "
+                        "%s LOO mean %.2f max %.2f\n\n",
+                        t, worst / pitch, cal->report.method.c_str(), cal->report.de00LooMean, cal->report.de00LooMax);
+        }
+    }
 
     // 2. Speed at 24 MP.
     const int w = 6000, h = 4000;

@@ -130,7 +130,18 @@ Result<Detection> detectChartDetailed(const LinearImage& image, const DetectSett
     if (image.empty()) return makeError("no ColorChecker found: the image is empty");
     auto ref = loadReference(ReferenceSet::XRite2014, settings.referenceCsv);
     if (!ref) return ref.error();
-    const cv::Mat bgr = toDetectorImage(image);
+    cv::Mat bgr = toDetectorImage(image);
+    // mcc's cost grows with the pixel count; large photos are searched at most kDetectSide pixels
+    // across and the boxes scaled back (the refinement below works at full resolution).
+    constexpr int kDetectSide = 1600;
+    double scale = 1.0;
+    if (std::max(image.width, image.height) > kDetectSide) {
+        scale = double(std::max(image.width, image.height)) / kDetectSide;
+        cv::Mat small;
+        cv::resize(bgr, small, cv::Size(int(std::lround(image.width / scale)), int(std::lround(image.height / scale))), 0, 0,
+                   cv::INTER_AREA);
+        bgr = small;
+    }
     auto detector = cv::mcc::CCheckerDetector::create();
     bool found = false;
     try {
@@ -147,9 +158,9 @@ Result<Detection> detectChartDetailed(const LinearImage& image, const DetectSett
         std::array<Point2, 4> b;
         bool bad = false;
         for (int i = 0; i < 4; ++i) {
-            b[i] = {double(box[i].x), double(box[i].y)};
+            b[i] = {double(box[i].x) * scale, double(box[i].y) * scale};
             // mcc 4.6 sometimes returns (0,0) corners; no real chart corner sits exactly there.
-            if (!std::isfinite(b[i].x) || !std::isfinite(b[i].y) || (std::abs(b[i].x) < 1 && std::abs(b[i].y) < 1) ||
+            if (!std::isfinite(b[i].x) || !std::isfinite(b[i].y) || (std::abs(b[i].x) < scale && std::abs(b[i].y) < scale) ||
                 b[i].x < 0 || b[i].y < 0 || b[i].x > image.width || b[i].y > image.height)
                 bad = true;
         }
