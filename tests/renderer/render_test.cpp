@@ -221,8 +221,8 @@ TEST_F(RenderTest, equirectangularEnvironmentMatchesGolden) {
 }
 
 TEST_F(RenderTest, goldenToleranceCatchesATwoPercentColourChange) {
-    // The image-test tolerance (<= 0.1 % of pixels beyond 5/255) must notice a 2 % change of the shader's
-    // output radiance: scale the golden's linear values by 0.98 and compare.
+    // The image-test tolerance must notice a 2 % change of the shader's output radiance: scale the
+    // golden's linear values by 0.98 and compare (see ImageTolerance for why the mean bound is needed).
     auto golden = readImage(test::sourceDir() / "tests" / "goldens" / "material_grid.png");
     ASSERT_TRUE(golden.ok()) << golden.message();
     ImageData shifted = *golden;
@@ -230,8 +230,11 @@ TEST_F(RenderTest, goldenToleranceCatchesATwoPercentColourChange) {
         for (int x = 0; x < shifted.width; ++x)
             for (int c = 0; c < shifted.channels; ++c)
                 shifted.set(x, y, c, float(colour::srgbEncode(0.98 * colour::srgbDecode(golden->get(x, y, c)))));
-    const auto d = test::compareImages(shifted, *golden, test::ImageTolerance{}.maxChannelDiff);
-    EXPECT_GT(d.fractionOver, test::ImageTolerance{}.maxFractionOver) << "max diff " << d.maxDiff;
+    const test::ImageTolerance tol;
+    const auto d = test::compareImages(shifted, *golden, tol.maxChannelDiff);
+    EXPECT_TRUE(d.fractionOver > tol.maxFractionOver || d.meanDiff > tol.maxMeanDiff)
+        << "a 2 % shift passes: " << d.fractionOver * 100 << " % of pixels over, mean diff " << d.meanDiff;
+    EXPECT_FALSE(test::matchesGolden("material_grid", shifted));
 }
 
 TEST_F(RenderTest, reportsBadCameraSizeAndEnvironment) {

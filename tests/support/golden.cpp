@@ -14,7 +14,7 @@ ImageDiff compareImages(const ImageData& a, const ImageData& b, int channelToler
         d.sizeMismatch = true;
         return d;
     }
-    double sse = 0;
+    double sse = 0, sad = 0;
     size_t over = 0;
     for (int y = 0; y < a.height; ++y)
         for (int x = 0; x < a.width; ++x) {
@@ -25,11 +25,13 @@ ImageDiff compareImages(const ImageData& a, const ImageData& b, int channelToler
                 d.maxDiff = std::max(d.maxDiff, q);
                 pixelOver |= q > channelTolerance;
                 sse += diff * diff;
+                sad += diff;
             }
             over += pixelOver;
         }
     const double n = double(a.sampleCount());
     d.fractionOver = double(over) / (double(a.width) * a.height);
+    d.meanDiff = sad / n;
     d.psnr = sse == 0 ? std::numeric_limits<double>::infinity() : 10.0 * std::log10(255.0 * 255.0 / (sse / n));
     return d;
 }
@@ -67,7 +69,8 @@ static ImageData diffImage(const ImageData& a, const ImageData& b) {
                                              << "; look at it, then run scripts/update-goldens.sh";
     }
     const ImageDiff d = compareImages(image, *golden, tol.maxChannelDiff);
-    if (!d.sizeMismatch && d.fractionOver <= tol.maxFractionOver) return ::testing::AssertionSuccess();
+    if (!d.sizeMismatch && d.fractionOver <= tol.maxFractionOver && d.meanDiff <= tol.maxMeanDiff)
+        return ::testing::AssertionSuccess();
     (void)writeImage(actualPath, image);
     const auto diffPath = failDir / (name + ".diff.png");
     if (!d.sizeMismatch) (void)writeImage(diffPath, diffImage(image, *golden));
@@ -78,7 +81,7 @@ static ImageData diffImage(const ImageData& a, const ImageData& b) {
     else
         failure << name << ": " << d.fractionOver * 100.0 << "% of pixels differ by more than " << tol.maxChannelDiff
                 << "/255 (allowed " << tol.maxFractionOver * 100.0 << "%), max diff " << d.maxDiff
-                << "/255, PSNR " << d.psnr << " dB";
+                << "/255, mean diff " << d.meanDiff << "/255 (allowed " << tol.maxMeanDiff << "), PSNR " << d.psnr << " dB";
     return failure << "\n  golden: " << goldenPath << "\n  render: " << actualPath << "\n  diff:   " << diffPath;
 }
 

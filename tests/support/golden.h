@@ -11,14 +11,20 @@
 
 namespace vitrine::test {
 
+// Two bounds, both must hold. The outlier bound (Filament renderdiff's: at most 0.1 % of pixels beyond
+// 5/255) lets a few edge pixels move; alone it misses a small global shift, because a 2 % change of
+// radiance moves an sRGB-encoded mid-tone by only about 1/255. The mean bound catches that: renders on
+// lavapipe are deterministic, so anything above a quarter of a code value on average is a real change.
 struct ImageTolerance {
     int maxChannelDiff = 5;           // in 1/255 units (for 16-bit images, compared at 8-bit scale)
     double maxFractionOver = 0.001;   // fraction of pixels allowed beyond maxChannelDiff (0.1 %)
+    double maxMeanDiff = 0.25;        // mean absolute channel difference, 1/255 units
 };
 
 struct ImageDiff {
     int maxDiff = 0;          // largest channel difference, 1/255 units
     double fractionOver = 0;  // fraction of pixels with any channel beyond the tolerance
+    double meanDiff = 0;      // mean absolute channel difference, 1/255 units
     double psnr = 0;          // dB over RGB(A), 8-bit scale; infinity for identical images
     bool sizeMismatch = false;
 };
