@@ -164,7 +164,9 @@ TEST_F(RenderTest, rendersAreByteIdenticalAcrossRuns) {
 }
 
 TEST_F(RenderTest, materialGridMatchesGolden) {
-    EXPECT_TRUE(test::matchesGolden("material_grid", render(materialGrid(), studio(320, 160))));
+    RenderSettings r = studio(320, 160);
+    r.camera.distanceMm = 600.0f; // closer than the automatic framing: the spheres fill the frame
+    EXPECT_TRUE(test::matchesGolden("material_grid", render(materialGrid(), r)));
 }
 
 TEST_F(RenderTest, texturedBoxMatchesGolden) {

@@ -14,11 +14,12 @@ namespace vitrine::test {
 // Two bounds, both must hold. The outlier bound (Filament renderdiff's: at most 0.1 % of pixels beyond
 // 5/255) lets a few edge pixels move; alone it misses a small global shift, because a 2 % change of
 // radiance moves an sRGB-encoded mid-tone by only about 1/255. The mean bound catches that: renders on
-// lavapipe are deterministic, so anything above a quarter of a code value on average is a real change.
+// lavapipe are deterministic (byte-identical run to run), so a tenth of a code value on average is a real
+// change, even where most of the frame is background.
 struct ImageTolerance {
     int maxChannelDiff = 5;           // in 1/255 units (for 16-bit images, compared at 8-bit scale)
     double maxFractionOver = 0.001;   // fraction of pixels allowed beyond maxChannelDiff (0.1 %)
-    double maxMeanDiff = 0.25;        // mean absolute channel difference, 1/255 units
+    double maxMeanDiff = 0.1;         // mean absolute channel difference, 1/255 units
 };
 
 struct ImageDiff {
