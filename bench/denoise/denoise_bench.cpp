@@ -71,6 +71,13 @@ double psnr(const ImageData& a, const ImageData& b) {
     return 10.0 * std::log10(255.0 * 255.0 / mse);
 }
 
+// Process CPU time (user + system, all threads), seconds: robust to other load on the machine.
+double cpuSeconds() {
+    rusage ru{};
+    getrusage(RUSAGE_SELF, &ru);
+    return double(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) + 1e-6 * double(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
+
 double seconds(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -132,9 +139,11 @@ int speed(const std::string& data, int threads, bool peer) {
     DenoiseSettings s;
     s.sigma = kSigma;
     s.threads = threads;
+    const double c0 = cpuSeconds();
     const auto t0 = std::chrono::steady_clock::now();
     auto out = denoiseCbm3d(noisy16, s);
     const double tCbm = seconds(t0);
+    const double cpuCbm = cpuSeconds() - c0;
     const double rssAfter = peakRssMb();
     if (!out) {
         std::fprintf(stderr, "%s\n", out.message().c_str());
@@ -142,7 +151,8 @@ int speed(const std::string& data, int threads, bool peer) {
     }
     const double pCbm = psnr(out->image, clean);
     std::printf("frame %dx%d (%.1f MP), sigma %.0f, threads %d\n", kW, kH, mp, kSigma, threads);
-    std::printf("cbm3d: %.2f s, %.2f s/MP, PSNR %.2f dB (noisy %.2f dB)\n", tCbm, tCbm / mp, pCbm, psnr(noisy16, clean));
+    std::printf("cbm3d: %.2f s, %.2f s/MP wall, %.2f CPU-s/MP, PSNR %.2f dB (noisy %.2f dB)\n", tCbm, tCbm / mp, cpuCbm / mp, pCbm,
+                psnr(noisy16, clean));
     std::printf("peak RSS: %.0f MB before denoising, %.0f MB after (denoiser's share %.0f MB)\n", rssBefore, rssAfter,
                 rssAfter - rssBefore);
     if (peer) {
@@ -152,16 +162,19 @@ int speed(const std::string& data, int threads, bool peer) {
                 for (int c = 0; c < 3; ++c)
                     m.at<cv::Vec3b>(y, x)[2 - c] = cv::saturate_cast<uchar>(std::lround(noisy.get(x, y, c) * 255.0f));
         if (threads > 0) cv::setNumThreads(threads);
+        const double c1 = cpuSeconds();
         const auto t1 = std::chrono::steady_clock::now();
         // h = hColor = sigma-ish strength for sigma 25 (OpenCV's docs: h ~ noise level); 7/21 windows.
         cv::fastNlMeansDenoisingColored(m, d, float(kSigma), float(kSigma), 7, 21);
         const double tNlm = seconds(t1);
+        const double cpuNlm = cpuSeconds() - c1;
         ImageData nlm(kW, kH, 3, PixelType::F32);
         for (int y = 0; y < kH; ++y)
             for (int x = 0; x < kW; ++x)
                 for (int c = 0; c < 3; ++c) nlm.set(x, y, c, d.at<cv::Vec3b>(y, x)[2 - c] / 255.0f);
-        std::printf("opencv fastNlMeansDenoisingColored: %.2f s, %.2f s/MP, PSNR %.2f dB\n", tNlm, tNlm / mp, psnr(nlm, clean));
-        std::printf("ratio cbm3d/nlm time: %.2f; PSNR gain %.2f dB\n", tCbm / tNlm, pCbm - psnr(nlm, clean));
+        std::printf("opencv fastNlMeansDenoisingColored: %.2f s, %.2f s/MP wall, %.2f CPU-s/MP, PSNR %.2f dB\n", tNlm, tNlm / mp,
+                    cpuNlm / mp, psnr(nlm, clean));
+        std::printf("ratio cbm3d/nlm: wall %.2f, CPU %.2f; PSNR gain %.2f dB\n", tCbm / tNlm, cpuCbm / cpuNlm, pCbm - psnr(nlm, clean));
     }
     return 0;
 }

@@ -306,6 +306,65 @@ template <> [[gnu::always_inline]] inline void dctInverse<8>(const Tables<8>& t,
     }
 }
 
+// K = 12 (the high profile): rows of three 4-float vectors.
+using V4 = float __attribute__((vector_size(16)));
+[[gnu::always_inline]] inline V4 load4(const float* p) {
+    V4 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+[[gnu::always_inline]] inline void store4(float* p, V4 v) { std::memcpy(p, &v, sizeof v); }
+
+template <> [[gnu::always_inline]] inline float patchDistance<12>(const float* a, const float* b, int stride) {
+    V4 acc = {};
+    for (int y = 0; y < 12; ++y) {
+        const float* ra = a + size_t(y) * stride;
+        const float* rb = b + size_t(y) * stride;
+        for (int j = 0; j < 12; j += 4) {
+            const V4 d = load4(ra + j) - load4(rb + j);
+            acc += d * d;
+        }
+    }
+    return (acc[0] + acc[1]) + (acc[2] + acc[3]);
+}
+
+template <> [[gnu::always_inline]] inline void dctForward<12>(const Tables<12>& t, const float* src, int stride, float* dst) {
+    V4 tmp[12][3];
+    for (int y = 0; y < 12; ++y) {
+        const float* row = src + size_t(y) * stride;
+        V4 acc[3] = {};
+        for (int x = 0; x < 12; ++x)
+            for (int j = 0; j < 3; ++j) acc[j] += row[x] * load4(t.fwdT + x * 12 + 4 * j);
+        for (int j = 0; j < 3; ++j) tmp[y][j] = acc[j];
+    }
+    for (int u = 0; u < 12; ++u) {
+        const float* f = t.fwd + u * 12;
+        V4 acc[3] = {};
+        for (int y = 0; y < 12; ++y)
+            for (int j = 0; j < 3; ++j) acc[j] += f[y] * tmp[y][j];
+        for (int j = 0; j < 3; ++j) store4(dst + u * 12 + 4 * j, acc[j]);
+    }
+}
+
+template <> [[gnu::always_inline]] inline void dctInverse<12>(const Tables<12>& t, const float* src, float* dst) {
+    V4 tmp[12][3];
+    for (int y = 0; y < 12; ++y) {
+        const float* b = t.inv + y * 12;
+        V4 acc[3] = {};
+        for (int u = 0; u < 12; ++u)
+            for (int j = 0; j < 3; ++j) acc[j] += b[u] * load4(src + u * 12 + 4 * j);
+        for (int j = 0; j < 3; ++j) tmp[y][j] = acc[j];
+    }
+    for (int y = 0; y < 12; ++y) {
+        V4 acc[3] = {};
+        for (int v = 0; v < 12; ++v) {
+            const float c = tmp[y][v / 4][v % 4];
+            for (int j = 0; j < 3; ++j) acc[j] += c * load4(t.invT + v * 12 + 4 * j);
+        }
+        for (int j = 0; j < 3; ++j) store4(dst + y * 12 + 4 * j, acc[j]);
+    }
+}
+
 struct Candidate {
     float distance;
     int offset; // index into the padded plane
@@ -432,9 +491,11 @@ public:
                             store8(nr, load8(nr) + w8 * load8(pr));
                             store8(dr, load8(dr) + w8);
                         } else {
-                            for (int px = 0; px < K; ++px) {
-                                nr[px] += wr[px] * pr[px];
-                                dr[px] += wr[px];
+                            static_assert(K % 4 == 0);
+                            for (int px = 0; px < K; px += 4) {
+                                const V4 w4 = load4(wr + px);
+                                store4(nr + px, load4(nr + px) + w4 * load4(pr + px));
+                                store4(dr + px, load4(dr + px) + w4);
                             }
                         }
                     }
