@@ -117,6 +117,7 @@ int apply(std::span<const std::string> args) {
     if (!profile) return usageError(profile.message());
     pc::ApplySettings s;
     s.linearOutput = a.has("--linear");
+    if (a.positional.size() > 1) s.progress = vitrine::pipeline::stderrProgress();
     if (auto e = a.get("--encoding")) {
         auto enc = pc::parseInputEncoding(*e);
         if (!enc) return usageError(enc.message());
