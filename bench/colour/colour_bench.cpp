@@ -6,6 +6,7 @@
 #include "synthetic_chart.h"
 
 #include "vitrine/pipeline/colour/calibrate.h"
+#include "vitrine/pipeline/colour/chart_detect.h"
 #include "vitrine/pipeline/colour/colour_apply.h"
 
 #include <opencv2/core.hpp>
@@ -127,6 +128,43 @@ int main(int argc, char** argv) {
                         t, worst / pitch, cal->report.method.c_str(), cal->report.de00LooMean, cal->report.de00LooMax);
         }
     }
+
+    // 1c. Detection sweep: 640x480 frames, chart at 10, 5 and 2.5 % of the frame, every 30 degrees of
+    // rotation, alternating tilts, a warm cast: how often the chart is found with all four corners
+    // within 0.1 pitch, and the worst corner error among those found.
+    for (double fraction : {0.10, 0.05, 0.025}) {
+        int found = 0, accurate = 0, total = 0;
+        double worstFound = 0;
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int deg = 0; deg < 360; deg += 30) {
+            test::SyntheticCamera c;
+            c.whiteBalanceError = {1.2, 1.0, 0.75};
+            c.seed = std::uint32_t(deg + 7);
+            test::SyntheticScene scene;
+            scene.width = 640, scene.height = 480;
+            const double pitch = std::sqrt(fraction * 640 * 480 / 26.46);
+            const double tilt = (deg / 30) % 2 ? 0.02 : -0.015;
+            scene.chartToImage = test::chartPlacement(320 + 60 * std::cos(deg * 0.1), 240 + 40 * std::sin(deg * 0.1), pitch,
+                                                      deg + 4, tilt, -tilt / 2);
+            const LinearImage img = decode(test::renderChartPhoto(ref->labD50, c, scene));
+            DetectSettings ds;
+            ds.referenceCsv = csv;
+            auto d = detectChartDetailed(img, ds);
+            ++total;
+            if (!d) continue;
+            ++found;
+            const auto tc = truth(scene.chartToImage);
+            double worst = 0;
+            for (int i = 0; i < 4; ++i)
+                worst = std::max(worst, std::hypot(d->corners[i].x - tc[i].x, d->corners[i].y - tc[i].y) / pitch);
+            worstFound = std::max(worstFound, worst);
+            accurate += worst < 0.1;
+        }
+        std::printf("1c. detection sweep, chart %.1f %% of 640x480, 12 rotations: found %d/%d, corners within 0.1 pitch "
+                    "%d/%d, worst found %.3f pitch (%.1f s)\n",
+                    fraction * 100, found, total, accurate, total, worstFound, seconds(t0));
+    }
+    std::printf("\n");
 
     // 2. Speed at 24 MP.
     const int w = 6000, h = 4000;
