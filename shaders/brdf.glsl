@@ -53,14 +53,17 @@ struct Surface {
 
 // Outgoing radiance per unit irradiance (times NoL) for one light direction L:
 // f = (1 - F) * diffuse + F * D * V  [6].
-vec3 evaluateBsdf(Surface s, vec3 L) {
+// `energyCompensation` scales the specular lobe for the energy single scattering loses (1 disables it).
+vec3 evaluateBsdfCompensated(Surface s, vec3 L, vec3 energyCompensation) {
     vec3 H = normalize(s.V + L);
     float NoL = clamp(dot(s.N, L), 0.0, 1.0);
     float NoH = clamp(dot(s.N, H), 0.0, 1.0);
     float LoH = clamp(dot(L, H), 0.0, 1.0);
     vec3 F = F_Schlick(s.f0, s.f90, LoH);
-    vec3 spec = F * (D_GGX(NoH, s.alpha) * V_SmithGGXCorrelated(s.NoV, NoL, s.alpha));
+    vec3 spec = F * (D_GGX(NoH, s.alpha) * V_SmithGGXCorrelated(s.NoV, NoL, s.alpha)) * energyCompensation;
     vec3 diff = (1.0 - F) * s.diffuseColor * (Fd_Burley(s.NoV, NoL, LoH, s.perceptualRoughness) / PI);
     return (diff + spec) * NoL;
 }
+
+vec3 evaluateBsdf(Surface s, vec3 L) { return evaluateBsdfCompensated(s, L, vec3(1.0)); }
 #endif

@@ -1,6 +1,12 @@
 #version 460
 // Forward shading of glTF materials: Burley diffuse + GGX specular under punctual lights and the
 // environment. See brdf.glsl, material.glsl, lights.glsl and environment.glsl for the references.
+// Multiple scattering between microfacets, which single-scattering GGX loses (up to ~40 % for rough
+// metals), is restored from the same DFG table:
+//  [MS1] Fdez-Agüera 2019, "A Multiple-Scattering Microfacet Model for Real-Time Image-based Lighting",
+//        JCGT 8(1), Eqs. 8-13 (environment);
+//  [MS2] Kulla & Conty 2017, "Revisiting Physically Based Shading at Imageworks", and Filament's
+//        "energy compensation" 1 + F0 (1/Ess - 1) (punctual lights).
 #extension GL_GOOGLE_include_directive : require
 #include "shared_types.h"
 #include "brdf.glsl"
@@ -92,17 +98,20 @@ void main() {
     s.perceptualRoughness = m.perceptualRoughness;
     s.alpha = alphaFromRoughness(m.perceptualRoughness);
 
+    // Directional albedo of the single-scattering lobe (Ess) and the split-sum weights [Karis 2013].
+    vec2 dfg = texture(dfgLut, vec2(s.NoV, s.perceptualRoughness)).rg;
+    float Ess = dfg.x + dfg.y;
+    vec3 energyCompensation = 1.0 + s.f0 * (1.0 / max(Ess, 1e-3) - 1.0); // [MS2]
+
     vec3 color = vec3(0.0);
     for (int i = 0; i < frame.counts.x; ++i) {
         vec3 L;
         vec3 E = lightIlluminance(frame.lights[i], inWorldPos, L);
-        color += evaluateBsdf(s, L) * E;
+        color += evaluateBsdfCompensated(s, L, energyCompensation) * E;
     }
 
     int envMode = int(frame.env.x);
     if (envMode != kEnvNone) {
-        vec2 dfg = texture(dfgLut, vec2(s.NoV, s.perceptualRoughness)).rg;
-        vec3 specularWeight = s.f0 * dfg.x + s.f90 * dfg.y; // split-sum DFG (Karis 2013)
         vec3 R = reflect(-s.V, s.N);
         vec3 diffuseRadiance, specularRadiance;
         if (envMode == kEnvUniform) {
@@ -113,7 +122,14 @@ void main() {
             float lod = s.perceptualRoughness * (frame.env.w - 1.0);
             specularRadiance = textureLod(envMap, equirectUv(rotateY(R, frame.env.z)), lod).rgb;
         }
-        vec3 ambient = (1.0 - specularWeight) * s.diffuseColor * diffuseRadiance + specularWeight * specularRadiance;
+        // [MS1]: single scattering F_ss E_ss plus the multiple-scattering lobe F_ms E_ms, lit by the
+        // cosine-weighted (diffuse) radiance; the diffuse lobe gets what both leave.
+        vec3 FssEss = s.f0 * dfg.x + s.f90 * dfg.y;
+        float Ems = 1.0 - Ess;
+        vec3 Favg = s.f0 + (s.f90 - s.f0) / 21.0;
+        vec3 Fms = FssEss * Favg / (1.0 - Ems * Favg);
+        vec3 kd = s.diffuseColor * (1.0 - FssEss - Fms * Ems);
+        vec3 ambient = FssEss * specularRadiance + (Fms * Ems + kd) * diffuseRadiance;
         color += ambient * frame.env.y * m.occlusion;
     }
     color += m.emissive;
