@@ -62,10 +62,10 @@ std::array<glm::vec3, 9> irradianceSh(const ImageData& img) {
 std::vector<glm::vec2> dfgTable(int size, int samples) {
     std::vector<glm::vec2> out(size_t(size) * size);
     for (int j = 0; j < size; ++j) {
-        const float r = (j + 0.5f) / size;
+        const float r = float(j) / float(size - 1);
         const float alpha = std::max(r * r, 1e-4f), a2 = alpha * alpha;
         for (int i = 0; i < size; ++i) {
-            const float NoV = (i + 0.5f) / size;
+            const float NoV = std::max(float(i) / float(size - 1), 1e-3f);
             const glm::vec3 V(std::sqrt(1.0f - NoV * NoV), 0.0f, NoV);
             double A = 0, B = 0;
             for (int s = 0; s < samples; ++s) {

@@ -156,7 +156,7 @@ void SceneRenderer::Impl::upload(const asset::Scene& scene) {
     }
     {
         constexpr int kDfgSize = 64;
-        const auto table = dfgTable(kDfgSize, 512);
+        const auto table = dfgTable(kDfgSize, 1024);
         std::vector<uint16_t> half(table.size() * 2);
         for (size_t i = 0; i < table.size(); ++i) {
             half[2 * i] = glm::packHalf1x16(table[i].x);

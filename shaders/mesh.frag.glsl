@@ -99,7 +99,10 @@ void main() {
     s.alpha = alphaFromRoughness(m.perceptualRoughness);
 
     // Directional albedo of the single-scattering lobe (Ess) and the split-sum weights [Karis 2013].
-    vec2 dfg = texture(dfgLut, vec2(s.NoV, s.perceptualRoughness)).rg;
+    // Table entries sit at 0, 1/(n-1), ..., 1 (environment.h): map [0,1] onto the texel centres.
+    float lutSize = float(textureSize(dfgLut, 0).x);
+    vec2 lutUv = (vec2(s.NoV, s.perceptualRoughness) * (lutSize - 1.0) + 0.5) / lutSize;
+    vec2 dfg = texture(dfgLut, lutUv).rg;
     float Ess = dfg.x + dfg.y;
     vec3 energyCompensation = 1.0 + s.f0 * (1.0 / max(Ess, 1e-3) - 1.0); // [MS2]
 

@@ -25,8 +25,9 @@ Result<EnvironmentData> loadEnvironment(const EnvironmentSpec& spec, bool useDef
 // Projects an equirectangular radiance map onto 9 SH coefficients of irradiance/pi.
 std::array<glm::vec3, 9> irradianceSh(const ImageData& equirect);
 
-// The split-sum DFG table: for (NoV, perceptual roughness) in [0,1]^2 at texel centres, the scale A and
-// bias B with  integral(f_spec cos) = F0 * A + F90 * B  for GGX with height-correlated Smith visibility.
+// The split-sum DFG table: the scale A and bias B with  integral(f_spec cos) = F0 * A + F90 * B  for GGX
+// with height-correlated Smith visibility, at NoV = i/(size-1) and perceptual roughness = j/(size-1), so
+// that the end points 0 and 1 are table entries (shaders read it at (x (size-1) + 0.5) / size).
 // Returned as size*size pairs, NoV along x, roughness along y.
 std::vector<glm::vec2> dfgTable(int size, int samples);
 
