@@ -82,12 +82,15 @@ Result<Calibration> calibrateChart(const LinearImage& image, const CalibrateSett
         if (k >= kWhitePatch + 1 && k <= kBlackPatch - 1 && p.used) {
             const double yc = vc::labToXyz(p.correctedLab, vc::kWhiteD50)[1];
             const double yr = vc::labToXyz(p.referenceLab, vc::kWhiteD50)[1];
-            if (yc > 0 && yr > 0) r.exposureErrorStops += std::log2(yc / yr), ++neutrals;
+            const double yi = vc::linearSrgbToXyz(p.camera)[1];
+            if (yc > 0 && yr > 0 && yi > 0)
+                r.exposureErrorStops += std::log2(yc / yr), r.inputExposureStops += std::log2(yi / yr), ++neutrals;
         }
     }
     r.de00Mean /= used;
     r.deltaLMean /= used;
     r.exposureErrorStops = neutrals ? r.exposureErrorStops / neutrals : std::numeric_limits<double>::quiet_NaN();
+    r.inputExposureStops = neutrals ? r.inputExposureStops / neutrals : std::numeric_limits<double>::quiet_NaN();
     return out;
 }
 
@@ -153,8 +156,10 @@ std::string reportTable(const CalibrationReport& r) {
         out += line;
     }
     std::snprintf(line, sizeof line,
-                  "dE00 mean %.2f max %.2f | leave-one-out mean %.2f max %.2f | mean |dL*| %.2f | exposure error %+.2f stops\n",
-                  r.de00Mean, r.de00Max, r.de00LooMean, r.de00LooMax, r.deltaLMean, r.exposureErrorStops);
+                  "dE00 mean %.2f max %.2f | leave-one-out mean %.2f max %.2f | mean |dL*| %.2f | exposure error %+.2f stops "
+                  "(input before correction %+.2f stops)\n",
+                  r.de00Mean, r.de00Max, r.de00LooMean, r.de00LooMax, r.deltaLMean, r.exposureErrorStops,
+                  r.inputExposureStops);
     out += line;
     out += "methods (leave-one-out mean / max, training mean):";
     for (const auto& s : r.scores) {

@@ -18,6 +18,8 @@ Result<void> saveProfile(const std::filesystem::path& path, const Calibration& c
     j["input_encoding"] = inputEncodingName(c.encoding);
     j["reference"] = c.report.reference;
     j["report"] = nlohmann::json::parse(reportJson(c.report));
+    j["input_exposure_stops"] = std::isfinite(c.report.inputExposureStops) ? nlohmann::json(c.report.inputExposureStops)
+                                                                            : nlohmann::json(nullptr);
     const std::string text = j.dump(2) + "\n";
     auto ok = writeFileAtomically(path, std::string_view(text));
     if (!ok) return makeError(path.string() + ": cannot write the colour profile: " + ok.message());

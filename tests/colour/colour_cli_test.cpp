@@ -63,6 +63,13 @@ TEST(ColourCli, calibrateWritesProfileReportAndOverlayAndApplyCorrectsTheSet) {
     EXPECT_TRUE(report["patches"][0].contains("de00"));
     EXPECT_LT(std::abs(report["exposure_error_stops"].get<double>()), 0.1);
 
+    // The profile also records the exposure error of the uncorrected photo (about -0.07 stops for
+    // this camera: exposure 0.85 through a 0.92 tone exponent and the channel mixing); the
+    // correction must leave less than that.
+    const auto profile = readJson(dir / "p.json");
+    ASSERT_TRUE(profile.contains("input_exposure_stops"));
+    EXPECT_GT(std::abs(profile["input_exposure_stops"].get<double>()), std::abs(report["exposure_error_stops"].get<double>()));
+
     auto overlay = readImage(dir / "overlay.png");
     ASSERT_TRUE(overlay.ok()) << overlay.message();
     EXPECT_EQ(overlay->width, 256);

@@ -43,6 +43,8 @@ struct CalibrationReport {
     double de00LooMean = 0, de00LooMax = 0; // leave-one-out, the chosen method
     double deltaLMean = 0;                  // mean |ΔL*| over the used patches
     double exposureErrorStops = 0;          // mean log2(Y corrected / Y reference) over B4-E4 (patches 20-23)
+    double inputExposureStops = 0;          // the same for the uncorrected input, read as linear sRGB
+                                            // (how far the photo itself was from a correct exposure)
     std::array<PatchReport, kPatchCount> patches;
     std::vector<MethodScore> scores;        // every method tried
 };
