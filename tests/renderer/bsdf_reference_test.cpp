@@ -1,6 +1,6 @@
 // CPU reference: the shader's outgoing radiance under a uniform environment equals a Monte-Carlo
 // integral of the same BSDF (GGX, height-correlated Smith, Schlick Fresnel), plus the same
-// multiple-scattering lobe, over a grid of roughness, F0 and view angle.
+// multiple-scattering lobe, over a grid of roughness, F0 and view angle, within 1 % (measured: 0.5 %).
 // The Monte-Carlo estimator uses stratified cosine-weighted sampling, which shares nothing with the
 // GGX importance sampling (Hammersley) that builds the shader's DFG table.
 #include "testsupport.h"
@@ -130,7 +130,7 @@ TEST(BsdfReference, shaderMatchesMonteCarloUnderUniformEnvironment) {
         worst = std::max(worst, rel);
         std::printf("r %.2f F0 %.1f view %4.0f deg: shader %.4f  Monte Carlo %.4f  (%.2f %%)\n", cells[k].r, cells[k].f0,
                     cells[k].theta, shader, cells[k].expected, rel * 100);
-        EXPECT_LT(rel, 0.02) << "r " << cells[k].r << " F0 " << cells[k].f0 << " view " << cells[k].theta;
+        EXPECT_LT(rel, 0.01) << "r " << cells[k].r << " F0 " << cells[k].f0 << " view " << cells[k].theta;
     }
     std::printf("largest relative difference: %.2f %%\n", worst * 100);
 }
