@@ -8,6 +8,7 @@
 // The noisy images are kept in float and not clipped, as the IPOL reference does (Lebrun 2012).
 #include "vitrine/image.h"
 #include "vitrine/pipeline/denoise/cbm3d.h"
+#include "vitrine/pipeline/denoise/noise.h"
 
 #include <opencv2/core.hpp>
 #include <opencv2/photo.hpp>
@@ -83,7 +84,7 @@ double seconds(std::chrono::steady_clock::time_point t0) {
 }
 
 int quality(const std::string& data, int threads) {
-    std::printf("image      sigma  noisy_dB  cbm3d_dB  basic_dB  seconds\n");
+    std::printf("image      sigma  noisy_dB  cbm3d_dB  basic_dB  seconds  sigma_estimate\n");
     for (const char* name : {"camera", "astronaut"}) {
         auto img = readImage(data + "/" + name + ".png");
         if (!img) {
@@ -103,8 +104,9 @@ int quality(const std::string& data, int threads) {
             s.wienerStep = false;
             auto basic = denoiseCbm3d(noisy, s);
             if (!out || !basic) return 2;
-            std::printf("%-10s %5.0f  %8.2f  %8.2f  %8.2f  %7.2f\n", name, sigma, psnr(noisy, clean), psnr(out->image, clean),
-                        psnr(basic->image, clean), t);
+            auto est = estimateNoiseSigma(noisy);
+            std::printf("%-10s %5.0f  %8.2f  %8.2f  %8.2f  %7.2f  %14.2f\n", name, sigma, psnr(noisy, clean), psnr(out->image, clean),
+                        psnr(basic->image, clean), t, est ? *est : -1.0);
         }
     }
     return 0;
