@@ -2,6 +2,7 @@
 #include "args.h"
 #include "command.h"
 
+#include "vitrine/colour.h"
 #include "vitrine/mesh_readers.h"
 #include "vitrine/renderer/scene_renderer.h"
 
@@ -21,9 +22,10 @@ Renders MODEL (.glb .gltf .ply .obj .stl) offscreen with Vulkan (lavapipe when t
                           orbit the model's centre: azimuth and elevation in degrees (0,0 looks from +Z
                           towards -Z), DIST in mm; without DIST the model is framed automatically
                           (default: the file's camera 0, else orbit:0,15)
-  --light directional:DX,DY,DZ:LUX[:R,G,B]
-                          a directional light travelling along (DX,DY,DZ), illuminance in lux, linear
-                          colour (repeatable; added to the file's KHR_lights_punctual lights)
+  --light directional:DX,DY,DZ:LUX[:R,G,B|:KELVINK]
+                          a directional light travelling along (DX,DY,DZ), illuminance in lux, and a
+                          linear colour or a colour temperature such as 4000K (repeatable; added to the
+                          file's KHR_lights_punctual lights)
   --env none|uniform:R,G,B|FILE.hdr|FILE.exr
                           environment: black, a uniform radiance, or an equirectangular map
   --env-intensity X       multiplies the environment (default 1)
@@ -31,7 +33,10 @@ Renders MODEL (.glb .gltf .ply .obj .stl) offscreen with Vulkan (lavapipe when t
   --tonemap calibrated|neutral|aces
                           calibrated (default): exact IEC 61966-2-1 sRGB of clamp(2^EV * radiance), no
                           curve. neutral: Khronos PBR Neutral. aces: ACES filmic (Hill's fit)
-  --exposure STOPS        output = 2^STOPS * radiance (default 0)
+  --exposure STOPS        output = 2^STOPS * radiance (default 0); with a camera, exposure compensation
+  --camera-exposure N,T,ISO
+                          a physical camera: f-number, shutter time in seconds (or 1/125), ISO;
+                          output = 2^STOPS * L / (1.2 * 2^EV100), EV100 = log2(N^2/T) - log2(ISO/100)
   --format png8|png16|exr pixel format (default png8; exr is linear 2^STOPS * radiance, no tone curve)
   --units mm|cm|m         units of a PLY/OBJ/STL model (default mm; glTF is always metres)
 
@@ -82,7 +87,13 @@ Result<render::DirectionalLightSpec> parseLight(const std::string& text) {
     if (glm::length(l.direction) < 1e-9f) return makeError("--light: the direction must not be zero");
     if (*lux < 0) return makeError("--light: illuminance must be >= 0 lux");
     l.lux = float(*lux);
-    if (parts.size() == 4) {
+    if (parts.size() == 4 && !parts[3].empty() && (parts[3].back() == 'K' || parts[3].back() == 'k')) {
+        auto k = parseNumber(parts[3].substr(0, parts[3].size() - 1), "--light colour temperature");
+        if (!k) return k.error();
+        if (*k < 1000 || *k > 40000) return makeError("--light: colour temperature must be within 1000K..40000K");
+        const auto rgb = colour::cctToLinearSrgb(*k);
+        l.color = glm::vec3(float(rgb[0]), float(rgb[1]), float(rgb[2]));
+    } else if (parts.size() == 4) {
         auto c = parseNumberList(parts[3], "--light colour", 3);
         if (!c) return c.error();
         for (double x : *c)
@@ -153,6 +164,30 @@ Result<render::RenderSettings> parseSettings(const ParsedArgs& a) {
         if (*x < -30 || *x > 30) return makeError("--exposure must be within [-30, 30] stops");
         s.exposureStops = float(*x);
     }
+    if (auto c = a.get("--camera-exposure")) {
+        const auto f = split(*c, ',');
+        if (f.size() != 3) return makeError("--camera-exposure: expected N,T,ISO (e.g. 8,1/125,100), got '" + *c + "'");
+        render::PhysicalCamera cam;
+        auto n = parseNumber(f[0], "--camera-exposure f-number");
+        if (!n) return n.error();
+        double t = 0;
+        if (f[1].rfind("1/", 0) == 0) {
+            auto d = parseNumber(f[1].substr(2), "--camera-exposure shutter");
+            if (!d) return d.error();
+            t = *d > 0 ? 1.0 / *d : 0;
+        } else {
+            auto d = parseNumber(f[1], "--camera-exposure shutter");
+            if (!d) return d.error();
+            t = *d;
+        }
+        auto iso = parseNumber(f[2], "--camera-exposure ISO");
+        if (!iso) return iso.error();
+        if (*n <= 0 || t <= 0 || *iso <= 0) return makeError("--camera-exposure: f-number, shutter and ISO must be > 0");
+        cam.aperture = float(*n);
+        cam.shutterSeconds = float(t);
+        cam.iso = float(*iso);
+        s.physicalCamera = cam;
+    }
     if (auto f = a.get("--format")) {
         if (*f == "png8") s.format = render::OutputFormat::Png8;
         else if (*f == "png16") s.format = render::OutputFormat::Png16;
@@ -165,7 +200,7 @@ Result<render::RenderSettings> parseSettings(const ParsedArgs& a) {
 int run(std::span<const std::string> args) {
     static const OptionSpec spec[] = {{"--out"},      {"--size"},          {"--camera"},        {"--light", true, true},
                                       {"--env"},      {"--env-intensity"}, {"--env-rotation"},  {"--tonemap"},
-                                      {"--exposure"}, {"--format"},        {"--units"}};
+                                      {"--exposure"}, {"--format"},        {"--units"}, {"--camera-exposure"}};
     auto parsed = parseArgs(args, spec);
     if (!parsed) {
         std::fprintf(stderr, "vitrine render: %s (see vitrine render --help)\n", parsed.message().c_str());

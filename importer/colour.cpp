@@ -1,5 +1,6 @@
 #include "vitrine/colour.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -89,6 +90,18 @@ Vec3 labD50ToLinearSrgb(const Vec3& lab) {
 }
 Vec3 linearSrgbToLabD50(const Vec3& rgb) {
     return xyzToLab(adaptBradford(linearSrgbToXyz(rgb), kWhiteD65, kWhiteD50), kWhiteD50);
+}
+
+Vec3 cctToLinearSrgb(double kelvin) {
+    const double T = std::clamp(kelvin, 1667.0, 25000.0);
+    const double t = 1e3 / T, t2 = t * t, t3 = t2 * t;
+    const double x = T <= 4000.0 ? -0.2661239 * t3 - 0.2343589 * t2 + 0.8776956 * t + 0.179910
+                                 : -3.0258469 * t3 + 2.1070379 * t2 + 0.2226347 * t + 0.240390;
+    const double x2 = x * x, x3 = x2 * x;
+    const double y = T <= 2222.0   ? -1.1063814 * x3 - 1.34811020 * x2 + 2.18555832 * x - 0.20219683
+                     : T <= 4000.0 ? -0.9549476 * x3 - 1.37418593 * x2 + 2.09137015 * x - 0.16748867
+                                   : 3.0817580 * x3 - 5.87338670 * x2 + 3.75112997 * x - 0.37001483;
+    return xyzToLinearSrgb({x / y, 1.0, (1.0 - x - y) / y}); // Y = 1
 }
 
 double deltaE2000(const Vec3& lab1, const Vec3& lab2) {

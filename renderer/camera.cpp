@@ -15,6 +15,15 @@ glm::mat4 flipY(glm::mat4 p) {
 
 } // namespace
 
+float PhysicalCamera::ev100() const {
+    return std::log2(aperture * aperture / shutterSeconds) - std::log2(iso / 100.0f);
+}
+
+float exposureScale(const RenderSettings& s) {
+    const float comp = std::exp2(s.exposureStops);
+    return s.physicalCamera ? comp / (1.2f * std::exp2(s.physicalCamera->ev100())) : comp;
+}
+
 SceneFraming framingOf(const asset::Scene& scene) {
     SceneFraming f;
     f.sourcePath = scene.sourcePath;

@@ -174,7 +174,7 @@ gpu::FrameUniforms SceneRenderer::Impl::frameUniformsFor(const RenderSettings& s
                       environment.mode == gpu::kEnvMap ? float(envMap.mipLevels) : 1.0f);
     u.envColor = glm::vec4(environment.uniformRadiance, 1.0f);
     for (int k = 0; k < 9; ++k) u.sh[k] = glm::vec4(environment.sh[size_t(k)], 0.0f);
-    u.outputParams = glm::vec4(std::exp2(settings.exposureStops), 0.0f, 0.0f, 0.0f);
+    u.outputParams = glm::vec4(exposureScale(settings), 0.0f, 0.0f, 0.0f);
     std::vector<gpu::GpuLight> lights = sceneLights;
     for (const auto& l : settings.lights) {
         gpu::GpuLight g{};
@@ -269,7 +269,7 @@ void SceneRenderer::Impl::recordOutput(VkCommandBuffer cmd, VkDescriptorSet hdrS
     if (settings.format == OutputFormat::Exr) mode = gpu::kToneLinear;
     else if (settings.toneMapping == ToneMapping::Neutral) mode = gpu::kToneNeutral;
     else if (settings.toneMapping == ToneMapping::Aces) mode = gpu::kToneAces;
-    const glm::vec4 push(std::exp2(settings.exposureStops), float(mode), 0.0f, 0.0f);
+    const glm::vec4 push(exposureScale(settings), float(mode), 0.0f, 0.0f);
     vkCmdPushConstants(cmd, tonemapPipelineLayout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof push, &push);
     vkCmdDraw(cmd, 3, 1, 0, 0);
     vkCmdEndRendering(cmd);

@@ -48,3 +48,15 @@ TEST(Colour, labRoundTripsThroughLinearSrgb) {
         EXPECT_LT(deltaE2000(lab, back), 1e-6);
     }
 }
+
+TEST(Colour, correlatedColourTemperatureHasUnitLuminanceAndTheRightHue) {
+    for (double k : {2700.0, 4000.0, 6504.0, 10000.0}) {
+        const Vec3 rgb = cctToLinearSrgb(k);
+        EXPECT_NEAR(linearSrgbToXyz(rgb)[1], 1.0, 1e-9) << k;
+    }
+    const Vec3 warm = cctToLinearSrgb(2700), d65 = cctToLinearSrgb(6504), cool = cctToLinearSrgb(10000);
+    EXPECT_GT(warm[0], warm[2] * 2.0);   // incandescent: red well above blue
+    EXPECT_GT(cool[2], cool[0]);         // north sky: blue above red
+    // 6504 K lies 0.003 from D65 (the daylight locus is above the Planckian locus): near-neutral.
+    EXPECT_LT(deltaE2000(linearSrgbToLabD50(d65), linearSrgbToLabD50({1, 1, 1})), 3.0);
+}

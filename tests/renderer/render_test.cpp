@@ -124,6 +124,17 @@ TEST_F(RenderTest, oneStopOfExposureDoublesTheRadiance) {
     EXPECT_EQ(u8(img, 56, 8, 0), 255); // 1.4 clamps in calibrated mode
 }
 
+TEST_F(RenderTest, physicalCameraExposureFollowsEv100) {
+    // f/4, 1/60 s, ISO 200: EV100 = log2(16 * 60) - 1 = 8.907; full scale at 1.2 * 2^EV100 = 576 cd/m².
+    RenderSettings s = headOn(64, 16, 3.14159265f * 400.0f); // white patch: 400 cd/m²
+    s.physicalCamera = PhysicalCamera{4.0f, 1.0f / 60.0f, 200.0f};
+    EXPECT_NEAR(s.physicalCamera->ev100(), std::log2(16.0 * 60.0) - 1.0, 1e-5);
+    const ImageData img = render(patches({1.0f, 0.5f, 0.25f, 0.1f}), s);
+    const double scale = 1.0 / (1.2 * std::exp2(std::log2(16.0 * 60.0) - 1.0));
+    EXPECT_NEAR(u8(img, 8, 8, 0), expected8(400.0 * scale), 1);
+    EXPECT_NEAR(u8(img, 24, 8, 0), expected8(200.0 * scale), 1);
+}
+
 TEST_F(RenderTest, lambertianSphereInUniformEnvironmentReflectsAlbedoTimesRadiance) {
     asset::Scene s;
     test::addObject(s, test::uvSphere(50.0f, glm::vec3(0)), test::lambertian(glm::vec3(0.6f)));

@@ -36,6 +36,12 @@ Vec3 labToXyz(const Vec3& lab, const Vec3& white);
 Vec3 labD50ToLinearSrgb(const Vec3& lab);
 Vec3 linearSrgbToLabD50(const Vec3& rgb);
 
+// Colour of a blackbody of correlated colour temperature `kelvin` (1667 K .. 25000 K; clamped), as linear
+// sRGB scaled to luminance Y = 1, so that a light's photometric intensity is unchanged by its colour.
+// Chromaticity from the cubic-spline fit of the Planckian locus (Kim et al. 2002, US patent 7024034,
+// as in Wikipedia's "Planckian locus"); the seed's lights are 4000 K.
+Vec3 cctToLinearSrgb(double kelvin);
+
 // CIEDE2000 colour difference (Sharma, Wu & Dalal 2005, Eqs. 1-20), kL = kC = kH = 1.
 double deltaE2000(const Vec3& lab1, const Vec3& lab2);
 

@@ -35,6 +35,16 @@ struct EnvironmentSpec {
     float rotationDeg = 0.0f;          // about +Y
 };
 
+// A physical camera's exposure (Lagarde & de Rousiers 2014, "Moving Frostbite to PBR" §5.1):
+// EV100 = log2(N^2 / t) - log2(S / 100), and the saturation-based sensor response maps luminance L (cd/m²,
+// which is the renderer's radiance unit) to 1.2 * 2^EV100 at full scale: value = L / (1.2 * 2^EV100).
+struct PhysicalCamera {
+    float aperture = 16.0f;        // f-number N
+    float shutterSeconds = 0.01f;  // t
+    float iso = 100.0f;            // S
+    float ev100() const;
+};
+
 struct RenderSettings {
     int width = 1280;
     int height = 960;
@@ -42,7 +52,8 @@ struct RenderSettings {
     std::vector<DirectionalLightSpec> lights; // in addition to the file's KHR_lights_punctual
     EnvironmentSpec environment;
     ToneMapping toneMapping = ToneMapping::Calibrated;
-    float exposureStops = 0.0f;               // output = 2^stops * radiance
+    float exposureStops = 0.0f;               // output = 2^stops * radiance (compensation with a camera)
+    std::optional<PhysicalCamera> physicalCamera; // when set: output = 2^stops * L / (1.2 * 2^EV100)
     OutputFormat format = OutputFormat::Png8;
 };
 
@@ -56,5 +67,8 @@ inline constexpr float kDefaultAmbient = 0.25f;
 inline constexpr float kDefaultAlbedo = 0.6f;
 
 inline constexpr int kMaxRenderSide = 16384;
+
+// The factor between scene radiance and the output value (before tone mapping).
+float exposureScale(const RenderSettings& settings);
 
 } // namespace vitrine::render
