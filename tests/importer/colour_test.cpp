@@ -57,6 +57,18 @@ TEST(Colour, correlatedColourTemperatureHasUnitLuminanceAndTheRightHue) {
     const Vec3 warm = cctToLinearSrgb(2700), d65 = cctToLinearSrgb(6504), cool = cctToLinearSrgb(10000);
     EXPECT_GT(warm[0], warm[2] * 2.0);   // incandescent: red well above blue
     EXPECT_GT(cool[2], cool[0]);         // north sky: blue above red
-    // 6504 K lies 0.003 from D65 (the daylight locus is above the Planckian locus): near-neutral.
-    EXPECT_LT(deltaE2000(linearSrgbToLabD50(d65), linearSrgbToLabD50({1, 1, 1})), 3.0);
+    (void)d65;
+    // CIE illuminant A is a 2856 K blackbody: x = 0.44757, y = 0.40745 (CIE 15:2004 Table T.3); a 6500 K
+    // blackbody sits at (0.3135, 0.3237), below D65 (0.3127, 0.3290), as the daylight locus lies above.
+    auto xy = [](const Vec3& rgb) {
+        const Vec3 XYZ = linearSrgbToXyz(rgb);
+        const double sum = XYZ[0] + XYZ[1] + XYZ[2];
+        return std::pair{XYZ[0] / sum, XYZ[1] / sum};
+    };
+    const auto [ax, ay] = xy(cctToLinearSrgb(2856));
+    EXPECT_NEAR(ax, 0.44757, 1e-3);
+    EXPECT_NEAR(ay, 0.40745, 1e-3);
+    const auto [bx, by] = xy(cctToLinearSrgb(6500));
+    EXPECT_NEAR(bx, 0.3135, 1e-3);
+    EXPECT_NEAR(by, 0.3237, 1e-3);
 }
