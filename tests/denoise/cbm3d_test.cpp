@@ -198,3 +198,44 @@ TEST(Cbm3d, profilesFollowTheSnr) {
     EXPECT_EQ(cbm3dParams(DenoiseProfile::Medium, 25, 3).wiener.maxGroup, 32);
     EXPECT_FLOAT_EQ(cbm3dParams(DenoiseProfile::Medium, 25, 1).hard.tauMatch, 7500.0f); // [3]: 3 x 2500 in grey
 }
+
+namespace {
+
+// 10-90 % rise distance, pixels, of the G channel across the vertical edge at column `edge` (the
+// first column of the brighter side), averaged over rows y0..y0+rows-1.
+double riseDistance(const ImageData& img, int edge, int y0, int rows) {
+    std::vector<double> p(16, 0.0);
+    for (int i = 0; i < 16; ++i) {
+        for (int y = y0; y < y0 + rows; ++y) p[size_t(i)] += img.get(edge - 8 + i, y, 1);
+        p[size_t(i)] /= rows;
+    }
+    const double lo = (p[0] + p[1] + p[2] + p[3]) / 4, hi = (p[12] + p[13] + p[14] + p[15]) / 4;
+    auto crossing = [&](double level) {
+        for (int i = 0; i + 1 < 16; ++i)
+            if (p[size_t(i)] < level && p[size_t(i + 1)] >= level)
+                return i + (level - p[size_t(i)]) / (p[size_t(i + 1)] - p[size_t(i)]);
+        return 100.0;
+    };
+    return crossing(lo + 0.9 * (hi - lo)) - crossing(lo + 0.1 * (hi - lo));
+}
+
+} // namespace
+
+// Issue 9 "Quality": edges are kept. The surround-to-white edge of the synthetic chart (a one-pixel
+// step, 0.8 px from 10 % to 90 %) with sigma 10 noise stays under 2 px after denoising; a Gaussian
+// blur of 1 px radius would already take it to about 2.6 px.
+TEST(Cbm3d, edgesStaySharp) {
+    const SyntheticChart chart = makeChart(64, 56);
+    DenoiseSettings s;
+    s.sigma = 10.0;
+    auto out = denoiseCbm3d(addGaussianNoise(chart.clean, 10.0, 13u), s);
+    ASSERT_TRUE(out.ok()) << out.message();
+    const auto c = chart.centre(18); // white, bottom-left
+    const int edge = chart.margin;   // its left edge
+    const int y0 = int(c[1]) - 16;
+    const double clean = riseDistance(chart.clean, edge, y0, 32);
+    const double denoised = riseDistance(out->image, edge, y0, 32);
+    std::printf("edge 10-90%% rise: clean %.2f px, denoised %.2f px\n", clean, denoised);
+    EXPECT_LT(clean, 1.0);
+    EXPECT_LT(denoised, 2.0);
+}
