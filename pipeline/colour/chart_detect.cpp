@@ -42,20 +42,16 @@ cv::Mat toDetectorImage(const LinearImage& img) {
     return out;
 }
 
-// Corner patch centres from an outer box, whose corner 0 is at the dark-skin end and which runs
-// towards bluish green, black and white: the patch centres sit at ((c + 0.5)/6, (r + 0.5)/4).
+// Corner patch centres from an outer box whose corner 0 is at the dark-skin end and which runs
+// towards bluish green, black and white. The patch centres sit at ((c + 0.5)/6, (r + 0.5)/4) of the
+// box. chartHomography maps a 6x4 grid with its corners at u in {0, 5}, v in {0, 3}; given the box
+// corners it is the box's own homography in those units, so the corner patches' centres are at
+// u = 5 * 0.5/6 or 5 * 5.5/6 and v = 3 * 0.5/4 or 3 * 3.5/4.
 Result<ChartCorners> cornersFromBox(const std::array<Point2, 4>& box, int w, int h) {
-    ChartCorners unit{{{0, 0}, {5, 0}, {5, 3}, {0, 3}}};
-    // Build the homography unit-box -> box by reusing chartHomography on a scaled frame: map the
-    // box's corners as if they were patch centres of a 6x4 grid, then evaluate at the inset points.
-    std::array<Point2, 4> b = box;
-    auto H = chartHomography(b, w, h, 0, 0.0);
+    auto H = chartHomography(box, w, h, 0, 0.0);
     if (!H) return H.error();
-    // In H's frame the box corners are at u in {0,5}, v in {0,3}; the patch centres of the corner
-    // patches are at u = 5 * 0.5/6 or 5 * 5.5/6, v = 3 * 0.5/4 or 3 * 3.5/4.
     const double u0 = 5 * 0.5 / 6, u1 = 5 * 5.5 / 6, v0 = 3 * 0.5 / 4, v1 = 3 * 3.5 / 4;
-    unit = {H->apply({u0, v0}), H->apply({u1, v0}), H->apply({u1, v1}), H->apply({u0, v1})};
-    return unit;
+    return ChartCorners{H->apply({u0, v0}), H->apply({u1, v0}), H->apply({u1, v1}), H->apply({u0, v1})};
 }
 
 struct Scored {

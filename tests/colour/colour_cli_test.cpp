@@ -109,7 +109,9 @@ TEST(ColourCli, calibrateWritesProfileReportAndOverlayAndApplyCorrectsTheSet) {
         const double de = colour::deltaE2000(colour::linearSrgbToLabD50(mean), ref.labD50[k]);
         sum += de;
         // Cyan (18) lies outside sRGB: the synthetic camera clipped it before the correction saw it.
-        if (k != 17) EXPECT_LT(de, 3.0) << "patch " << k + 1;
+        if (k != 17) {
+            EXPECT_LT(de, 3.0) << "patch " << k + 1;
+        }
     }
     EXPECT_LT(sum / kPatchCount, 1.2) << "mean ΔE00 of the corrected second frame";
 }

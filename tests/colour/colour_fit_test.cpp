@@ -64,7 +64,9 @@ TEST(ColourFit, syntheticPhoneCameraIsCorrectedToUnderOneDeltaE00LeaveOneOut) {
     for (const auto& m : r.scores) EXPECT_GE(m.looMean, r.de00LooMean - 1e-12) << fitMethodName(m.method);
     // Uncorrected (white balance only) must be clearly worse, or the test would not measure anything.
     for (const auto& m : r.scores)
-        if (m.method == FitMethod::WhiteBalance && !m.tone) EXPECT_GT(m.looMean, 3.0);
+        if (m.method == FitMethod::WhiteBalance && !m.tone) {
+            EXPECT_GT(m.looMean, 3.0);
+        }
     EXPECT_EQ(r.reference, "xrite2014");
 }
 
