@@ -145,6 +145,23 @@ void SceneRenderer::Impl::upload(const asset::Scene& scene) {
     asset::Sampler clamp;
     clamp.wrapS = clamp.wrapT = asset::Wrap::ClampToEdge;
     clampSampler = createSampler(ctx, clamp);
+    asset::Sampler latLong; // equirectangular maps wrap around in longitude, not in latitude
+    latLong.wrapS = asset::Wrap::Repeat;
+    latLong.wrapT = asset::Wrap::ClampToEdge;
+    envSampler = createSampler(ctx, latLong);
+    {
+        VkSamplerCreateInfo ci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+        ci.magFilter = ci.minFilter = VK_FILTER_LINEAR; // 2x2 hardware PCF per tap
+        ci.addressModeU = ci.addressModeV = ci.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
+        ci.borderColor = VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE;
+        ci.compareEnable = VK_TRUE;
+        ci.compareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
+        VkSampler sampler;
+        VK_CHECK(vkCreateSampler(ctx.device(), &ci, nullptr, &sampler));
+        shadowSampler = vk::UniqueSampler(ctx.device(), sampler);
+    }
+    shadowMap = vk::createImage(ctx, gpu::kShadowMapSize, gpu::kShadowMapSize, kDepthFormat,
+                                VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT, 1, VK_IMAGE_ASPECT_DEPTH_BIT);
     for (const auto& s : scene.samplers) samplers.push_back(createSampler(ctx, s));
     samplers.push_back(createSampler(ctx, asset::Sampler{}));
 
@@ -299,14 +316,15 @@ void SceneRenderer::Impl::createLayouts(size_t materialCount) {
     const VkShaderStageFlags vf = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
     frameLayout = makeLayout({{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, vf, nullptr},
                               {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
-                              {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}});
+                              {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+                              {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}});
     materialLayout = makeLayout({{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
                                  {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, uint32_t(gpu::kTextureSlots), VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}});
     tonemapLayout = makeLayout({{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}});
 
     const uint32_t sets = uint32_t(materialCount) + 1;
     VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, sets},
-                                     {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, uint32_t(materialCount) * gpu::kTextureSlots + 2}};
+                                     {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, uint32_t(materialCount) * gpu::kTextureSlots + 3}};
     VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pci.maxSets = sets;
     pci.poolSizeCount = 2;
@@ -322,10 +340,11 @@ void SceneRenderer::Impl::createLayouts(size_t materialCount) {
     ai.pSetLayouts = frameLayout.ptr();
     VK_CHECK(vkAllocateDescriptorSets(d, &ai, &frameSet));
     VkDescriptorBufferInfo bi{frameUniforms.buffer, 0, sizeof(gpu::FrameUniforms)};
-    VkDescriptorImageInfo env{clampSampler, envMap.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    VkDescriptorImageInfo env{envSampler, envMap.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     VkDescriptorImageInfo dfg{clampSampler, dfgLut.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-    VkWriteDescriptorSet w[3]{};
-    for (int i = 0; i < 3; ++i) {
+    VkDescriptorImageInfo shadowInfo{shadowSampler, shadowMap.view, VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL};
+    VkWriteDescriptorSet w[4]{};
+    for (int i = 0; i < 4; ++i) {
         w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
         w[i].dstSet = frameSet;
         w[i].dstBinding = uint32_t(i);
@@ -335,7 +354,8 @@ void SceneRenderer::Impl::createLayouts(size_t materialCount) {
     w[0].pBufferInfo = &bi;
     w[1].pImageInfo = &env;
     w[2].pImageInfo = &dfg;
-    vkUpdateDescriptorSets(d, 3, w, 0, nullptr);
+    w[3].pImageInfo = &shadowInfo;
+    vkUpdateDescriptorSets(d, 4, w, 0, nullptr);
 }
 
 } // namespace vitrine::render

@@ -4,6 +4,8 @@
 #include "vitrine/renderer/vk_check.h"
 #include "vitrine/shaders.h"
 
+#include <glm/gtc/matrix_transform.hpp>
+
 #include <cmath>
 #include <cstring>
 
@@ -17,6 +19,8 @@ struct PipelineDesc {
     VkFormat depthFormat = VK_FORMAT_UNDEFINED;
     bool vertexInput = false;
     bool depthTest = false, depthWrite = false, blend = false;
+    bool depthBias = false; // shadow maps: slope-scaled bias against acne
+    bool positionOnly = false; // the depth-only vertex shader reads only the position
 };
 
 vk::UniquePipeline createPipeline(vk::Context& ctx, const PipelineDesc& d) {
@@ -28,6 +32,7 @@ vk::UniquePipeline createPipeline(vk::Context& ctx, const PipelineDesc& d) {
     stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
     stages[1].module = d.frag;
     stages[1].pName = "main";
+    const bool depthOnly = d.frag == VK_NULL_HANDLE;
 
     VkVertexInputBindingDescription binding{0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
     const VkVertexInputAttributeDescription attrs[] = {
@@ -41,7 +46,7 @@ vk::UniquePipeline createPipeline(vk::Context& ctx, const PipelineDesc& d) {
     if (d.vertexInput) {
         vi.vertexBindingDescriptionCount = 1;
         vi.pVertexBindingDescriptions = &binding;
-        vi.vertexAttributeDescriptionCount = uint32_t(std::size(attrs));
+        vi.vertexAttributeDescriptionCount = d.positionOnly ? 1u : uint32_t(std::size(attrs));
         vi.pVertexAttributeDescriptions = attrs;
     }
     VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
@@ -54,6 +59,11 @@ vk::UniquePipeline createPipeline(vk::Context& ctx, const PipelineDesc& d) {
     rs.cullMode = VK_CULL_MODE_NONE; // dynamic (Vulkan 1.3 core) for mesh pipelines
     rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE; // glTF 2.0 §3.7.2.1
     rs.lineWidth = 1.0f;
+    if (d.depthBias) {
+        rs.depthBiasEnable = VK_TRUE;
+        rs.depthBiasConstantFactor = 1.0f;
+        rs.depthBiasSlopeFactor = 1.5f;
+    }
     VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
     ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
     VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
@@ -72,7 +82,7 @@ vk::UniquePipeline createPipeline(vk::Context& ctx, const PipelineDesc& d) {
         att.alphaBlendOp = VK_BLEND_OP_ADD;
     }
     VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-    cb.attachmentCount = 1;
+    cb.attachmentCount = depthOnly ? 0 : 1;
     cb.pAttachments = &att;
     std::vector<VkDynamicState> dyn = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
     if (d.vertexInput) dyn.push_back(VK_DYNAMIC_STATE_CULL_MODE);
@@ -80,12 +90,12 @@ vk::UniquePipeline createPipeline(vk::Context& ctx, const PipelineDesc& d) {
     dy.dynamicStateCount = uint32_t(dyn.size());
     dy.pDynamicStates = dyn.data();
     VkPipelineRenderingCreateInfo rendering{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
-    rendering.colorAttachmentCount = 1;
+    rendering.colorAttachmentCount = depthOnly ? 0 : 1;
     rendering.pColorAttachmentFormats = &d.colorFormat;
     rendering.depthAttachmentFormat = d.depthFormat;
 
     VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, &rendering};
-    ci.stageCount = 2;
+    ci.stageCount = depthOnly ? 1 : 2;
     ci.pStages = stages;
     ci.pVertexInputState = &vi;
     ci.pInputAssemblyState = &ia;
@@ -127,6 +137,7 @@ VkFormat outputFormat(OutputFormat f) {
 void SceneRenderer::Impl::createPipelines() {
     VkDevice d = ctx.device();
     VkPushConstantRange push{VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof(gpu::DrawPush)};
+    static_assert(sizeof(gpu::DrawPush) <= 128, "lavapipe allows 128 bytes of push constants");
     VkDescriptorSetLayout sets[2] = {frameLayout, materialLayout};
     VkPipelineLayoutCreateInfo li{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
     li.setLayoutCount = 2;
@@ -153,6 +164,9 @@ void SceneRenderer::Impl::createPipelines() {
     sky = createPipeline(ctx, {fullscreen, skyFrag, sceneLayout, hdrFormat, kDepthFormat});
     opaque = createPipeline(ctx, {meshVert, meshFrag, sceneLayout, hdrFormat, kDepthFormat, true, true, true, false});
     blended = createPipeline(ctx, {meshVert, meshFrag, sceneLayout, hdrFormat, kDepthFormat, true, true, false, true});
+    auto shadowVert = vk::createShaderModule(ctx, shaders::spirv("shadow.vert"));
+    shadow = createPipeline(ctx, {shadowVert, VK_NULL_HANDLE, sceneLayout, VK_FORMAT_UNDEFINED, kDepthFormat, true, true, true,
+                                  false, true, true});
 }
 
 VkPipeline SceneRenderer::Impl::tonemapPipeline(VkFormat format) {
@@ -194,8 +208,64 @@ gpu::FrameUniforms SceneRenderer::Impl::frameUniformsFor(const RenderSettings& s
     }
     const size_t n = std::min(lights.size(), size_t(gpu::kMaxLights));
     for (size_t i = 0; i < n; ++i) u.lights[i] = lights[i];
-    u.counts = glm::ivec4(int(n), 0, 0, 0);
+    // The brightest directional light casts the shadow; its map covers the scene's bounding sphere.
+    int shadowLight = -1;
+    for (size_t i = 0; i < n; ++i)
+        if (int(lights[i].positionType.w) == gpu::kLightDirectional &&
+            (shadowLight < 0 || lights[i].colorIntensity.w > lights[size_t(shadowLight)].colorIntensity.w))
+            shadowLight = int(i);
+    u.counts = glm::ivec4(int(n), shadowLight, 0, 0);
+    if (shadowLight >= 0 && !framing.bounds.empty()) {
+        const glm::vec3 centre = framing.bounds.center() * kMmToMetres;
+        const float radius = std::max(0.5f * framing.bounds.diagonal() * kMmToMetres, 1e-6f);
+        const glm::vec3 dir = glm::vec3(lights[size_t(shadowLight)].directionRange);
+        const glm::vec3 up = std::abs(dir.y) > 0.99f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+        const glm::mat4 view = glm::lookAt(centre - dir * (2.0f * radius), centre, up);
+        const glm::mat4 proj = glm::orthoRH_ZO(-radius, radius, -radius, radius, 0.0f, 4.0f * radius);
+        u.shadowViewProj = proj * view;
+        const float texel = 2.0f * radius / float(gpu::kShadowMapSize);
+        u.shadowParams = glm::vec4(texel, 2.5f, 0.5f, 1.0f / float(gpu::kShadowMapSize));
+    }
     return u;
+}
+
+void SceneRenderer::Impl::recordShadows(VkCommandBuffer cmd) const {
+    vk::imageBarrier(cmd, shadowMap.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                     VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                     VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                     VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT,
+                     VK_IMAGE_ASPECT_DEPTH_BIT);
+    VkRenderingAttachmentInfo dep{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+    dep.imageView = shadowMap.view;
+    dep.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+    dep.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+    dep.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    dep.clearValue.depthStencil = {1.0f, 0};
+    const VkExtent2D extent{uint32_t(gpu::kShadowMapSize), uint32_t(gpu::kShadowMapSize)};
+    VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+    ri.renderArea = {{0, 0}, extent};
+    ri.layerCount = 1;
+    ri.pDepthAttachment = &dep;
+    vkCmdBeginRendering(cmd, &ri);
+    setViewport(cmd, extent);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, shadow);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sceneLayout, 0, 1, &frameSet, 0, nullptr);
+    vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE); // scans are often open: both sides cast
+    for (const Draw& draw : draws) {
+        if (materials[size_t(draw.primitive->material)].blend) continue; // blended surfaces cast no shadow
+        gpu::DrawPush push{};
+        push.model = draw.model;
+        vkCmdPushConstants(cmd, sceneLayout, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof push, &push);
+        VkDeviceSize offset = 0;
+        VkBuffer vb = draw.primitive->vertices.buffer;
+        vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
+        vkCmdBindIndexBuffer(cmd, draw.primitive->indices.buffer, 0, VK_INDEX_TYPE_UINT32);
+        vkCmdDrawIndexed(cmd, draw.primitive->indexCount, 1, 0, 0, 0);
+    }
+    vkCmdEndRendering(cmd);
+    vk::imageBarrier(cmd, shadowMap.image, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL,
+                     VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT, VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                     VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
 }
 
 void SceneRenderer::Impl::recordScene(VkCommandBuffer cmd, VkImageView hdr, VkImageView depth, VkExtent2D extent,
@@ -358,6 +428,7 @@ Result<ImageData> SceneRenderer::renderToImage(const RenderSettings& settings, F
                          VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                          VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT,
                          VK_IMAGE_ASPECT_DEPTH_BIT);
+            r.recordShadows(cmd);
             r.recordScene(cmd, hdr.view, depth.view, extent, stats);
             imageBarrier(cmd, hdr.image, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
                          VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,

@@ -45,8 +45,8 @@ struct SceneRenderer::Impl {
     std::vector<GpuMaterial> materials;
     std::map<std::pair<int, bool>, vk::Image> textures; // (image index, sRGB) -> uploaded image
     std::vector<vk::UniqueSampler> samplers;            // one per asset sampler, then the default
-    vk::Image white, flatNormal, envMap, dfgLut;
-    vk::UniqueSampler clampSampler;
+    vk::Image white, flatNormal, envMap, dfgLut, shadowMap;
+    vk::UniqueSampler clampSampler, envSampler, shadowSampler;
     std::vector<Draw> draws;
     std::vector<gpu::GpuLight> sceneLights;
     EnvironmentData environment;
@@ -60,7 +60,7 @@ struct SceneRenderer::Impl {
 
     // Pipelines (scene_renderer.cpp).
     vk::UniquePipelineLayout sceneLayout, tonemapPipelineLayout;
-    vk::UniquePipeline sky, opaque, blended;
+    vk::UniquePipeline sky, opaque, blended, shadow;
     std::map<VkFormat, vk::UniquePipeline> tonemap;
     VkFormat hdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
     static constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
@@ -70,6 +70,8 @@ struct SceneRenderer::Impl {
     void createPipelines();
     VkPipeline tonemapPipeline(VkFormat format);
     gpu::FrameUniforms frameUniformsFor(const RenderSettings& settings, const CameraState& cam) const;
+    // Renders the shadow map (cleared when no light casts) and leaves it ready for sampling.
+    void recordShadows(VkCommandBuffer cmd) const;
     // Records sky + meshes into hdr/depth (both must be in attachment layouts).
     void recordScene(VkCommandBuffer cmd, VkImageView hdr, VkImageView depth, VkExtent2D extent, FrameStats* stats) const;
     void recordOutput(VkCommandBuffer cmd, VkDescriptorSet hdrSet, VkImageView target, VkFormat format, VkExtent2D extent,

@@ -14,10 +14,12 @@
 #include "environment.glsl"
 #include "lights.glsl"
 #include "material.glsl"
+#include "shadows.glsl"
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 layout(set = 0, binding = 1) uniform sampler2D envMap;
 layout(set = 0, binding = 2) uniform sampler2D dfgLut; // (NoV, perceptual roughness) -> (A, B)
+layout(set = 0, binding = 3) uniform sampler2DShadow shadowMap;
 layout(set = 1, binding = 0) uniform Material { MaterialUniforms material; };
 layout(set = 1, binding = 1) uniform sampler2D textures[kTextureSlots];
 
@@ -110,6 +112,7 @@ void main() {
     for (int i = 0; i < frame.counts.x; ++i) {
         vec3 L;
         vec3 E = lightIlluminance(frame.lights[i], inWorldPos, L);
+        if (i == frame.counts.y) E *= shadowVisibility(shadowMap, frame.shadowViewProj, frame.shadowParams, inWorldPos, normalize(inNormal) * (gl_FrontFacing ? 1.0 : -1.0), L);
         color += evaluateBsdfCompensated(s, L, energyCompensation) * E;
     }
 

@@ -56,7 +56,9 @@ struct FrameUniforms {
     vec4 envColor;        // uniform environment radiance (rgb)
     vec4 sh[9];           // diffuse irradiance / pi as 9 SH coefficients (Ramamoorthi & Hanrahan 2001)
     vec4 outputParams;    // x exposure scale 2^EV, y tone mapping mode
-    ivec4 counts;         // x light count
+    ivec4 counts;         // x light count, y index of the shadow-casting light (-1: none)
+    mat4 shadowViewProj;  // world (m) -> the shadow map's clip space
+    vec4 shadowParams;    // x texel size (m), y filter radius (texels), z normal offset (texels), w 1/size
     GpuLight lights[kMaxLights];
 };
 
@@ -70,6 +72,8 @@ struct MaterialUniforms {
     // Per texture slot: uv' = (dot(row0.xyz, (u,v,1)), dot(row1.xyz, (u,v,1))); row0.w = UV set, row1.w = 1 if bound.
     vec4 uvTransform[2 * kTextureSlots];
 };
+
+VITRINE_CONST kShadowMapSize = 2048;
 
 struct DrawPush {
     mat4 model;         // object -> world (m)

@@ -135,6 +135,22 @@ TEST_F(RenderTest, physicalCameraExposureFollowsEv100) {
     EXPECT_NEAR(u8(img, 24, 8, 0), expected8(200.0 * scale), 1);
 }
 
+TEST_F(RenderTest, directionalLightCastsTheOccludersShadow) {
+    // A 40 mm quad 100 mm above a grey floor, light travelling along (0.5, 0, -1): the shadow falls
+    // 50 mm to +X. Seen from above (orthographic): shadowed floor is black (no ambient), lit floor has
+    // radiance albedo * cos(theta) = 0.5 / sqrt(1.25).
+    asset::Scene s;
+    test::addObject(s, test::quad(400.0f, glm::vec3(0)), test::lambertian(glm::vec3(0.5f)));
+    test::addObject(s, test::quad(40.0f, glm::vec3(0, 0, 100.0f)), test::lambertian(glm::vec3(0.9f)));
+    test::addOrthoCamera(s, 100.0f);
+    RenderSettings r = headOn(200, 200);
+    r.lights[0].direction = glm::vec3(0.5f, 0.0f, -1.0f);
+    const ImageData img = render(s, r); // 1 px per mm, x from -100 to 100
+    EXPECT_LE(u8(img, 150, 100, 1), 2) << "inside the shadow";
+    EXPECT_NEAR(u8(img, 40, 100, 1), expected8(0.5 / std::sqrt(1.25)), 1) << "lit floor";
+    EXPECT_NEAR(u8(img, 150, 40, 1), expected8(0.5 / std::sqrt(1.25)), 1) << "beside the shadow";
+}
+
 TEST_F(RenderTest, lambertianSphereInUniformEnvironmentReflectsAlbedoTimesRadiance) {
     asset::Scene s;
     test::addObject(s, test::uvSphere(50.0f, glm::vec3(0)), test::lambertian(glm::vec3(0.6f)));
