@@ -1,0 +1,168 @@
+// The derived-models stage (derive.h): budgets, decimation, deviation, package and report.
+#include "vitrine/pipeline/derive/derive.h"
+
+#include "vitrine/atomic_file.h"
+#include "vitrine/gltf_writer.h"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <optional>
+
+namespace vitrine::pipeline::derive {
+namespace {
+
+using nlohmann::json;
+
+std::optional<json> readJson(const std::filesystem::path& path) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
+    auto bytes = readFile(path, size_t(64) << 20);
+    if (!bytes) return std::nullopt;
+    json j = json::parse(bytes->begin(), bytes->end(), nullptr, false);
+    if (j.is_discarded() || !j.is_object()) return std::nullopt;
+    return j;
+}
+
+// master.classification.recommendations (the master's own classification), else the input's.
+std::optional<size_t> recommendation(const json& report, const std::string& lod) {
+    const std::string key = lod + "_triangles";
+    for (const json* c : {report.contains("master") && report["master"].is_object() && report["master"].contains("classification")
+                              ? &report["master"]["classification"]
+                              : nullptr,
+                          report.contains("classification") ? &report["classification"] : nullptr}) {
+        if (!c || !c->is_object() || !c->contains("recommendations")) continue;
+        const json& r = (*c)["recommendations"];
+        if (r.is_object() && r.contains(key) && r[key].is_number_unsigned() && r[key].get<size_t>() > 0) return r[key].get<size_t>();
+    }
+    return std::nullopt;
+}
+
+} // namespace
+
+Result<DeriveResult> deriveModels(const std::filesystem::path& masterPath, const std::filesystem::path& dir, const DeriveSettings& s,
+                                  const ProgressFn& progress) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (s.method == Method::Quad)
+        return makeError("--method quad: quad-dominant remeshing (Instant Field-Aligned Meshes) is not implemented yet");
+    if (s.lods.empty()) return makeError("derive: no level of detail requested");
+    auto scene = readScene(masterPath, s.read);
+    if (!scene) return scene.error();
+    auto mesh = master::meshFromScene(*scene);
+    if (!mesh) return makeError(masterPath.string() + ": " + mesh.message());
+    DeriveResult r;
+    r.masterPath = masterPath.string();
+    r.masterVertices = mesh->positions.size();
+    r.masterTriangles = mesh->faces.size();
+
+    std::optional<json> report = readJson(dir / "report.json");
+    if (!report) report = readJson(masterPath.parent_path() / "report.json");
+    for (size_t i = 0; i < s.lods.size(); ++i) {
+        LodResult lod;
+        lod.spec = s.lods[i];
+        if (lod.spec.triangles > 0) {
+            lod.budgetSource = "explicit";
+        } else if (auto rec = report ? recommendation(*report, lod.spec.name) : std::nullopt) {
+            lod.spec.triangles = *rec, lod.budgetSource = "recommendation";
+        } else if (lod.spec.name == "mid" || lod.spec.name == "low") {
+            lod.spec.triangles = std::max<size_t>(4, r.masterTriangles / (lod.spec.name == "mid" ? 10 : 100));
+            lod.budgetSource = "fraction";
+        } else {
+            return makeError("derive: level '" + lod.spec.name + "' needs a triangle count (NAME:N)");
+        }
+        lod.spec.triangles = std::min(lod.spec.triangles, r.masterTriangles);
+        if (progress) progress("derive " + lod.spec.name, 0.0);
+        DecimateSettings ds = s.decimate;
+        ds.targetTriangles = lod.spec.triangles;
+        auto dec = decimate(*mesh, ds, &lod.decimate);
+        if (!dec) return makeError(masterPath.string() + ": " + dec.message());
+        lod.mesh = std::move(*dec);
+        if (progress) progress("derive " + lod.spec.name, 0.5);
+        auto dev = measureDeviation(*mesh, lod.mesh, s.deviation);
+        if (!dev) return makeError(masterPath.string() + ": " + dev.message());
+        lod.deviation = std::move(*dev);
+        lod.colourRangeMm = deviationColourRange(lod.deviation, s.colourRangeMm, s.sigmaClamp);
+        if (progress) progress("derive " + lod.spec.name, 1.0);
+        r.lods.push_back(std::move(lod));
+    }
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return r;
+}
+
+std::string derivedReportJson(const DeriveResult& r, const DeriveSettings& s) {
+    json j;
+    j["method"] = s.method == Method::Decimate ? "decimate" : "quad";
+    j["master"] = {{"path", r.masterPath}, {"vertices", r.masterVertices}, {"triangles", r.masterTriangles}};
+    j["deviation_colour"] = {{"file_suffix", "_deviation.glb"}, {"attribute", "COLOR_0"}, {"scale", "blue (-range) / white (0) / red (+range)"},
+                             {"range", s.colourRangeMm > 0 ? "fixed" : "sigma_clamp"}, {"sigma_clamp", s.sigmaClamp}};
+    j["settings"] = {{"boundary_weight", s.decimate.boundaryWeight}, {"feature_weight", s.decimate.featureWeight},
+                     {"feature_angle_deg", s.decimate.featureAngleDeg}, {"seam_weight", s.decimate.seamWeight},
+                     {"seam_delta_e00", s.decimate.seamDeltaE}, {"max_normal_rotation_deg", s.decimate.maxNormalRotationDeg},
+                     {"min_triangle_quality", s.decimate.minTriangleQuality}, {"tip_angle_defect_rad", s.decimate.tipAngleDefect},
+                     {"deviation_samples_per_surface", s.deviation.samplesPerSurface}, {"deviation_seed", s.deviation.seed}};
+    json lods = json::array();
+    for (const LodResult& l : r.lods) {
+        const DecimateReport& d = l.decimate;
+        lods.push_back({{"name", l.spec.name},
+                        {"file", "derived/" + l.spec.name + ".glb"},
+                        {"deviation_file", "derived/" + l.spec.name + "_deviation.glb"},
+                        {"target_triangles", l.spec.triangles},
+                        {"budget_source", l.budgetSource},
+                        {"triangles", l.mesh.faces.size()},
+                        {"vertices", l.mesh.positions.size()},
+                        {"reached_budget", d.reachedBudget},
+                        {"decimate", {{"collapses", d.collapses}, {"refused_link", d.refusedLink}, {"refused_flip", d.refusedFlip},
+                                      {"boundary_edges", d.boundaryEdges}, {"feature_edges", d.featureEdges}, {"seam_edges", d.seamEdges},
+                                      {"locked_vertices", d.lockedVertices}, {"seconds", d.seconds}}},
+                        {"deviation", json::parse(deviationJson(l.deviation))},
+                        {"deviation_colour_range_mm", l.colourRangeMm}});
+    }
+    j["lods"] = lods;
+    j["seconds"] = r.seconds;
+    return j.dump(2);
+}
+
+Result<std::filesystem::path> writeDerivedPackage(const std::filesystem::path& dir, const DeriveResult& r, const DeriveSettings& s) {
+    std::error_code ec;
+    const auto out = dir / "derived";
+    std::filesystem::create_directories(out, ec);
+    if (ec) return makeError(out.string() + ": cannot create the output folder: " + ec.message());
+    auto write = [&](const std::filesystem::path& path, const master::TriMesh& m, const std::string& name) -> Result<void> {
+        asset::Material mat;
+        mat.name = name;
+        mat.metallicFactor = 0.0f;
+        mat.roughnessFactor = 0.8f;
+        asset::Scene scene = asset::sceneFromPrimitive(master::toPrimitive(m), name, r.masterPath);
+        scene.materials.push_back(mat);
+        scene.meshes[0].primitives[0].material = 0;
+        return writeGlb(path, scene);
+    };
+    for (const LodResult& l : r.lods) {
+        if (auto w = write(out / (l.spec.name + ".glb"), l.mesh, l.spec.name); !w) return w.error();
+        const master::TriMesh coloured = deviationColourMesh(l.mesh, l.deviation, l.colourRangeMm);
+        if (auto w = write(out / (l.spec.name + "_deviation.glb"), coloured, l.spec.name + "_deviation"); !w) return w.error();
+    }
+    const json derived = json::parse(derivedReportJson(r, s));
+    const auto merged = dir / "report.json";
+    if (std::filesystem::is_regular_file(merged, ec)) {
+        auto existing = readJson(merged);
+        if (!existing) return makeError(merged.string() + ": exists but is not a JSON object; not overwritten");
+        (*existing)["derived"] = derived;
+        if (existing->contains("outputs") && (*existing)["outputs"].is_array())
+            for (const LodResult& l : r.lods) {
+                for (const std::string& f : {"derived/" + l.spec.name + ".glb", "derived/" + l.spec.name + "_deviation.glb"}) {
+                    bool present = false;
+                    for (const auto& o : (*existing)["outputs"]) present |= o.is_string() && o.get<std::string>() == f;
+                    if (!present) (*existing)["outputs"].push_back(f);
+                }
+            }
+        if (auto w = writeFileAtomically(merged, std::string_view(existing->dump(2) + "\n")); !w) return w.error();
+        return merged;
+    }
+    const auto own = out / "report.json";
+    json j{{"stage", "derive"}, {"units", "mm"}, {"derived", derived}};
+    if (auto w = writeFileAtomically(own, std::string_view(j.dump(2) + "\n")); !w) return w.error();
+    return own;
+}
+
+} // namespace vitrine::pipeline::derive

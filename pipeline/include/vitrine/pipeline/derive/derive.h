@@ -1,0 +1,68 @@
+#pragma once
+// The derived-models stage (DESIGN.md): master -> mid-poly and low-poly LoDs by quadric decimation,
+// each measured against the master (deviation.h). Outputs, in DIR/derived/:
+//   NAME.glb            the LoD (metres, like every glTF; vertex colours kept when the master has them)
+//   NAME_deviation.glb  the same mesh with its per-vertex signed deviation from the master as COLOR_0
+//                       (blue -range .. white 0 .. red +range, linear RGBA), for the viewer
+// and the report: a "derived" section merged into DIR/report.json when that file exists (the master
+// stage's fields are kept untouched), else DIR/derived/report.json. Every file appears atomically;
+// the report is written last.
+// Budgets: explicit (LodSpec::triangles > 0), else the master's report.json recommendations
+// (master.classification.recommendations.{mid,low}_triangles, looked for in DIR/report.json, then next
+// to the master file), else 10 % (mid) and 1 % (low) of the master's triangles; never more than the
+// master has. Quad-dominant remeshing (Method::Quad) is not implemented: an error says so.
+#include "vitrine/mesh_readers.h"
+#include "vitrine/pipeline/derive/decimate.h"
+#include "vitrine/pipeline/derive/deviation.h"
+#include "vitrine/pipeline/progress.h"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace vitrine::pipeline::derive {
+
+struct LodSpec {
+    std::string name;     // file stem: "mid", "low", ...
+    size_t triangles = 0; // 0: default budget
+};
+
+enum class Method { Decimate, Quad };
+
+struct DeriveSettings {
+    MeshReadOptions read;
+    std::vector<LodSpec> lods{{"mid", 0}, {"low", 0}};
+    Method method = Method::Decimate;
+    DecimateSettings decimate; // targetTriangles is set per LoD
+    DeviationSettings deviation;
+    double colourRangeMm = 0;  // deviation colour map range; <= 0: sigmaClamp * sigma of each LoD
+    double sigmaClamp = 2.0;
+};
+
+struct LodResult {
+    LodSpec spec;             // triangles = the budget actually used
+    std::string budgetSource; // "explicit", "recommendation", "fraction"
+    master::TriMesh mesh;
+    DecimateReport decimate;
+    DeviationReport deviation;
+    double colourRangeMm = 0;
+};
+
+struct DeriveResult {
+    std::string masterPath;
+    size_t masterVertices = 0, masterTriangles = 0;
+    std::vector<LodResult> lods;
+    double seconds = 0;
+};
+
+Result<DeriveResult> deriveModels(const std::filesystem::path& masterPath, const std::filesystem::path& dir,
+                                  const DeriveSettings& settings, const ProgressFn& progress = {});
+
+// The "derived" section (JSON text).
+std::string derivedReportJson(const DeriveResult& result, const DeriveSettings& settings);
+
+// Writes the files described above. Returns the path of the report it wrote.
+Result<std::filesystem::path> writeDerivedPackage(const std::filesystem::path& dir, const DeriveResult& result,
+                                                  const DeriveSettings& settings);
+
+} // namespace vitrine::pipeline::derive

@@ -1,0 +1,63 @@
+#pragma once
+// Deviation of a test surface from a reference surface: the seed's Table 12, measured like
+// CloudCompare's cloud-to-mesh (C2M) distance but in both directions.
+//   Samples: every vertex plus `samplesPerSurface` area-uniform random points (fixed seed, so a run
+//   is reproducible) on EACH surface. A sample on the test surface is measured to the closest point
+//   of the reference (AABB tree, pipeline/master/aabb_tree.h); a sample on the reference to the
+//   closest point of the test surface.
+//   Sign: from the closest triangle's face normal (outward for consistently oriented meshes).
+//   Signs are oriented so that positive always means "the test surface lies outside the reference"
+//   (reference samples are negated), so both sample sets pool into one signed distribution.
+//   Figures (mm, and % of the reference's bounding-box diagonal): mean, standard deviation, RMS of
+//   the pooled signed distances; symmetric Hausdorff = the largest |distance| in either direction;
+//   the percentage of pooled samples within mean ± 1 sigma.
+// Bad input: an empty mesh or non-finite coordinates give an error naming `what`.
+#include "vitrine/pipeline/master/tri_mesh.h"
+#include "vitrine/result.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace vitrine::pipeline::derive {
+
+struct DeviationSettings {
+    size_t samplesPerSurface = 200000; // random area-uniform samples on each surface (plus every vertex)
+    std::uint64_t seed = 12345;        // fixed: the same meshes always give the same figures
+};
+
+struct OneSidedDeviation {
+    double mean = 0, stddev = 0, rms = 0, maxAbs = 0; // mm, signed as described above
+    size_t samples = 0;
+};
+
+struct DeviationReport {
+    double mean = 0, stddev = 0, rms = 0;   // pooled signed distances, mm
+    double hausdorff = 0;                   // symmetric Hausdorff, mm
+    double withinOneSigmaPercent = 0;       // % of pooled samples in [mean - sigma, mean + sigma]
+    double diagonal = 0;                    // reference bounding-box diagonal, mm
+    OneSidedDeviation testToReference, referenceToTest;
+    size_t samples = 0;
+    std::vector<float> vertexDeviation;     // per test vertex: signed distance to the reference, mm
+    double seconds = 0;
+    double percentOfDiagonal(double mm) const { return diagonal > 0 ? 100.0 * mm / diagonal : 0.0; }
+};
+
+Result<DeviationReport> measureDeviation(const master::TriMesh& reference, const master::TriMesh& test,
+                                         const DeviationSettings& settings = {});
+
+// Diverging blue-white-red colour map (linear RGBA, for COLOR_0): -range -> blue, 0 -> white,
+// +range -> red, clamped beyond. range <= 0 is treated as 1 mm.
+glm::vec4 deviationColour(double distanceMm, double rangeMm);
+
+// A copy of `test` whose vertex colours are deviationColour(vertexDeviation[i], range). With
+// rangeMm <= 0 the range is k * sigma of the report (k = sigmaClamp), the usual CloudCompare choice.
+master::TriMesh deviationColourMesh(const master::TriMesh& test, const DeviationReport& report, double rangeMm = 0,
+                                    double sigmaClamp = 2.0);
+// The range deviationColourMesh uses for those arguments (mm).
+double deviationColourRange(const DeviationReport& report, double rangeMm = 0, double sigmaClamp = 2.0);
+
+// JSON object with every figure above (no per-vertex arrays), for report.json and `vitrine compare`.
+std::string deviationJson(const DeviationReport& report, int indent = 2);
+
+} // namespace vitrine::pipeline::derive

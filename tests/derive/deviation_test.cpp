@@ -1,0 +1,95 @@
+#include "vitrine/pipeline/derive/deviation.h"
+
+#include "derive_fixtures.h"
+
+#include <gtest/gtest.h>
+
+namespace vitrine::test {
+namespace {
+
+using pipeline::derive::DeviationSettings;
+using pipeline::derive::measureDeviation;
+
+TriMesh offsetAlongNormals(TriMesh m, double d) {
+    for (auto& p : m.positions) p += glm::normalize(p) * d; // icosphere vertex normals are radial
+    return m;
+}
+
+DeviationSettings fast() {
+    DeviationSettings s;
+    s.samplesPerSurface = 20000;
+    return s;
+}
+
+TEST(DeriveDeviation, identicalMeshesGiveZero) {
+    const TriMesh a = icosphere(10.0, 3);
+    auto r = measureDeviation(a, a, fast());
+    ASSERT_TRUE(r.ok()) << r.message();
+    EXPECT_LT(std::abs(r->mean), 1e-9);
+    EXPECT_LT(r->rms, 1e-9);
+    EXPECT_LT(r->hausdorff, 1e-9);
+    EXPECT_EQ(r->samples, 2 * (a.positions.size() + 20000));
+}
+
+TEST(DeriveDeviation, outwardOffsetSphereHasPositiveMeanWithinOnePercent) {
+    const TriMesh ref = icosphere(10.0, 4);
+    auto out = measureDeviation(ref, offsetAlongNormals(ref, 0.1), fast());
+    ASSERT_TRUE(out.ok()) << out.message();
+    EXPECT_NEAR(out->mean, 0.1, 0.001);
+    EXPECT_NEAR(out->rms, 0.1, 0.001);
+    EXPECT_NEAR(out->hausdorff, 0.1, 0.001);
+    EXPECT_LT(out->stddev, 0.001);
+    EXPECT_NEAR(out->percentOfDiagonal(out->mean), 100.0 * out->mean / out->diagonal, 1e-12);
+    // Every vertex of the offset sphere lies 0.1 mm outside.
+    for (float d : out->vertexDeviation) ASSERT_NEAR(d, 0.1, 0.001);
+    auto in = measureDeviation(ref, offsetAlongNormals(ref, -0.1), fast());
+    ASSERT_TRUE(in.ok());
+    EXPECT_NEAR(in->mean, -0.1, 0.001);
+}
+
+TEST(DeriveDeviation, hausdorffOfKnownMeshes) {
+    // Reference: the square [0,10]^2 at z = 0. Test: its left half [0,5]x[0,10] raised to z = 0.5.
+    TriMesh ref;
+    ref.positions = {{0, 0, 0}, {10, 0, 0}, {10, 10, 0}, {0, 10, 0}};
+    ref.faces = {{0, 1, 2}, {0, 2, 3}};
+    TriMesh half;
+    half.positions = {{0, 0, 0.5}, {5, 0, 0.5}, {5, 10, 0.5}, {0, 10, 0.5}};
+    half.faces = {{0, 1, 2}, {0, 2, 3}};
+    auto r = measureDeviation(ref, half, fast());
+    ASSERT_TRUE(r.ok()) << r.message();
+    // The reference's far edge (x = 10) is sqrt(5^2 + 0.5^2) from the half square.
+    EXPECT_NEAR(r->hausdorff, std::sqrt(25.25), 1e-6);
+    EXPECT_NEAR(r->testToReference.maxAbs, 0.5, 1e-9);
+    EXPECT_NEAR(r->testToReference.mean, 0.5, 1e-9); // above the reference, on its normal's side: positive
+    EXPECT_GT(r->withinOneSigmaPercent, 0.0);
+    EXPECT_LE(r->withinOneSigmaPercent, 100.0);
+}
+
+TEST(DeriveDeviation, colourMapIsDivergingAndClamped) {
+    using pipeline::derive::deviationColour;
+    EXPECT_EQ(deviationColour(0.0, 1.0), glm::vec4(1, 1, 1, 1));
+    EXPECT_EQ(deviationColour(1.0, 1.0), glm::vec4(1, 0, 0, 1));
+    EXPECT_EQ(deviationColour(-5.0, 1.0), glm::vec4(0, 0, 1, 1));
+    EXPECT_NEAR(deviationColour(0.5, 1.0).g, 0.5f, 1e-6f);
+    const TriMesh ref = icosphere(10.0, 2);
+    auto r = measureDeviation(ref, offsetAlongNormals(ref, 0.1), fast());
+    ASSERT_TRUE(r.ok());
+    const TriMesh c = pipeline::derive::deviationColourMesh(offsetAlongNormals(ref, 0.1), *r, 0.2);
+    ASSERT_EQ(c.colors.size(), c.positions.size());
+    for (const auto& col : c.colors) ASSERT_NEAR(col.g, 0.5f, 0.01f); // +0.1 of a 0.2 range: half red
+}
+
+TEST(DeriveDeviation, rejectsEmptyAndNonFiniteMeshes) {
+    const TriMesh a = icosphere(10.0, 1);
+    auto r = measureDeviation(a, TriMesh{}, fast());
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.message().find("test mesh"), std::string::npos);
+    TriMesh bad = a;
+    bad.positions[3].y = std::nan("");
+    auto r2 = measureDeviation(bad, a, fast());
+    ASSERT_FALSE(r2.ok());
+    EXPECT_NE(r2.message().find("non-finite"), std::string::npos);
+}
+
+} // namespace
+} // namespace vitrine::test
