@@ -37,6 +37,7 @@ Renders MODEL (.glb .gltf .ply .obj .stl) offscreen with Vulkan (lavapipe when t
   --camera-exposure N,T,ISO
                           a physical camera: f-number, shutter time in seconds (or 1/125), ISO;
                           output = 2^STOPS * L / (1.2 * 2^EV100), EV100 = log2(N^2/T) - log2(ISO/100)
+  --msaa 4|1              multisample anti-aliasing of the scene pass (default 4 where the device has it)
   --format png8|png16|exr pixel format (default png8; exr is linear 2^STOPS * radiance, no tone curve)
   --units mm|cm|m         units of a PLY/OBJ/STL model (default mm; glTF is always metres)
 
@@ -188,6 +189,10 @@ Result<render::RenderSettings> parseSettings(const ParsedArgs& a) {
         cam.iso = float(*iso);
         s.physicalCamera = cam;
     }
+    if (auto m = a.get("--msaa")) {
+        if (*m != "1" && *m != "4") return makeError("--msaa: expected 1 or 4, got '" + *m + "'");
+        s.msaa = *m == "4";
+    }
     if (auto f = a.get("--format")) {
         if (*f == "png8") s.format = render::OutputFormat::Png8;
         else if (*f == "png16") s.format = render::OutputFormat::Png16;
@@ -200,7 +205,7 @@ Result<render::RenderSettings> parseSettings(const ParsedArgs& a) {
 int run(std::span<const std::string> args) {
     static const OptionSpec spec[] = {{"--out"},      {"--size"},          {"--camera"},        {"--light", true, true},
                                       {"--env"},      {"--env-intensity"}, {"--env-rotation"},  {"--tonemap"},
-                                      {"--exposure"}, {"--format"},        {"--units"}, {"--camera-exposure"}};
+                                      {"--exposure"}, {"--format"},        {"--units"}, {"--camera-exposure"}, {"--msaa"}};
     auto parsed = parseArgs(args, spec);
     if (!parsed) {
         std::fprintf(stderr, "vitrine render: %s (see vitrine render --help)\n", parsed.message().c_str());

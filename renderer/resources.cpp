@@ -50,7 +50,7 @@ uint32_t mipCount(uint32_t w, uint32_t h) {
 }
 
 Image createImage(Context& ctx, uint32_t width, uint32_t height, VkFormat format, VkImageUsageFlags usage,
-                  uint32_t mipLevels, VkImageAspectFlags aspect) {
+                  uint32_t mipLevels, VkImageAspectFlags aspect, VkSampleCountFlagBits samples) {
     Image img;
     img.format = format;
     img.extent = {width, height};
@@ -62,7 +62,7 @@ Image createImage(Context& ctx, uint32_t width, uint32_t height, VkFormat format
     ici.extent = {width, height, 1};
     ici.mipLevels = mipLevels;
     ici.arrayLayers = 1;
-    ici.samples = VK_SAMPLE_COUNT_1_BIT;
+    ici.samples = samples;
     ici.tiling = VK_IMAGE_TILING_OPTIMAL;
     ici.usage = usage;
     ici.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;

@@ -17,6 +17,7 @@ struct PipelineDesc {
     VkPipelineLayout layout;
     VkFormat colorFormat;
     VkFormat depthFormat = VK_FORMAT_UNDEFINED;
+    VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
     bool vertexInput = false;
     bool depthTest = false, depthWrite = false, blend = false;
     bool depthBias = false; // shadow maps: slope-scaled bias against acne
@@ -65,7 +66,7 @@ vk::UniquePipeline createPipeline(vk::Context& ctx, const PipelineDesc& d) {
         rs.depthBiasSlopeFactor = 1.5f;
     }
     VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
-    ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+    ms.rasterizationSamples = d.samples;
     VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
     ds.depthTestEnable = d.depthTest;
     ds.depthWriteEnable = d.depthWrite;
@@ -161,12 +162,12 @@ void SceneRenderer::Impl::createPipelines() {
     auto skyFrag = vk::createShaderModule(ctx, shaders::spirv("sky.frag"));
     auto meshVert = vk::createShaderModule(ctx, shaders::spirv("mesh.vert"));
     auto meshFrag = vk::createShaderModule(ctx, shaders::spirv("mesh.frag"));
-    sky = createPipeline(ctx, {fullscreen, skyFrag, sceneLayout, hdrFormat, kDepthFormat});
-    opaque = createPipeline(ctx, {meshVert, meshFrag, sceneLayout, hdrFormat, kDepthFormat, true, true, true, false});
-    blended = createPipeline(ctx, {meshVert, meshFrag, sceneLayout, hdrFormat, kDepthFormat, true, true, false, true});
+    sky = createPipeline(ctx, {fullscreen, skyFrag, sceneLayout, hdrFormat, kDepthFormat, samples});
+    opaque = createPipeline(ctx, {meshVert, meshFrag, sceneLayout, hdrFormat, kDepthFormat, samples, true, true, true, false});
+    blended = createPipeline(ctx, {meshVert, meshFrag, sceneLayout, hdrFormat, kDepthFormat, samples, true, true, false, true});
     auto shadowVert = vk::createShaderModule(ctx, shaders::spirv("shadow.vert"));
-    shadow = createPipeline(ctx, {shadowVert, VK_NULL_HANDLE, sceneLayout, VK_FORMAT_UNDEFINED, kDepthFormat, true, true, true,
-                                  false, true, true});
+    shadow = createPipeline(ctx, {shadowVert, VK_NULL_HANDLE, sceneLayout, VK_FORMAT_UNDEFINED, kDepthFormat,
+                                  VK_SAMPLE_COUNT_1_BIT, true, true, true, false, true, true});
 }
 
 VkPipeline SceneRenderer::Impl::tonemapPipeline(VkFormat format) {
@@ -268,13 +269,19 @@ void SceneRenderer::Impl::recordShadows(VkCommandBuffer cmd) const {
                      VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
 }
 
-void SceneRenderer::Impl::recordScene(VkCommandBuffer cmd, VkImageView hdr, VkImageView depth, VkExtent2D extent,
-                                      FrameStats* stats) const {
+void SceneRenderer::Impl::recordScene(VkCommandBuffer cmd, VkImageView colorView, VkImageView resolve, VkImageView depth,
+                                      VkExtent2D extent, FrameStats* stats) const {
     VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    color.imageView = hdr;
+    color.imageView = colorView;
     color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
     color.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
     color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    if (samples != VK_SAMPLE_COUNT_1_BIT) { // box-filter resolve of the scene radiance (linear light)
+        color.resolveMode = VK_RESOLVE_MODE_AVERAGE_BIT;
+        color.resolveImageView = resolve;
+        color.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+        color.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+    }
     VkRenderingAttachmentInfo dep{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
     dep.imageView = depth;
     dep.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
@@ -363,6 +370,10 @@ Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(vk::Context& ctx, c
     try {
         if (settings.format != OutputFormat::Png8 && supportsBlendedAttachment(ctx, VK_FORMAT_R32G32B32A32_SFLOAT))
             impl->hdrFormat = VK_FORMAT_R32G32B32A32_SFLOAT; // full float precision for 16-bit and EXR output
+        // MSAA 4x where the device has it for both targets (lavapipe: 1x and 4x only, PLATFORM.md).
+        const VkSampleCountFlags counts = ctx.properties().limits.framebufferColorSampleCounts &
+                                          ctx.properties().limits.framebufferDepthSampleCounts;
+        impl->samples = (counts & VK_SAMPLE_COUNT_4_BIT) && settings.msaa ? VK_SAMPLE_COUNT_4_BIT : VK_SAMPLE_COUNT_1_BIT;
         impl->framing = framingOf(scene);
         impl->upload(scene);
         impl->createPipelines();
@@ -390,7 +401,11 @@ Result<ImageData> SceneRenderer::renderToImage(const RenderSettings& settings, F
         vk::Image hdr = vk::createImage(ctx, extent.width, extent.height, r.hdrFormat,
                                         VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
         vk::Image depth = vk::createImage(ctx, extent.width, extent.height, Impl::kDepthFormat,
-                                          VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, 1, VK_IMAGE_ASPECT_DEPTH_BIT);
+                                          VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, 1, VK_IMAGE_ASPECT_DEPTH_BIT, r.samples);
+        vk::Image msaa; // the multisampled colour target, resolved into `hdr`
+        if (r.samples != VK_SAMPLE_COUNT_1_BIT)
+            msaa = vk::createImage(ctx, extent.width, extent.height, r.hdrFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, 1,
+                                   VK_IMAGE_ASPECT_COLOR_BIT, r.samples);
         vk::Image out = vk::createImage(ctx, extent.width, extent.height, outFormat,
                                         VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
         const size_t texel = outFormat == VK_FORMAT_R8G8B8A8_UNORM ? 4 : outFormat == VK_FORMAT_R16G16B16A16_UNORM ? 8 : 16;
@@ -428,8 +443,12 @@ Result<ImageData> SceneRenderer::renderToImage(const RenderSettings& settings, F
                          VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                          VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT,
                          VK_IMAGE_ASPECT_DEPTH_BIT);
+            if (msaa.image)
+                imageBarrier(cmd, msaa.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                             VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                             VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
             r.recordShadows(cmd);
-            r.recordScene(cmd, hdr.view, depth.view, extent, stats);
+            r.recordScene(cmd, msaa.image ? msaa.view.get() : hdr.view.get(), hdr.view, depth.view, extent, stats);
             imageBarrier(cmd, hdr.image, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
                          VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
                          VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);

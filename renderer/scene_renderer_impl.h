@@ -63,6 +63,7 @@ struct SceneRenderer::Impl {
     vk::UniquePipeline sky, opaque, blended, shadow;
     std::map<VkFormat, vk::UniquePipeline> tonemap;
     VkFormat hdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+    VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_4_BIT; // MSAA of the scene pass (4x, or 1x where unsupported)
     static constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 
     void upload(const asset::Scene& scene);
@@ -72,8 +73,10 @@ struct SceneRenderer::Impl {
     gpu::FrameUniforms frameUniformsFor(const RenderSettings& settings, const CameraState& cam) const;
     // Renders the shadow map (cleared when no light casts) and leaves it ready for sampling.
     void recordShadows(VkCommandBuffer cmd) const;
-    // Records sky + meshes into hdr/depth (both must be in attachment layouts).
-    void recordScene(VkCommandBuffer cmd, VkImageView hdr, VkImageView depth, VkExtent2D extent, FrameStats* stats) const;
+    // Records sky + meshes into `color`/`depth` (multisampled when samples > 1, then resolved into
+    // `resolve`; all in attachment layouts).
+    void recordScene(VkCommandBuffer cmd, VkImageView color, VkImageView resolve, VkImageView depth, VkExtent2D extent,
+                     FrameStats* stats) const;
     void recordOutput(VkCommandBuffer cmd, VkDescriptorSet hdrSet, VkImageView target, VkFormat format, VkExtent2D extent,
                       const RenderSettings& settings) const;
 };

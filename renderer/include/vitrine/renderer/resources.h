@@ -31,7 +31,8 @@ struct Image {
 
 uint32_t mipCount(uint32_t width, uint32_t height);
 Image createImage(Context& ctx, uint32_t width, uint32_t height, VkFormat format, VkImageUsageFlags usage,
-                  uint32_t mipLevels = 1, VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT);
+                  uint32_t mipLevels = 1, VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT,
+                  VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT);
 
 // Uploads level 0 from tightly packed `pixels`, then fills the other levels with linear blits (a box-like
 // filter; for sRGB formats the blit filters in linear light, Vulkan spec §20.5 "Image Copies with
