@@ -19,6 +19,7 @@ struct CameraSpec {
     float elevationDeg = 15.0f; // orbit: positive looks down from above
     std::optional<float> distanceMm; // orbit: absent frames the model automatically
     float yfovDeg = 35.0f;     // orbit: vertical field of view
+    std::optional<glm::vec3> targetMm; // orbit: the point orbited (mm); absent: the bounds centre
 };
 
 struct DirectionalLightSpec {
@@ -55,6 +56,7 @@ struct RenderSettings {
     float exposureStops = 0.0f;               // output = 2^stops * radiance (compensation with a camera)
     std::optional<PhysicalCamera> physicalCamera; // when set: output = 2^stops * L / (1.2 * 2^EV100)
     OutputFormat format = OutputFormat::Png8;
+    bool msaa = true;                         // 4x multisampling where the device has it
 };
 
 // The lighting used when neither the file nor the settings bring any light and no environment was
