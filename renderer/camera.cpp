@@ -83,7 +83,7 @@ Result<CameraState> resolveCamera(const SceneFraming& scene, const CameraSpec& s
 
     const asset::Bounds& b = scene.bounds;
     if (b.empty()) return makeError(scene.sourcePath + ": the scene has no geometry to frame");
-    const glm::vec3 centre = b.center() * kMmToMetres;
+    const glm::vec3 centre = (s.targetMm ? *s.targetMm : b.center()) * kMmToMetres;
     const float radius = std::max(0.5f * b.diagonal() * kMmToMetres, 1e-6f);
     const float yfov = glm::radians(s.yfovDeg);
     const float xfov = 2.0f * std::atan(std::tan(yfov / 2.0f) * aspect);
