@@ -3,6 +3,7 @@
 #include "command.h"
 
 #include "vitrine/pipeline/denoise/cbm3d.h"
+#include "vitrine/pipeline/denoise/noise.h"
 #include "vitrine/pipeline/denoise/tiff_output.h"
 
 #include <chrono>
@@ -25,13 +26,17 @@ DIR/<name>.tif, 16 bits per channel, atomically. Run it on the camera's RGB befo
   --profile auto|low|medium|high
                           parameter profile (docs/denoise.md); auto (default) picks it from the SNR,
                           20 log10(255 / sigma): >= 28 dB low, > 16.1 dB medium, else high
+  --noise-report FILE.json
+                          a report of `vitrine noise` (a chart shot of the same session): with a
+                          chart, sigma auto takes its sigma_chart and profile auto its SNR_BW (Y),
+                          same thresholds; without a chart its sigma_estimate
   --threads N             worker threads (default: all cores); the output does not depend on it
 
 Exit codes: 0 all written, 2 bad arguments or an unreadable/unwritable image.
 )";
 
 int run(std::span<const std::string> args) {
-    const std::vector<OptionSpec> spec{{"--out"}, {"--sigma"}, {"--profile"}, {"--threads"}};
+    const std::vector<OptionSpec> spec{{"--out"}, {"--sigma"}, {"--profile"}, {"--threads"}, {"--noise-report"}};
     auto parsed = parseArgs(args, spec);
     if (!parsed) {
         std::fprintf(stderr, "vitrine denoise: %s\n", parsed.message().c_str());
@@ -46,16 +51,29 @@ int run(std::span<const std::string> args) {
     if (!out) return fail("--out DIR is required");
 
     pipeline::denoise::DenoiseSettings settings;
+    std::string sigmaSource = "estimated";
     if (auto s = parsed->get("--sigma"); s && *s != "auto") {
         auto v = parseNumber(*s, "--sigma");
         if (!v) return fail(v.message());
         if (*v < 0 || *v > 255) return fail("--sigma: " + *s + " is not in 0..255 (8-bit units)");
         settings.sigma = *v;
+        sigmaSource = "given";
     }
     if (auto p = parsed->get("--profile")) {
         auto v = pipeline::denoise::parseDenoiseProfile(*p);
         if (!v) return fail("--profile: " + v.message());
         settings.profile = *v;
+    }
+    if (auto r = parsed->get("--noise-report")) {
+        auto saved = pipeline::denoise::readNoiseReport(*r);
+        if (!saved) return fail(saved.message());
+        if (saved->sigma > 255) return fail(*r + ": sigma " + std::to_string(saved->sigma) + " is not in 0..255");
+        if (settings.sigma < 0) {
+            settings.sigma = saved->sigma;
+            sigmaSource = "from " + *r;
+        }
+        if (settings.profile == pipeline::denoise::DenoiseProfile::Auto && saved->chart)
+            settings.profile = pipeline::denoise::profileForSnr(saved->snrBwDb);
     }
     if (auto t = parsed->get("--threads")) {
         auto v = parseInt(*t, "--threads");
@@ -97,7 +115,7 @@ int run(std::span<const std::string> args) {
             continue;
         }
         std::printf("%s -> %s: sigma %.2f (%s), profile %s, %.2f s\n", in.c_str(), target.c_str(), result->sigma,
-                    settings.sigma < 0 ? "estimated" : "given", pipeline::denoise::denoiseProfileName(result->profile).c_str(),
+                    sigmaSource.c_str(), pipeline::denoise::denoiseProfileName(result->profile).c_str(),
                     seconds);
     }
     return status;

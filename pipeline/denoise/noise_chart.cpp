@@ -3,6 +3,8 @@
 // homography from the four corner patches) is the colour stage's (pipeline/colour/chart_geometry.h).
 #include "vitrine/pipeline/denoise/noise.h"
 
+#include "vitrine/atomic_file.h"
+
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -114,7 +116,9 @@ Result<NoiseReport> measureNoise(const ImageData& image, const ChartCorners* cor
         const double n65 = report.greyPatches[2].rms[size_t(c)], n5 = report.greyPatches[3].rms[size_t(c)];
         const double nMid = std::sqrt(0.5 * (n65 * n65 + n5 * n5));
         report.snrBwDb[size_t(c)] = 20.0 * std::log10(range / std::max(nMid, 1e-9));
+        report.nMid[size_t(c)] = nMid;
     }
+    report.sigmaChart = std::sqrt((report.nMid[0] * report.nMid[0] + report.nMid[1] * report.nMid[1] + report.nMid[2] * report.nMid[2]) / 3);
     return report;
 }
 
@@ -127,6 +131,8 @@ std::string noiseReportJson(const NoiseReport& report) {
     if (report.chart) {
         j["noise_percent"] = channels(report.noisePercent);
         j["snr_bw_db"] = channels(report.snrBwDb);
+        j["n_mid"] = channels(report.nMid);
+        j["sigma_chart"] = report.sigmaChart;
         json patches = json::array();
         json snr = json::object();
         for (const auto& p : report.greyPatches) {
@@ -142,6 +148,36 @@ std::string noiseReportJson(const NoiseReport& report) {
         j["snr_bw_db"] = nullptr;
     }
     return j.dump(2) + "\n";
+}
+
+Result<SavedNoise> readNoiseReport(const std::filesystem::path& path) {
+    auto bytes = readFile(path, size_t(16) << 20);
+    if (!bytes) return bytes.error();
+    const auto j = nlohmann::json::parse(bytes->begin(), bytes->end(), nullptr, false);
+    if (j.is_discarded() || !j.is_object()) return makeError(path.string() + ": not a JSON noise report");
+    auto number = [&](const nlohmann::json& v, const std::string& key) -> Result<double> {
+        if (!v.is_number()) return makeError(path.string() + ": '" + key + "' missing or not a number");
+        const double d = v.get<double>();
+        if (!std::isfinite(d) || d < 0) return makeError(path.string() + ": '" + key + "' is not a finite non-negative number");
+        return d;
+    };
+    SavedNoise out;
+    out.chart = j.value("chart", false);
+    if (out.chart) {
+        auto sigma = number(j.value("sigma_chart", nlohmann::json()), "sigma_chart");
+        if (!sigma) return sigma.error();
+        const auto bw = j.value("snr_bw_db", nlohmann::json());
+        auto snr = number(bw.is_object() ? bw.value("Y", nlohmann::json()) : nlohmann::json(), "snr_bw_db.Y");
+        if (!snr) return snr.error();
+        out.sigma = *sigma;
+        out.snrBwDb = *snr;
+    } else {
+        auto sigma = number(j.value("sigma_estimate", nlohmann::json()), "sigma_estimate");
+        if (!sigma) return sigma.error();
+        out.sigma = *sigma;
+        out.snrBwDb = std::nan("");
+    }
+    return out;
 }
 
 } // namespace vitrine::pipeline::denoise

@@ -92,6 +92,19 @@ TEST(NoiseCli, chartReportHasTheMeasuredSigma) {
     EXPECT_TRUE(j["snr_db"].contains("neutral 6.5"));
     EXPECT_TRUE(j["noise_percent"].contains("Y"));
 
+    EXPECT_NEAR(j["sigma_chart"].get<double>(), 4.0, 0.4);
+
+    // The report drives the denoiser: sigma from the chart, profile from SNR_BW (Y).
+    ASSERT_EQ(runVitrine("denoise " + (dir / "chart.tif").string() + " --out " + (dir / "out").string() + " --noise-report " +
+                             (dir / "noise.json").string(), &out), 0) << out;
+    EXPECT_NE(out.find("noise.json"), std::string::npos) << out;
+    EXPECT_NE(out.find("profile low"), std::string::npos) << out; // SNR_BW ~ 30 dB at sigma 4
+    EXPECT_TRUE(fs::exists(dir / "out" / "chart.tif"));
+    test::writeText(dir / "bad.json", "{\"chart\": true, \"sigma_chart\": \"x\"}");
+    EXPECT_EQ(runVitrine("denoise " + (dir / "chart.tif").string() + " --out " + (dir / "out").string() + " --noise-report " +
+                             (dir / "bad.json").string(), &out), 2);
+    EXPECT_NE(out.find("sigma_chart"), std::string::npos) << out;
+
     EXPECT_EQ(runVitrine("noise " + (dir / "chart.tif").string() + " --corners 1,2,3", &out), 2);
     EXPECT_EQ(runVitrine("noise " + (dir / "chart.tif").string() + " --corners 0,0,1e6,0,1e6,1e6,0,1e6", &out), 2);
     EXPECT_EQ(runVitrine("noise", &out), 2);

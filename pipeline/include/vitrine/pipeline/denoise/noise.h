@@ -8,6 +8,7 @@
 #include "vitrine/result.h"
 
 #include <array>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -48,6 +49,8 @@ struct NoiseReport {
     std::array<double, 4> snrBwDb{};   // seed Eq. 6: 20 log10((S_white - S_black) / N_mid), N_mid = RMS
                                        // of the middle grey patches (neutral 6.5 and 5)
     std::array<double, 4> noisePercent{}; // mean of Eq. 3 over the six grey patches
+    std::array<double, 4> nMid{};      // N_mid of Eq. 6, 8-bit units
+    double sigmaChart = 0;             // RMS of N_mid over R, G, B: the sigma the chart shows, 8-bit units
     double sigmaEstimate = 0;          // chart-free estimate, 8-bit units
 };
 
@@ -57,7 +60,18 @@ struct NoiseReport {
 Result<NoiseReport> measureNoise(const ImageData& image, const ChartCorners* corners,
                                  const NoiseSettings& settings = {});
 
-// The report as JSON (keys noise_percent, snr_db, snr_bw_db, sigma_estimate).
+// The report as JSON (keys noise_percent, snr_db, snr_bw_db, sigma_estimate; with a chart also
+// n_mid, sigma_chart and patches).
 std::string noiseReportJson(const NoiseReport& report);
+
+// What `vitrine denoise --noise-report` takes from a saved report: sigma_chart and snr_bw_db.Y when
+// the report had a chart, else sigma_estimate (and snrBwDb NaN). Errors name the file: unreadable,
+// not JSON, keys missing or not finite.
+struct SavedNoise {
+    double sigma = 0;   // 8-bit units
+    double snrBwDb = 0; // NaN without a chart
+    bool chart = false;
+};
+Result<SavedNoise> readNoiseReport(const std::filesystem::path& path);
 
 } // namespace vitrine::pipeline::denoise
