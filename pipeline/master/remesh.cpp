@@ -91,6 +91,23 @@ public:
             relax();
         }
         if (m_bound > 0) enforceBound();
+        removeSlivers();
+    }
+
+    // Projection can put two vertices on the same input point (e.g. at a sharp corner of the input);
+    // such zero-length edges are collapsed (topology and lock rules only: the geometry is unchanged).
+    void removeSlivers() {
+        const double tiny = 1e-6 * m_s.targetEdge;
+        for (int e = 0; e < m_m.edgeCount(); ++e) {
+            if (m_m.edgeDeleted(e) || length(2 * e) > tiny) continue;
+            for (int h : {2 * e, 2 * e + 1}) {
+                const int a = m_m.from(h);
+                if (m_m.vertexLock[a] == 2 || (m_m.vertexLock[a] == 1 && !m_m.edgeFeature[h >> 1]) || !m_m.collapseOk(h)) continue;
+                m_m.collapse(h);
+                ++m_r.collapses;
+                break;
+            }
+        }
     }
 
 private:

@@ -1,0 +1,53 @@
+#pragma once
+// The master stage (DESIGN.md): scan -> repair -> scale/align -> classify -> isotropic remesh ->
+// DIR/master.glb, DIR/master.ply, DIR/report.json. All lengths in millimetres; glTF in metres.
+// docs/report.md documents every field of report.json.
+#include "vitrine/mesh_readers.h"
+#include "vitrine/pipeline/master/aabb_tree.h"
+#include "vitrine/pipeline/master/classify.h"
+#include "vitrine/pipeline/master/remesh.h"
+#include "vitrine/pipeline/master/repair.h"
+#include "vitrine/pipeline/master/scale_align.h"
+#include "vitrine/pipeline/progress.h"
+
+#include <filesystem>
+#include <string>
+
+namespace vitrine::pipeline::master {
+
+struct MasterSettings {
+    MeshReadOptions read;              // unitToMm from --units
+    RepairSettings repair;
+    ScaleSettings scale;               // markers / targets; reference set by referencePath
+    std::filesystem::path referencePath; // optional ICP reference mesh (read in mm; glTF in metres)
+    ClassifySettings classify;
+    RemeshSettings remesh;             // targetEdge 0: the classification's; maxDistance < 0: the classification's
+    bool remeshEnabled = true;
+};
+
+struct MasterResult {
+    std::string sourcePath;
+    size_t readVertices = 0, readFaces = 0;
+    TriMesh input;                     // the repaired, scaled and aligned scan (the reference for distances)
+    TriMesh master;
+    RepairReport repair;
+    ScaleReport scale;
+    Classification classification;     // of the input (after repair and scaling)
+    Classification masterClassification;
+    RemeshReport remesh;
+    bool remeshed = false;
+    DistanceStats inputToMaster, masterToInput; // mm, measured on the final master
+    double seconds = 0;
+};
+
+Result<MasterResult> buildMaster(const std::filesystem::path& scan, const MasterSettings& settings, const ProgressFn& progress = {});
+
+// report.json's text (docs/report.md).
+std::string masterReportJson(const MasterResult& result, const MasterSettings& settings);
+
+// Writes DIR/master.glb, DIR/master.ply (binary, double positions) and DIR/report.json. The files
+// are written into a private staging folder inside DIR and renamed into place only when all three
+// are complete (report.json last), so a failed or killed run leaves no partial package.
+Result<void> writeMasterPackage(const std::filesystem::path& dir, const MasterResult& result, const MasterSettings& settings);
+
+} // namespace vitrine::pipeline::master
