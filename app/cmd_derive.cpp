@@ -1,0 +1,117 @@
+// `vitrine derive MASTER --out DIR [--lod mid:N,low:N] [--method decimate|quad]`: the derived models
+// (pipeline/derive/derive.h).
+#include "args.h"
+#include "command.h"
+
+#include "vitrine/pipeline/derive/derive.h"
+
+#include <cctype>
+#include <cstdio>
+
+namespace vitrine::app {
+namespace {
+
+constexpr std::string_view kUsage = R"(usage: vitrine derive MASTER --out DIR [options]
+
+Derives light models from a master (.glb .gltf .ply .obj .stl) by quadric-error decimation (Garland &
+Heckbert 1997; boundaries, sharp edges and colour seams kept, no flipped faces, no non-manifold
+edges, spine tips locked) and measures each against the master (as `vitrine compare`).
+Writes DIR/derived/NAME.glb and DIR/derived/NAME_deviation.glb (deviation as COLOR_0) per level, and
+a "derived" section in DIR/report.json (kept otherwise as it was) or, without one, DIR/derived/report.json.
+
+  --out DIR             output folder (usually the master's)
+  --lod NAME:N,...      levels and triangle budgets (default mid,low: the master report's
+                        recommendations, else 10 % and 1 % of the master's triangles); N may be
+                        omitted for mid and low ("mid,low:5000")
+  --method decimate|quad  quad: quad-dominant remeshing, not implemented yet (exit 2)
+  --feature-angle DEG   dihedral angle of sharp edges (default 60)
+  --samples N           deviation samples per surface (default 200000)
+  --range MM            deviation colour map range (default 2 sigma of each level)
+  --units mm|cm|m|in    unit of a PLY/OBJ/STL master (default mm)
+
+Exit codes: 0 written, 1 written but a budget could not be reached, 2 bad arguments or input.
+)";
+
+int run(std::span<const std::string> args) {
+    const std::vector<OptionSpec> spec{{"--out"}, {"--lod"}, {"--method"}, {"--feature-angle"}, {"--samples"}, {"--range"}, {"--units"}};
+    auto parsed = parseArgs(args, spec);
+    auto fail = [](const std::string& m) {
+        std::fprintf(stderr, "vitrine derive: %s\n", m.c_str());
+        return kExitUsage;
+    };
+    if (!parsed) return fail(parsed.message());
+    if (parsed->positional.size() != 1) return fail("expected exactly one MASTER mesh (see vitrine derive --help)");
+    auto out = parsed->get("--out");
+    if (!out) return fail("--out DIR is required");
+    pipeline::derive::DeriveSettings s;
+    if (auto m = parsed->get("--method")) {
+        if (*m == "decimate") s.method = pipeline::derive::Method::Decimate;
+        else if (*m == "quad") return fail("--method quad: quad-dominant remeshing (Instant Field-Aligned Meshes) is not implemented yet");
+        else return fail("--method must be decimate or quad, not '" + *m + "'");
+    }
+    if (auto l = parsed->get("--lod")) {
+        s.lods.clear();
+        for (const std::string& item : split(*l, ',')) {
+            const auto parts = split(item, ':');
+            if (parts.empty() || parts[0].empty() || parts.size() > 2) return fail("--lod '" + item + "': expected NAME:N");
+            for (char c : parts[0])
+                if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-') return fail("--lod: bad level name '" + parts[0] + "'");
+            pipeline::derive::LodSpec lod{parts[0], 0};
+            if (parts.size() == 2) {
+                auto n = parseInt(parts[1], "--lod " + parts[0]);
+                if (!n) return fail(n.message());
+                if (*n < 4) return fail("--lod " + parts[0] + ": the budget must be at least 4 triangles");
+                lod.triangles = size_t(*n);
+            } else if (lod.name != "mid" && lod.name != "low") {
+                return fail("--lod " + lod.name + ": needs a triangle count (NAME:N)");
+            }
+            for (const auto& other : s.lods)
+                if (other.name == lod.name) return fail("--lod: level '" + lod.name + "' given twice");
+            s.lods.push_back(lod);
+        }
+    }
+    if (auto a = parsed->get("--feature-angle")) {
+        auto v = parseNumber(*a, "--feature-angle");
+        if (!v) return fail(v.message());
+        if (!(*v > 0 && *v < 180)) return fail("--feature-angle must be in (0, 180) degrees");
+        s.decimate.featureAngleDeg = *v;
+    }
+    if (auto n = parsed->get("--samples")) {
+        auto v = parseInt(*n, "--samples");
+        if (!v) return fail(v.message());
+        if (*v < 0 || *v > 100000000) return fail("--samples must be in [0, 100000000]");
+        s.deviation.samplesPerSurface = size_t(*v);
+    }
+    if (auto r = parsed->get("--range")) {
+        auto v = parseNumber(*r, "--range");
+        if (!v) return fail(v.message());
+        if (!(*v > 0)) return fail("--range must be positive (mm)");
+        s.colourRangeMm = *v;
+    }
+    if (auto u = parsed->get("--units")) {
+        auto f = unitToMm(*u);
+        if (!f) return fail(f.message());
+        s.read.unitToMm = *f;
+    }
+    auto r = pipeline::derive::deriveModels(parsed->positional[0], *out, s, pipeline::stderrProgress());
+    if (!r) return fail(r.message());
+    auto written = pipeline::derive::writeDerivedPackage(*out, *r, s);
+    if (!written) return fail(written.message());
+    bool reached = true;
+    std::printf("master %s: %zu triangles\n", r->masterPath.c_str(), r->masterTriangles);
+    for (const auto& l : r->lods) {
+        const auto& d = l.deviation;
+        std::printf("%-5s %8zu triangles (budget %zu, %s)  mean %+.5f  sigma %.5f  rms %.5f  hausdorff %.5f mm (%.4f %% of diagonal)  "
+                    "within 1 sigma %.1f %%\n",
+                    l.spec.name.c_str(), l.mesh.faces.size(), l.spec.triangles, l.budgetSource.c_str(), d.mean, d.stddev, d.rms,
+                    d.hausdorff, d.percentOfDiagonal(d.hausdorff), d.withinOneSigmaPercent);
+        reached &= l.decimate.reachedBudget;
+    }
+    std::printf("report %s\n", written->c_str());
+    return reached ? kExitOk : kExitCheckFailed;
+}
+
+const Registrar kRegistrar{{"derive", "mid- and low-poly models from a master, with their measured deviation", kUsage, run}};
+
+} // namespace
+} // namespace vitrine::app

@@ -1,0 +1,115 @@
+// The `vitrine derive` and `vitrine compare` commands, run as a user would.
+#include "vitrine/mesh_readers.h"
+#include "vitrine/ply_writer.h"
+
+#include "derive_fixtures.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+namespace vitrine::test {
+namespace {
+
+std::string slurp(const std::filesystem::path& p) {
+    std::ifstream f(p);
+    std::stringstream s;
+    s << f.rdbuf();
+    return s.str();
+}
+
+std::filesystem::path writeSphere(const std::filesystem::path& dir, const std::string& name, double offset = 0) {
+    TriMesh m = icosphere(20.0, 4); // 5120 triangles
+    for (auto& p : m.positions) p += glm::normalize(p) * offset;
+    const auto path = dir / name;
+    EXPECT_TRUE(writePly(path, pipeline::master::toPrimitive(m)).ok());
+    return path;
+}
+
+size_t triangles(const std::filesystem::path& glb) {
+    auto s = readScene(glb);
+    if (!s) return 0;
+    auto m = pipeline::master::meshFromScene(*s);
+    return m ? m->faces.size() : 0;
+}
+
+std::string run(const std::string& args, int* rc) {
+    std::string out;
+    *rc = runCommand(vitrineBinary().string() + " " + args + " 2>&1", &out);
+    return out;
+}
+
+TEST(DeriveCli, usesMasterRecommendationsAndMergesIntoReport) {
+    const auto dir = scratchDir("derive_cli_merge");
+    const auto master = writeSphere(dir, "master.ply");
+    writeText(dir / "report.json", R"({"stage": "master", "units": "mm", "outputs": ["master.glb"],
+        "master": {"faces": 5120, "classification": {"recommendations": {"mid_triangles": 2000, "low_triangles": 200}}}})");
+    int rc = -1;
+    const std::string out = run("derive " + master.string() + " --out " + dir.string() + " --samples 5000", &rc);
+    ASSERT_EQ(rc, 0) << out;
+    EXPECT_NEAR(double(triangles(dir / "derived/mid.glb")), 2000.0, 20.0);
+    EXPECT_NEAR(double(triangles(dir / "derived/low.glb")), 200.0, 2.0);
+    EXPECT_EQ(triangles(dir / "derived/mid_deviation.glb"), triangles(dir / "derived/mid.glb"));
+    const std::string report = slurp(dir / "report.json");
+    EXPECT_NE(report.find("\"stage\": \"master\""), std::string::npos) << report; // the master's fields stay
+    EXPECT_NE(report.find("\"derived\""), std::string::npos);
+    EXPECT_NE(report.find("\"budget_source\": \"recommendation\""), std::string::npos);
+    EXPECT_NE(report.find("\"hausdorff_mm\""), std::string::npos);
+    EXPECT_NE(report.find("\"derived/low_deviation.glb\""), std::string::npos);
+    EXPECT_FALSE(std::filesystem::exists(dir / "derived/report.json"));
+}
+
+TEST(DeriveCli, defaultsToTenAndOnePercentWithOwnReport) {
+    const auto dir = scratchDir("derive_cli_default");
+    const auto master = writeSphere(dir, "sphere.ply");
+    int rc = -1;
+    const std::string out = run("derive " + master.string() + " --out " + (dir / "out").string() + " --samples 5000", &rc);
+    ASSERT_EQ(rc, 0) << out;
+    EXPECT_NEAR(double(triangles(dir / "out/derived/mid.glb")), 512.0, 5.0);
+    EXPECT_NEAR(double(triangles(dir / "out/derived/low.glb")), 51.0, 1.0);
+    EXPECT_NE(slurp(dir / "out/derived/report.json").find("\"budget_source\": \"fraction\""), std::string::npos);
+}
+
+TEST(DeriveCli, rejectsQuadMethodAndBadLods) {
+    const auto dir = scratchDir("derive_cli_bad");
+    const auto master = writeSphere(dir, "sphere.ply");
+    int rc = -1;
+    std::string out = run("derive " + master.string() + " --out " + dir.string() + " --method quad", &rc);
+    EXPECT_EQ(rc, 2);
+    EXPECT_NE(out.find("not implemented yet"), std::string::npos) << out;
+    for (const char* lod : {"mid:abc", "top", "mid:2", "mid:100,mid:50"}) {
+        out = run("derive " + master.string() + " --out " + dir.string() + " --lod " + lod, &rc);
+        EXPECT_EQ(rc, 2) << lod << ": " << out;
+    }
+    out = run("derive " + (dir / "missing.ply").string() + " --out " + dir.string(), &rc);
+    EXPECT_EQ(rc, 2);
+    EXPECT_NE(out.find("missing.ply"), std::string::npos) << out;
+    EXPECT_FALSE(std::filesystem::exists(dir / "derived"));
+}
+
+TEST(DeriveCli, compareReportsOffsetAndWritesColourMap) {
+    const auto dir = scratchDir("derive_cli_compare");
+    const auto a = writeSphere(dir, "a.ply"), b = writeSphere(dir, "b.ply", -0.2);
+    int rc = -1;
+    const std::string out = run("compare " + a.string() + " " + b.string() + " --samples 5000 --report " + (dir / "c.json").string() +
+                                    " --colormap " + (dir / "c.glb").string(),
+                                &rc);
+    ASSERT_EQ(rc, 0) << out;
+    EXPECT_NE(out.find("hausdorff"), std::string::npos);
+    const std::string json = slurp(dir / "c.json");
+    const auto at = json.find("\"mean_mm\": ");
+    ASSERT_NE(at, std::string::npos) << json;
+    EXPECT_NEAR(std::stod(json.substr(at + 11)), -0.2, 0.002); // inward offset: negative
+    auto scene = readScene(dir / "c.glb");
+    ASSERT_TRUE(scene.ok()) << scene.message();
+    ASSERT_FALSE(scene->meshes.empty());
+    const auto& colours = scene->meshes[0].primitives[0].colors;
+    ASSERT_FALSE(colours.empty());
+    EXPECT_LT(colours[0].r, 0.99f); // bluish: below the reference
+    const std::string usage = run("compare " + a.string(), &rc);
+    EXPECT_EQ(rc, 2) << usage;
+}
+
+} // namespace
+} // namespace vitrine::test
