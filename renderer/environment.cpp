@@ -2,6 +2,7 @@
 
 #include "../shaders/shared_types.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -32,6 +33,93 @@ float radicalInverse(uint32_t bits) {
 }
 
 } // namespace
+
+namespace {
+
+// Bilinear lookup of an RGBA F32 lat-long image by direction (environment.glsl's equirectUv; the
+// longitude wraps, the latitude clamps).
+glm::vec3 sampleLatLong(const ImageData& img, const glm::vec3& d) {
+    const float u = 0.5f + std::atan2(d.x, -d.z) / (2.0f * kPi);
+    const float v = std::acos(std::clamp(d.y, -1.0f, 1.0f)) / kPi;
+    const float x = u * img.width - 0.5f, y = std::clamp(v * img.height - 0.5f, 0.0f, float(img.height - 1));
+    const int x0 = int(std::floor(x)), y0 = int(y), y1 = std::min(y0 + 1, img.height - 1);
+    const float fx = x - float(x0), fy = y - float(y0);
+    auto at = [&](int xi, int yi) {
+        xi = ((xi % img.width) + img.width) % img.width;
+        const float* p = reinterpret_cast<const float*>(img.bytes.data()) + (size_t(yi) * img.width + xi) * 4;
+        return glm::vec3(p[0], p[1], p[2]);
+    };
+    return glm::mix(glm::mix(at(x0, y0), at(x0 + 1, y0), fx), glm::mix(at(x0, y1), at(x0 + 1, y1), fx), fy);
+}
+
+ImageData halve(const ImageData& src) {
+    ImageData dst(std::max(1, src.width / 2), std::max(1, src.height / 2), 4, PixelType::F32);
+    const float* s = reinterpret_cast<const float*>(src.bytes.data());
+    float* d = reinterpret_cast<float*>(dst.bytes.data());
+    for (int y = 0; y < dst.height; ++y)
+        for (int x = 0; x < dst.width; ++x)
+            for (int c = 0; c < 4; ++c) {
+                float sum = 0;
+                int n = 0;
+                for (int dy = 0; dy < 2; ++dy)
+                    for (int dx = 0; dx < 2; ++dx) {
+                        const int sx = std::min(2 * x + dx, src.width - 1), sy = std::min(2 * y + dy, src.height - 1);
+                        sum += s[(size_t(sy) * src.width + sx) * 4 + c], ++n;
+                    }
+                d[(size_t(y) * dst.width + x) * 4 + c] = sum / float(n);
+            }
+    return dst;
+}
+
+} // namespace
+
+std::vector<ImageData> prefilterGgx(const ImageData& map) {
+    std::vector<ImageData> pyramid{map};
+    while (pyramid.back().width > 1 || pyramid.back().height > 1) pyramid.push_back(halve(pyramid.back()));
+    const int levels = int(pyramid.size());
+    std::vector<ImageData> out{map};
+    constexpr int kSamples = 64;
+    const float texelSolidAngle0 = 4.0f * kPi / (float(map.width) * float(map.height));
+    for (int k = 1; k < levels; ++k) {
+        const float r = float(k) / float(levels - 1), alpha = std::max(r * r, 1e-3f), a2 = alpha * alpha;
+        ImageData level(pyramid[size_t(k)].width, pyramid[size_t(k)].height, 4, PixelType::F32);
+        float* dst = reinterpret_cast<float*>(level.bytes.data());
+        for (int y = 0; y < level.height; ++y) {
+            const float theta = (y + 0.5f) / float(level.height) * kPi;
+            for (int x = 0; x < level.width; ++x) {
+                const float phi = ((x + 0.5f) / float(level.width) - 0.5f) * 2.0f * kPi;
+                const glm::vec3 N(std::sin(theta) * std::sin(phi), std::cos(theta), -std::sin(theta) * std::cos(phi));
+                const glm::vec3 up = std::abs(N.y) < 0.999f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+                const glm::vec3 T = glm::normalize(glm::cross(up, N)), B = glm::cross(N, T);
+                glm::vec3 sum(0.0f);
+                float weight = 0.0f;
+                for (int i = 0; i < kSamples; ++i) {
+                    const float u1 = (i + 0.5f) / kSamples, u2 = radicalInverse(uint32_t(i));
+                    const float cosT = std::sqrt((1.0f - u1) / (1.0f + (a2 - 1.0f) * u1)), sinT = std::sqrt(1.0f - cosT * cosT);
+                    const float ph = 2.0f * kPi * u2;
+                    const glm::vec3 H = T * (sinT * std::cos(ph)) + B * (sinT * std::sin(ph)) + N * cosT;
+                    const glm::vec3 L = 2.0f * glm::dot(N, H) * H - N;
+                    const float NoL = glm::dot(N, L);
+                    if (NoL <= 0.0f) continue;
+                    // pdf(L) = D(NoH) / 4 with N = V; read the pyramid level whose texels match 1/(M pdf).
+                    const float d = cosT * cosT * (a2 - 1.0f) + 1.0f, D = a2 / (kPi * d * d);
+                    const float sampleSolidAngle = 1.0f / (float(kSamples) * D * 0.25f);
+                    const float lod = std::clamp(0.5f * std::log2(sampleSolidAngle / texelSolidAngle0) + 1.0f, 0.0f, float(levels - 1));
+                    const int l0 = int(lod);
+                    const int l1 = std::min(l0 + 1, levels - 1);
+                    const glm::vec3 c = glm::mix(sampleLatLong(pyramid[size_t(l0)], L), sampleLatLong(pyramid[size_t(l1)], L), lod - float(l0));
+                    sum += c * NoL;
+                    weight += NoL;
+                }
+                const glm::vec3 v = weight > 0 ? sum / weight : glm::vec3(0.0f);
+                float* p = dst + (size_t(y) * level.width + x) * 4;
+                p[0] = v.x, p[1] = v.y, p[2] = v.z, p[3] = 1.0f;
+            }
+        }
+        out.push_back(std::move(level));
+    }
+    return out;
+}
 
 std::array<glm::vec3, 9> irradianceSh(const ImageData& img) {
     std::array<double, 27> acc{};
@@ -137,6 +225,7 @@ Result<EnvironmentData> loadEnvironment(const EnvironmentSpec& spec, bool useDef
         }
     env.mode = gpu::kEnvMap;
     env.sh = irradianceSh(rgba);
+    env.prefiltered = prefilterGgx(rgba);
     env.map = std::move(rgba);
     return env;
 }

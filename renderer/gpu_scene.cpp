@@ -167,7 +167,13 @@ void SceneRenderer::Impl::upload(const asset::Scene& scene) {
 
     // Environment map (with mips for the roughness-dependent lookup) and the DFG table.
     if (environment.mode == gpu::kEnvMap) {
-        envMap = uploadTexture(ctx, environment.map, false);
+        // The GGX-prefiltered chain as half floats (environment.h).
+        const auto& chain = environment.prefiltered;
+        envMap = vk::createImage(ctx, uint32_t(chain[0].width), uint32_t(chain[0].height), VK_FORMAT_R16G16B16A16_SFLOAT,
+                                 VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, uint32_t(chain.size()));
+        std::vector<std::vector<uint8_t>> levels;
+        for (const auto& level : chain) levels.push_back(toRgba(level, false).second);
+        vk::uploadImageLevels(ctx, envMap, levels);
     } else {
         envMap = solidTexture(ctx, 0, 0, 0, 255);
     }

@@ -154,6 +154,32 @@ void uploadImage(Context& ctx, Image& img, const void* pixels, size_t bytes) {
     });
 }
 
+void uploadImageLevels(Context& ctx, Image& img, const std::vector<std::vector<uint8_t>>& levels) {
+    size_t total = 0;
+    for (const auto& l : levels) total += l.size();
+    Buffer staging = createBuffer(ctx, total, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true);
+    std::vector<VkBufferImageCopy> copies;
+    size_t offset = 0;
+    for (uint32_t k = 0; k < img.mipLevels && k < levels.size(); ++k) {
+        std::memcpy(static_cast<uint8_t*>(staging.mapped) + offset, levels[k].data(), levels[k].size());
+        VkBufferImageCopy c{};
+        c.bufferOffset = offset;
+        c.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, k, 0, 1};
+        c.imageExtent = {std::max(1u, img.extent.width >> k), std::max(1u, img.extent.height >> k), 1};
+        copies.push_back(c);
+        offset += levels[k].size();
+    }
+    ctx.submitAndWait([&](VkCommandBuffer cmd) {
+        imageBarrier(cmd, img.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE,
+                     VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+        vkCmdCopyBufferToImage(cmd, staging.buffer, img.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, uint32_t(copies.size()),
+                               copies.data());
+        imageBarrier(cmd, img.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                     VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                     VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+    });
+}
+
 UniqueShaderModule createShaderModule(Context& ctx, std::span<const uint32_t> spirv) {
     if (spirv.empty()) throw VulkanError(VK_ERROR_INITIALIZATION_FAILED, "shader not embedded (build problem)");
     VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};

@@ -249,6 +249,29 @@ TEST_F(RenderTest, equirectangularEnvironmentMatchesGolden) {
     EXPECT_TRUE(test::matchesGolden("envmap_spheres", render(s, r)));
 }
 
+TEST_F(RenderTest, constantEnvironmentMapLightsLikeTheUniformEnvironment) {
+    // A map of constant radiance must give the same image as --env uniform: the SH projection, the GGX
+    // prefilter's normalisation and the lat-long lookups all preserve a constant.
+    ImageData flat(64, 32, 3, PixelType::F32);
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 64; ++x)
+            for (int c = 0; c < 3; ++c) flat.set(x, y, c, c == 0 ? 0.6f : 0.4f);
+    const auto path = test::scratchDir("flatenv") / "flat.exr";
+    ASSERT_TRUE(writeImage(path, flat).ok());
+    asset::Scene s = materialGrid();
+    RenderSettings uniform = studio(160, 80);
+    uniform.lights.clear();
+    uniform.camera.distanceMm = 600.0f;
+    uniform.environment.radiance = glm::vec3(0.6f, 0.4f, 0.4f);
+    RenderSettings map = uniform;
+    map.environment.kind = EnvironmentSpec::Kind::Map;
+    map.environment.file = path;
+    const ImageData a = render(s, uniform), b = render(s, map);
+    const auto d = test::compareImages(a, b, 1);
+    EXPECT_LE(d.maxDiff, 2) << "mean diff " << d.meanDiff;
+    EXPECT_LT(d.meanDiff, 0.1);
+}
+
 TEST_F(RenderTest, goldenToleranceCatchesATwoPercentColourChange) {
     // The image-test tolerance must notice a 2 % change of the shader's output radiance: scale the
     // golden's linear values by 0.98 and compare (see ImageTolerance for why the mean bound is needed).

@@ -13,6 +13,7 @@ struct EnvironmentData {
     int mode = 0;                   // gpu::kEnvNone / kEnvUniform / kEnvMap
     glm::vec3 uniformRadiance{0.0f};
     ImageData map;                  // RGBA F32, equirectangular (mode == kEnvMap)
+    std::vector<ImageData> prefiltered; // prefilterGgx(map): the mip chain the shader reads
     std::array<glm::vec3, 9> sh{};  // irradiance / pi (so that diffuse radiance = albedo * sum)
     float intensity = 1.0f;
     float rotation = 0.0f;          // radians about +Y
@@ -21,6 +22,13 @@ struct EnvironmentData {
 // `useDefault`: what EnvironmentSpec::Kind::Default resolves to (the dim studio ambient, or none).
 // Errors: unreadable map, a map that is not 2:1, NaN/negative radiance.
 Result<EnvironmentData> loadEnvironment(const EnvironmentSpec& spec, bool useDefault);
+
+// GGX-prefiltered radiance (Karis 2013 split sum, with N = V = R): level k of the returned chain (level 0
+// is the map itself, each level half the size of the one before, down to 1x1) is the map convolved with
+// the GGX lobe of perceptual roughness k / (levels - 1), so that the shader's textureLod at
+// roughness * (levels - 1) reads the prefiltered radiance. Filtered importance sampling (Křivánek &
+// Colbert 2008): each of the 64 Hammersley samples reads a box-filtered pyramid level matched to its pdf.
+std::vector<ImageData> prefilterGgx(const ImageData& equirect);
 
 // Projects an equirectangular radiance map onto 9 SH coefficients of irradiance/pi.
 std::array<glm::vec3, 9> irradianceSh(const ImageData& equirect);

@@ -4,6 +4,7 @@
 #include "vitrine/renderer/context.h"
 
 #include <span>
+#include <vector>
 
 namespace vitrine::vk {
 
@@ -43,6 +44,10 @@ void imageBarrier(VkCommandBuffer cmd, VkImage image, VkImageLayout oldLayout, V
                   VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dstStage,
                   VkAccessFlags2 dstAccess, VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT,
                   uint32_t baseMip = 0, uint32_t mipLevels = VK_REMAINING_MIP_LEVELS);
+
+// Uploads every mip level from `levels` (tightly packed, level 0 first; as many as image.mipLevels).
+// Leaves the image in SHADER_READ_ONLY_OPTIMAL.
+void uploadImageLevels(Context& ctx, Image& image, const std::vector<std::vector<uint8_t>>& levels);
 
 UniqueShaderModule createShaderModule(Context& ctx, std::span<const uint32_t> spirv);
 
