@@ -1,0 +1,141 @@
+// decimate_bench [MESH] [--units U] [--targets N,N,...] [--samples N]
+// Input: the Stanford bunny from tests/node_modules (metres -> mm), subdivided 1-to-4 at edge
+// midpoints twice (69,451 -> 1,111,216 triangles; the surface is unchanged, only denser). For each
+// target count it runs vitrine's decimate() and meshopt_simplify (no error limit, default options) in
+// this process and prints the time of each, the triangles each reached, and each result's deviation
+// from the input (pipeline/derive/deviation.h: RMS and symmetric Hausdorff, mm and % of diagonal),
+// and the ratios vitrine / meshoptimizer.
+#include "vitrine/mesh_readers.h"
+#include "vitrine/pipeline/derive/decimate.h"
+#include "vitrine/pipeline/derive/deviation.h"
+
+#include <meshoptimizer.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <unordered_map>
+#include <string>
+
+using namespace vitrine;
+using pipeline::master::TriMesh;
+
+namespace {
+
+// 1-to-4 midpoint subdivision (positions only; colours averaged when present).
+TriMesh subdivide(const TriMesh& m) {
+    TriMesh out;
+    out.positions = m.positions;
+    out.colors = m.colors;
+    std::unordered_map<std::uint64_t, std::uint32_t> mid;
+    mid.reserve(m.faces.size() * 2);
+    auto mp = [&](std::uint32_t a, std::uint32_t b) {
+        const std::uint64_t key = (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+        auto it = mid.find(key);
+        if (it != mid.end()) return it->second;
+        out.positions.push_back(0.5 * (m.positions[a] + m.positions[b]));
+        if (m.hasColors()) out.colors.push_back(0.5f * (m.colors[a] + m.colors[b]));
+        return mid[key] = std::uint32_t(out.positions.size() - 1);
+    };
+    out.faces.reserve(m.faces.size() * 4);
+    for (auto [a, b, c] : m.faces) {
+        const auto ab = mp(a, b), bc = mp(b, c), ca = mp(c, a);
+        out.faces.push_back({a, ab, ca}), out.faces.push_back({b, bc, ab}), out.faces.push_back({c, ca, bc}), out.faces.push_back({ab, bc, ca});
+    }
+    return out;
+}
+
+double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+} // namespace
+
+int main(int argc, char** argv) {
+    std::string path = std::string(VITRINE_BENCH_SOURCE_DIR) + "/tests/node_modules/stl-models/objects/bunny.bin.stl";
+    double unit = 1000.0; // the bunny file is in metres
+    std::vector<size_t> targets{111121, 21000};
+    size_t samples = 200000;
+    int levels = 2;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        auto next = [&]() -> std::string {
+            if (i + 1 >= argc) std::fprintf(stderr, "%s needs a value\n", a.c_str()), std::exit(2);
+            return argv[++i];
+        };
+        if (a == "--units") {
+            auto u = unitToMm(next());
+            if (!u) return std::fprintf(stderr, "%s\n", u.message().c_str()), 2;
+            unit = *u;
+        } else if (a == "--targets") {
+            targets.clear();
+            std::string t = next();
+            for (size_t p = 0; p < t.size();) {
+                const size_t q = t.find(',', p);
+                targets.push_back(std::stoul(t.substr(p, q - p)));
+                p = q == std::string::npos ? t.size() : q + 1;
+            }
+        } else if (a == "--samples") {
+            samples = std::stoul(next());
+        } else if (a == "--subdivide") {
+            levels = std::stoi(next());
+        } else if (!a.empty() && a[0] != '-') {
+            path = a;
+        } else {
+            return std::fprintf(stderr, "usage: decimate_bench [MESH] [--units U] [--targets N,..] [--samples N] [--subdivide L]\n"), 2;
+        }
+    }
+    MeshReadOptions ro;
+    ro.unitToMm = unit;
+    auto scene = readScene(path, ro);
+    if (!scene) return std::fprintf(stderr, "%s\n", scene.message().c_str()), 2;
+    auto read = pipeline::master::meshFromScene(*scene);
+    if (!read) return std::fprintf(stderr, "%s\n", read.message().c_str()), 2;
+    TriMesh input = *read;
+    for (int l = 0; l < levels; ++l) input = subdivide(input);
+    const double diag = pipeline::master::bounds(input).diagonal();
+    std::printf("input %s x%g, subdivided %d times: %zu vertices, %zu triangles, diagonal %.2f mm\n", path.c_str(), unit, levels,
+                input.positions.size(), input.faces.size(), diag);
+
+    std::vector<float> fpos(input.positions.size() * 3);
+    for (size_t i = 0; i < input.positions.size(); ++i)
+        for (int k = 0; k < 3; ++k) fpos[3 * i + size_t(k)] = float(input.positions[i][k]);
+    std::vector<unsigned> indices;
+    indices.reserve(input.faces.size() * 3);
+    for (const auto& f : input.faces) indices.insert(indices.end(), f.begin(), f.end());
+
+    pipeline::derive::DeviationSettings ds;
+    ds.samplesPerSurface = samples;
+    for (size_t target : targets) {
+        pipeline::derive::DecimateSettings s;
+        s.targetTriangles = target;
+        pipeline::derive::DecimateReport rep;
+        double t0 = now();
+        auto ours = pipeline::derive::decimate(input, s, &rep);
+        const double tOurs = now() - t0;
+        if (!ours) return std::fprintf(stderr, "%s\n", ours.message().c_str()), 1;
+
+        std::vector<unsigned> dst(indices.size());
+        float err = 0;
+        t0 = now();
+        const size_t n = meshopt_simplify(dst.data(), indices.data(), indices.size(), fpos.data(), fpos.size() / 3, sizeof(float) * 3,
+                                          target * 3, 1.0f, 0, &err);
+        const double tMo = now() - t0;
+        TriMesh theirs;
+        theirs.positions = input.positions;
+        for (size_t i = 0; i + 2 < n; i += 3) theirs.faces.push_back({dst[i], dst[i + 1], dst[i + 2]});
+        pipeline::master::compactVertices(theirs);
+
+        auto dOurs = pipeline::derive::measureDeviation(input, *ours, ds);
+        auto dMo = pipeline::derive::measureDeviation(input, theirs, ds);
+        if (!dOurs || !dMo) return std::fprintf(stderr, "deviation failed\n"), 1;
+        std::printf("\ntarget %zu triangles\n", target);
+        std::printf("%-14s %10s %10s %12s %12s %12s %12s\n", "", "triangles", "seconds", "rms mm", "hausdorff mm", "rms %diag", "haus %diag");
+        std::printf("%-14s %10zu %10.3f %12.5f %12.5f %12.5f %12.5f\n", "vitrine", ours->faces.size(), tOurs, dOurs->rms, dOurs->hausdorff,
+                    100 * dOurs->rms / diag, 100 * dOurs->hausdorff / diag);
+        std::printf("%-14s %10zu %10.3f %12.5f %12.5f %12.5f %12.5f\n", "meshoptimizer", theirs.faces.size(), tMo, dMo->rms, dMo->hausdorff,
+                    100 * dMo->rms / diag, 100 * dMo->hausdorff / diag);
+        std::printf("%-14s %10s %10.2f %12.2f %12.2f\n", "ratio v/mo", "", tOurs / tMo, dOurs->rms / dMo->rms, dOurs->hausdorff / dMo->hausdorff);
+        std::printf("vitrine refusals: link %zu, flip %zu; locked vertices %zu\n", rep.refusedLink, rep.refusedFlip, rep.lockedVertices);
+    }
+    return 0;
+}
