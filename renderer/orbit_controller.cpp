@@ -76,23 +76,25 @@ float OrbitController::mmPerPx() const {
 }
 
 float OrbitController::minDistanceMm() const {
-    // The eye, on the ray target + s dir (s >= 0), must lie beyond where that ray leaves the grown
-    // bounding sphere: s >= -b + sqrt(b^2 - c) for |o + s dir|^2 = R^2, o = target - centre.
+    // The bounds centre must lie at least R = minDistanceFactor radii in front of the eye along the
+    // view direction: depth(centre) = dist + dot(target - centre, dir) >= R. Every point of the
+    // bounding sphere then has a depth of at least (factor - 1) radius, and (with the target inside
+    // the sphere, see clampPose) at least dist - 2 radius, camera.cpp's near plane.
     glm::vec3 dir, right, up;
     basis(dir, right, up);
     const float R = m_radius * m_settings.minDistanceFactor;
-    const glm::vec3 o = m_target - m_centre;
-    const float b = glm::dot(o, dir), c = glm::dot(o, o) - R * R;
-    const float disc = b * b - c;
-    float s = 0.0f;
-    if (disc > 0.0f) s = std::max(0.0f, -b + std::sqrt(disc));
-    return std::max(s, 1e-3f * m_radius);
+    return std::max(R - glm::dot(m_target - m_centre, dir), 1e-3f * m_radius);
 }
 
 void OrbitController::clampPose() {
     m_az = wrap180(m_az);
     m_el = std::clamp(m_el, m_settings.minElevationDeg, m_settings.maxElevationDeg);
     m_target = glm::clamp(m_target, m_boxMin, m_boxMax);
+    // And within the bounding sphere: camera.cpp's depth range is the distance +- 2 radii about the
+    // target, which then holds every point of the object (at most |target - centre| + radius away).
+    const glm::vec3 o = m_target - m_centre;
+    const float len = glm::length(o);
+    if (len > m_radius) m_target = m_centre + o * (m_radius / len);
     const float lo = minDistanceMm();
     m_dist = std::clamp(m_dist, lo, std::max(lo, maxDistanceMm()));
 }

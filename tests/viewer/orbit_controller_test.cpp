@@ -89,11 +89,15 @@ TEST(ViewerOrbit, homeIsTheRenderersDefaultFramingAndProjectionAgreesWithCameraC
     ASSERT_TRUE(ref.ok() && mine.ok());
     EXPECT_LT(glm::length(ref->position - mine->position), 1e-6f); // metres
     EXPECT_LT(glm::length(c.eyeMm() * kMmToMetres - ref->position), 1e-6f);
-    // project() is the renderer's pinhole: compare on points of the vase, after an orbit too (the
-    // target is still the bounds centre, which camera.cpp uses until it reads targetMm).
+    // project() is the renderer's pinhole: compare on points of the vase after an orbit, a pan and an
+    // off-centre zoom have moved the target (camera.cpp orbits CameraSpec::targetMm).
     c.orbit(37.0f, 20.0f);
+    c.pan({-120.0f, 45.0f});
+    c.zoomAt(1.7f, {300.0f, 700.0f});
+    ASSERT_GT(glm::length(c.targetMm() - kVase.center()), 5.0f);
     auto cam = resolveCamera(f, c.cameraSpec(), aspect);
     ASSERT_TRUE(cam.ok());
+    EXPECT_LT(glm::length(c.eyeMm() * kMmToMetres - cam->position), 1e-6f);
     for (glm::vec3 p : {glm::vec3(0, 0, 0), glm::vec3(40, 180, -40), glm::vec3(-40, 90, 40), glm::vec3(10, 30, 20)}) {
         const glm::vec4 clip = cam->projection * cam->view * glm::vec4(p * kMmToMetres, 1.0f);
         const glm::vec2 ndc = glm::vec2(clip) / clip.w; // Vulkan: y down
@@ -125,13 +129,28 @@ TEST(ViewerOrbit, limitsHoldUnderExtremeInput) {
         ASSERT_LE(c.elevationDeg(), 85.0f) << what;
         ASSERT_GT(c.azimuthDeg(), -180.0f) << what;
         ASSERT_LE(c.azimuthDeg(), 180.0f) << what;
-        // Never inside the grown bounding sphere: the near plane cannot cut the object.
-        ASSERT_GE(glm::length(c.eyeMm() - c.boundsCentreMm()), R * (1.0f - 1e-4f)) << what;
+        // The whole grown bounding sphere stays in front of the eye: the near plane cannot cut the object.
+        const glm::vec3 forward = glm::normalize(c.targetMm() - c.eyeMm());
+        ASSERT_GE(glm::dot(c.boundsCentreMm() - c.eyeMm(), forward), R * (1.0f - 1e-4f)) << what;
         ASSERT_LE(c.distanceMm(), c.maxDistanceMm() * (1.0f + 1e-4f)) << what;
         const glm::vec3 grow(0.1f * 2.0f * c.boundingRadiusMm() + 1e-3f);
         ASSERT_TRUE(glm::all(glm::greaterThanEqual(c.targetMm(), kVase.min - grow)) &&
                     glm::all(glm::lessThanEqual(c.targetMm(), kVase.max + grow)))
             << what;
+        ASSERT_LE(glm::length(c.targetMm() - c.boundsCentreMm()), c.boundingRadiusMm() * (1.0f + 1e-5f)) << what;
+        // camera.cpp's near and far planes for this spec hold every corner of the object.
+        SceneFraming f;
+        f.sourcePath = "vase";
+        f.bounds = kVase;
+        auto cam = resolveCamera(f, c.cameraSpec(), 4.0f / 3.0f);
+        ASSERT_TRUE(cam.ok()) << what;
+        for (int k = 0; k < 8; ++k) {
+            const glm::vec3 p{k & 1 ? kVase.max.x : kVase.min.x, k & 2 ? kVase.max.y : kVase.min.y, k & 4 ? kVase.max.z : kVase.min.z};
+            const glm::vec4 clip = cam->projection * cam->view * glm::vec4(p * kMmToMetres, 1.0f);
+            ASSERT_GT(clip.w, 0.0f) << what;
+            ASSERT_GE(clip.z / clip.w, -1e-4f) << what << " corner " << k << " in front of the near plane";
+            ASSERT_LE(clip.z / clip.w, 1.0f + 1e-4f) << what << " corner " << k << " beyond the far plane";
+        }
     };
     for (int i = 0; i < 50; ++i) c.zoomAt(1e6f, {0.0f, 0.0f});
     check("zoom in");

@@ -33,14 +33,16 @@ struct OrbitSettings {
     // constant (to within 1 % after 4.6 tau), also exactly integrated; the animation ends, landing
     // exactly on its goal, once the offset is negligible or at the latest after 11.5 tau (1e-5 left).
     float easeTimeConstantS = 0.2f;
-    // Near limit: the eye stays outside the bounding sphere grown by this factor, so every surface is
-    // at least (factor - 1) * radius in front of the eye and no near plane closer than that cuts it.
+    // Near limit: the bounds centre stays at least this many bounding radii in front of the eye
+    // (measured along the view direction), so every surface is at least (factor - 1) * radius in
+    // front of the eye and no near plane closer than that cuts the object.
     float minDistanceFactor = 1.1f;
     // Far limit: at most this many times the home distance (where the bounding sphere just fills the
     // narrower field of view), so the object never shrinks below about 1/maxDistanceFactor of the view.
     float maxDistanceFactor = 4.0f;
     // Pan limit: the target stays inside the bounding box grown on every side by this fraction of its
-    // diagonal, so some of the object is always near the middle of the screen.
+    // diagonal and inside the bounding sphere, so some of the object is always near the middle of the
+    // screen and camera.cpp's depth range (distance +- 2 radii about the target) holds all of it.
     float panMarginFraction = 0.1f;
     // A double tap centres the point and multiplies the distance by this factor (closer).
     float frameZoom = 0.5f;
