@@ -125,6 +125,11 @@ glm::vec3 OrbitController::pointOnTargetPlane(glm::vec2 px) const {
     return m_target + right * (u.x * k) - up * (u.y * k);
 }
 
+OrbitController::Ray OrbitController::rayThrough(glm::vec2 px) const {
+    const glm::vec3 eye = eyeMm();
+    return Ray{eye, glm::normalize(pointOnTargetPlane(px) - eye)};
+}
+
 void OrbitController::zoomAt(float factor, glm::vec2 centrePx) {
     if (!std::isfinite(factor) || factor <= 0.0f || !finite(centrePx)) return;
     // Dolly towards the target and slide the target towards the point under the cursor by the same

@@ -108,6 +108,29 @@ TEST(ViewerOrbit, homeIsTheRenderersDefaultFramingAndProjectionAgreesWithCameraC
     }
 }
 
+TEST(ViewerOrbit, pickingRayAndEasingAgreeWithTheProjectionAndTheFrameRate) {
+    OrbitController c = make(kVase);
+    c.orbit(-50.0f, 25.0f);
+    const glm::vec2 px{250.0f, 800.0f};
+    const auto ray = c.rayThrough(px);
+    for (float s : {50.0f, 300.0f, 900.0f}) {
+        const auto q = c.project(ray.originMm + s * ray.direction);
+        ASSERT_TRUE(q);
+        EXPECT_LT(glm::length(*q - px), 0.02f) << s;
+    }
+    // The framing animation, like inertia, is integrated exactly: 60 Hz and 144 Hz agree.
+    OrbitController a = c, b = c;
+    a.framePoint({30, 160, -20});
+    b.framePoint({30, 160, -20});
+    for (int i = 0; i < 15; ++i) a.update(1.0 / 60.0);
+    for (int i = 0; i < 36; ++i) b.update(1.0 / 144.0);
+    EXPECT_TRUE(a.animating());
+    const float moved = glm::length(a.targetMm() - c.targetMm());
+    EXPECT_GT(moved, 10.0f);
+    EXPECT_LT(glm::length(a.targetMm() - b.targetMm()), 0.01f * moved);
+    EXPECT_NEAR(a.distanceMm(), b.distanceMm(), 0.01f * std::abs(a.distanceMm() - c.distanceMm()));
+}
+
 TEST(ViewerOrbit, panMovesTheContentWithTheFingers) {
     OrbitController c = make(kVase);
     c.orbit(30.0f, 10.0f);

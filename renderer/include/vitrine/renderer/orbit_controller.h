@@ -97,6 +97,13 @@ public:
     std::optional<glm::vec2> project(const glm::vec3& pointMm) const;
     // The world point (mm) under a pixel on the plane through the target facing the camera.
     glm::vec3 pointOnTargetPlane(glm::vec2 px) const;
+    // The viewing ray through a pixel (origin: the eye, mm; direction: unit), for a caller that picks
+    // the surface under a double tap on the CPU instead of reading the depth buffer.
+    struct Ray {
+        glm::vec3 originMm;
+        glm::vec3 direction;
+    };
+    Ray rayThrough(glm::vec2 px) const;
 
 private:
     struct Pose {
