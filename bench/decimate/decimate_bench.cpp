@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <unordered_map>
@@ -47,6 +48,13 @@ TriMesh subdivide(const TriMesh& m) {
 }
 
 double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+// CPU time of this thread: both simplifiers are single-threaded, and the bench machine is shared, so
+// wall time alone varies with the neighbours' load.
+double cpu() {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
 
 } // namespace
 
@@ -109,17 +117,17 @@ int main(int argc, char** argv) {
         pipeline::derive::DecimateSettings s;
         s.targetTriangles = target;
         pipeline::derive::DecimateReport rep;
-        double t0 = now();
+        double t0 = now(), c0 = cpu();
         auto ours = pipeline::derive::decimate(input, s, &rep);
-        const double tOurs = now() - t0;
+        const double tOurs = now() - t0, cOurs = cpu() - c0;
         if (!ours) return std::fprintf(stderr, "%s\n", ours.message().c_str()), 1;
 
         std::vector<unsigned> dst(indices.size());
         float err = 0;
-        t0 = now();
+        t0 = now(), c0 = cpu();
         const size_t n = meshopt_simplify(dst.data(), indices.data(), indices.size(), fpos.data(), fpos.size() / 3, sizeof(float) * 3,
                                           target * 3, 1.0f, 0, &err);
-        const double tMo = now() - t0;
+        const double tMo = now() - t0, cMo = cpu() - c0;
         TriMesh theirs;
         theirs.positions = input.positions;
         for (size_t i = 0; i + 2 < n; i += 3) theirs.faces.push_back({dst[i], dst[i + 1], dst[i + 2]});
@@ -129,12 +137,14 @@ int main(int argc, char** argv) {
         auto dMo = pipeline::derive::measureDeviation(input, theirs, ds);
         if (!dOurs || !dMo) return std::fprintf(stderr, "deviation failed\n"), 1;
         std::printf("\ntarget %zu triangles\n", target);
-        std::printf("%-14s %10s %10s %12s %12s %12s %12s\n", "", "triangles", "seconds", "rms mm", "hausdorff mm", "rms %diag", "haus %diag");
-        std::printf("%-14s %10zu %10.3f %12.5f %12.5f %12.5f %12.5f\n", "vitrine", ours->faces.size(), tOurs, dOurs->rms, dOurs->hausdorff,
-                    100 * dOurs->rms / diag, 100 * dOurs->hausdorff / diag);
-        std::printf("%-14s %10zu %10.3f %12.5f %12.5f %12.5f %12.5f\n", "meshoptimizer", theirs.faces.size(), tMo, dMo->rms, dMo->hausdorff,
-                    100 * dMo->rms / diag, 100 * dMo->hausdorff / diag);
-        std::printf("%-14s %10s %10.2f %12.2f %12.2f\n", "ratio v/mo", "", tOurs / tMo, dOurs->rms / dMo->rms, dOurs->hausdorff / dMo->hausdorff);
+        std::printf("%-14s %10s %9s %9s %12s %12s %10s %10s\n", "", "triangles", "wall s", "cpu s", "rms mm", "hausdorff mm", "rms %diag",
+                    "haus %diag");
+        std::printf("%-14s %10zu %9.3f %9.3f %12.5f %12.5f %10.5f %10.5f\n", "vitrine", ours->faces.size(), tOurs, cOurs, dOurs->rms,
+                    dOurs->hausdorff, 100 * dOurs->rms / diag, 100 * dOurs->hausdorff / diag);
+        std::printf("%-14s %10zu %9.3f %9.3f %12.5f %12.5f %10.5f %10.5f\n", "meshoptimizer", theirs.faces.size(), tMo, cMo, dMo->rms,
+                    dMo->hausdorff, 100 * dMo->rms / diag, 100 * dMo->hausdorff / diag);
+        std::printf("%-14s %10s %9.2f %9.2f %12.2f %12.2f\n", "ratio v/mo", "", tOurs / tMo, cOurs / cMo, dOurs->rms / dMo->rms,
+                    dOurs->hausdorff / dMo->hausdorff);
         std::printf("vitrine refusals: link %zu, flip %zu; locked vertices %zu\n", rep.refusedLink, rep.refusedFlip, rep.lockedVertices);
     }
     return 0;
