@@ -26,8 +26,9 @@ Renders MODEL (.glb .gltf .ply .obj .stl) offscreen with Vulkan (lavapipe when t
                           a directional light travelling along (DX,DY,DZ), illuminance in lux, and a
                           linear colour or a colour temperature such as 4000K (repeatable; added to the
                           file's KHR_lights_punctual lights)
-  --env none|uniform:R,G,B|FILE.hdr|FILE.exr
-                          environment: black, a uniform radiance, or an equirectangular map
+  --env none|studio|uniform:R,G,B|FILE.hdr|FILE.exr
+                          environment: black, the built-in neutral studio, a uniform radiance, or an
+                          equirectangular map (diffuse from 9 SH coefficients, specular GGX-prefiltered)
   --env-intensity X       multiplies the environment (default 1)
   --env-rotation DEG      rotates the environment about +Y (default 0)
   --tonemap calibrated|neutral|aces
@@ -130,6 +131,7 @@ Result<render::RenderSettings> parseSettings(const ParsedArgs& a) {
     }
     if (auto e = a.get("--env")) {
         if (*e == "none") s.environment.kind = render::EnvironmentSpec::Kind::None;
+        else if (*e == "studio") s.environment.kind = render::EnvironmentSpec::Kind::Studio;
         else if (e->rfind("uniform:", 0) == 0) {
             auto rgb = parseNumberList(e->substr(8), "--env uniform:R,G,B", 3);
             if (!rgb) return rgb.error();

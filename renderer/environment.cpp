@@ -121,6 +121,28 @@ std::vector<ImageData> prefilterGgx(const ImageData& map) {
     return out;
 }
 
+ImageData studioEnvironment() {
+    ImageData img(256, 128, 4, PixelType::F32);
+    // A soft-edged rectangular light in (azimuth, elevation) degrees; azimuth 0 is the image centre (-Z).
+    auto box = [](float az, float el, float az0, float el0, float halfAz, float halfEl) {
+        const float da = std::abs(std::remainder(az - az0, 360.0f)) - halfAz, de = std::abs(el - el0) - halfEl;
+        const float edge = 4.0f; // degrees of soft falloff
+        return std::clamp(1.0f - std::max(da, 0.0f) / edge, 0.0f, 1.0f) * std::clamp(1.0f - std::max(de, 0.0f) / edge, 0.0f, 1.0f);
+    };
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x) {
+            const float el = 90.0f - (y + 0.5f) / img.height * 180.0f;
+            const float az = ((x + 0.5f) / img.width - 0.5f) * 360.0f;
+            float L = el >= 0 ? 0.35f - 0.15f * (el / 90.0f) : 0.12f;
+            L += 6.0f * box(az, el, -35.0f, 50.0f, 25.0f, 15.0f);  // key, above front-left
+            L += 3.0f * box(az, el, 150.0f, 20.0f, 6.0f, 25.0f);   // rim, behind right
+            L += 1.2f * box(az, el, 80.0f, 10.0f, 15.0f, 20.0f);   // fill, right
+            for (int c = 0; c < 3; ++c) img.set(x, y, c, L);
+            img.set(x, y, 3, 1.0f);
+        }
+    return img;
+}
+
 std::array<glm::vec3, 9> irradianceSh(const ImageData& img) {
     std::array<double, 27> acc{};
     const int w = img.width, h = img.height;
@@ -204,9 +226,10 @@ Result<EnvironmentData> loadEnvironment(const EnvironmentSpec& spec, bool useDef
         for (auto& c : env.sh) c = glm::vec3(0.0f);
         env.sh[0] = radiance / 0.282095f; // a constant L projects onto the DC term only
         return env;
-    case EnvironmentSpec::Kind::Map: break;
+    case EnvironmentSpec::Kind::Map:
+    case EnvironmentSpec::Kind::Studio: break;
     }
-    auto img = readImage(spec.file);
+    auto img = kind == EnvironmentSpec::Kind::Studio ? Result<ImageData>(studioEnvironment()) : readImage(spec.file);
     if (!img) return img.error();
     if (img->width != 2 * img->height)
         return makeError(spec.file.string() + ": an equirectangular environment must be twice as wide as it is high (got " +

@@ -7,6 +7,7 @@
 #include "vitrine/colour.h"
 #include "vitrine/gltf_reader.h"
 #include "vitrine/mesh_readers.h"
+#include "vitrine/renderer/environment.h"
 #include "vitrine/renderer/scene_renderer.h"
 
 #include <gtest/gtest.h>
@@ -270,6 +271,20 @@ TEST_F(RenderTest, constantEnvironmentMapLightsLikeTheUniformEnvironment) {
     const auto d = test::compareImages(a, b, 1);
     EXPECT_LE(d.maxDiff, 2) << "mean diff " << d.meanDiff;
     EXPECT_LT(d.meanDiff, 0.1);
+}
+
+TEST_F(RenderTest, studioEnvironmentIsNeutralAndMatchesGolden) {
+    const ImageData env = studioEnvironment();
+    for (int y = 0; y < env.height; y += 7)
+        for (int x = 0; x < env.width; x += 5) {
+            ASSERT_EQ(env.get(x, y, 0), env.get(x, y, 1));
+            ASSERT_EQ(env.get(x, y, 1), env.get(x, y, 2));
+        }
+    RenderSettings r = studio(320, 160);
+    r.lights.clear();
+    r.camera.distanceMm = 600.0f;
+    r.environment.kind = EnvironmentSpec::Kind::Studio;
+    EXPECT_TRUE(test::matchesGolden("studio_spheres", render(materialGrid(), r)));
 }
 
 TEST_F(RenderTest, goldenToleranceCatchesATwoPercentColourChange) {

@@ -30,6 +30,11 @@ Result<EnvironmentData> loadEnvironment(const EnvironmentSpec& spec, bool useDef
 // Colbert 2008): each of the 64 Hammersley samples reads a box-filtered pyramid level matched to its pdf.
 std::vector<ImageData> prefilterGgx(const ImageData& equirect);
 
+// The built-in neutral studio (EnvironmentSpec::Kind::Studio), 256 x 128, exactly achromatic (R = G = B):
+// grey walls (radiance 0.35 at the horizon, darker above), a floor of 0.12, a large soft key box above
+// front-left (radiance 6), a rim strip behind right (3) and a fill panel on the right (1.2).
+ImageData studioEnvironment();
+
 // Projects an equirectangular radiance map onto 9 SH coefficients of irradiance/pi.
 std::array<glm::vec3, 9> irradianceSh(const ImageData& equirect);
 

@@ -29,7 +29,7 @@ struct DirectionalLightSpec {
 };
 
 struct EnvironmentSpec {
-    enum class Kind { Default, None, Uniform, Map } kind = Kind::Default;
+    enum class Kind { Default, None, Uniform, Map, Studio } kind = Kind::Default; // Studio: built-in neutral studio
     glm::vec3 radiance{1.0f};          // Uniform
     std::filesystem::path file;        // Map: equirectangular .hdr or .exr
     float intensity = 1.0f;
