@@ -204,7 +204,12 @@ TEST(MasterCli, writesThePackageAndReportsTheBound) {
     EXPECT_NEAR(j["classification"]["bbox_size_mm"][0].get<double>(), 40.0, 1e-4);
     EXPECT_EQ(j["remesh"]["feature_edges"].get<size_t>(), 12u * 6u);
     EXPECT_LE(j["distance"]["input_to_master"]["max_mm"].get<double>(), 0.01);
-    EXPECT_FALSE(std::filesystem::exists(dir / "pkg" / (".master-staging")));
+    size_t entries = 0;
+    for (const auto& e : std::filesystem::directory_iterator(dir / "pkg")) {
+        ++entries;
+        EXPECT_NE(e.path().filename().string().rfind(".master-staging", 0), 0u) << "staging folder left behind: " << e.path();
+    }
+    EXPECT_EQ(entries, 3u); // master.glb, master.ply, report.json and nothing else
 }
 
 TEST(MasterCli, badInputsExitTwoWithAMessageAndLeaveNoOutput) {
