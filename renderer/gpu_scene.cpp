@@ -288,7 +288,13 @@ void SceneRenderer::Impl::upload(const asset::Scene& scene) {
         const glm::mat4 world = glm::scale(glm::mat4(1.0f), glm::vec3(kMmToMetres)) * inst.world;
         if (node.mesh >= 0)
             for (const auto& gp : meshes[size_t(node.mesh)])
-                if (gp.indexCount) draws.push_back({&gp, world});
+                if (gp.indexCount) {
+                    gpu::DrawPush push{};
+                    push.model = world;
+                    const glm::mat3 nm = glm::transpose(glm::inverse(glm::mat3(world)));
+                    for (int c = 0; c < 3; ++c) push.normalCol[c] = glm::vec4(nm[c], 0.0f);
+                    draws.push_back({&gp, push});
+                }
         if (node.light >= 0 && sceneLights.size() < size_t(gpu::kMaxLights)) {
             const asset::Light& l = scene.lights[size_t(node.light)];
             gpu::GpuLight g{};

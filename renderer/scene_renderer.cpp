@@ -230,6 +230,15 @@ gpu::FrameUniforms SceneRenderer::Impl::frameUniformsFor(const RenderSettings& s
     return u;
 }
 
+void SceneRenderer::Impl::recordDraw(VkCommandBuffer cmd, const Draw& draw) const {
+    vkCmdPushConstants(cmd, sceneLayout, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof draw.push, &draw.push);
+    VkDeviceSize offset = 0;
+    VkBuffer vb = draw.primitive->vertices.buffer;
+    vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
+    vkCmdBindIndexBuffer(cmd, draw.primitive->indices.buffer, 0, VK_INDEX_TYPE_UINT32);
+    vkCmdDrawIndexed(cmd, draw.primitive->indexCount, 1, 0, 0, 0);
+}
+
 void SceneRenderer::Impl::recordShadows(VkCommandBuffer cmd) const {
     vk::imageBarrier(cmd, shadowMap.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
                      VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
@@ -254,14 +263,7 @@ void SceneRenderer::Impl::recordShadows(VkCommandBuffer cmd) const {
     vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE); // scans are often open: both sides cast
     for (const Draw& draw : draws) {
         if (materials[size_t(draw.primitive->material)].blend) continue; // blended surfaces cast no shadow
-        gpu::DrawPush push{};
-        push.model = draw.model;
-        vkCmdPushConstants(cmd, sceneLayout, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof push, &push);
-        VkDeviceSize offset = 0;
-        VkBuffer vb = draw.primitive->vertices.buffer;
-        vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
-        vkCmdBindIndexBuffer(cmd, draw.primitive->indices.buffer, 0, VK_INDEX_TYPE_UINT32);
-        vkCmdDrawIndexed(cmd, draw.primitive->indexCount, 1, 0, 0, 0);
+        recordDraw(cmd, draw);
     }
     vkCmdEndRendering(cmd);
     vk::imageBarrier(cmd, shadowMap.image, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL,
@@ -307,16 +309,7 @@ void SceneRenderer::Impl::recordScene(VkCommandBuffer cmd, VkImageView colorView
             if (mat.blend != (pass == 1)) continue;
             vkCmdSetCullMode(cmd, mat.doubleSided ? VK_CULL_MODE_NONE : VK_CULL_MODE_BACK_BIT);
             vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sceneLayout, 1, 1, &mat.set, 0, nullptr);
-            gpu::DrawPush push{};
-            push.model = draw.model;
-            const glm::mat3 nm = glm::transpose(glm::inverse(glm::mat3(draw.model)));
-            for (int c = 0; c < 3; ++c) push.normalCol[c] = glm::vec4(nm[c], 0.0f);
-            vkCmdPushConstants(cmd, sceneLayout, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof push, &push);
-            VkDeviceSize offset = 0;
-            VkBuffer vb = draw.primitive->vertices.buffer;
-            vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
-            vkCmdBindIndexBuffer(cmd, draw.primitive->indices.buffer, 0, VK_INDEX_TYPE_UINT32);
-            vkCmdDrawIndexed(cmd, draw.primitive->indexCount, 1, 0, 0, 0);
+            recordDraw(cmd, draw);
             if (stats) {
                 stats->drawCalls++;
                 stats->triangles += draw.primitive->indexCount / 3;

@@ -33,7 +33,7 @@ struct GpuMaterial {
 
 struct Draw {
     const GpuPrimitive* primitive;
-    glm::mat4 model; // object (mm) -> world (m)
+    gpu::DrawPush push; // object (mm) -> world (m) and its normal matrix, computed once at upload
 };
 
 struct SceneRenderer::Impl {
@@ -71,6 +71,8 @@ struct SceneRenderer::Impl {
     void createPipelines();
     VkPipeline tonemapPipeline(VkFormat format);
     gpu::FrameUniforms frameUniformsFor(const RenderSettings& settings, const CameraState& cam) const;
+    // Pushes the draw's transforms, binds its buffers and draws it.
+    void recordDraw(VkCommandBuffer cmd, const Draw& draw) const;
     // Renders the shadow map (cleared when no light casts) and leaves it ready for sampling.
     void recordShadows(VkCommandBuffer cmd) const;
     // Records sky + meshes into `color`/`depth` (multisampled when samples > 1, then resolved into
