@@ -216,7 +216,9 @@ TEST_F(RenderTest, specGlossBoxMatchesGolden) {
 }
 
 TEST_F(RenderTest, bunnySampleWithDefaultLightingMatchesGolden) {
-    auto scene = readScene(test::sourceDir() / "assets" / "bunny" / "bunny.stl");
+    MeshReadOptions metres; // the Stanford bunny is in metres (assets/README.md)
+    metres.unitToMm = 1000.0;
+    auto scene = readScene(test::sourceDir() / "assets" / "bunny" / "bunny.stl", metres);
     ASSERT_TRUE(scene.ok()) << scene.message();
     RenderSettings r; // the defaults a user gets: studio light, file camera or orbit
     r.width = 240;
