@@ -271,8 +271,9 @@ Result<void> Reader::readPrimitive(const tinygltf::Primitive& p, const std::stri
         for (size_t i = 0; i + 1 < uv->size(); i += 2) dst.emplace_back((*uv)[i], (*uv)[i + 1]);
     }
     if (auto it = p.attributes.find("COLOR_0"); it != p.attributes.end()) {
-        const auto& acc = model.accessors.at(size_t(it->second) < model.accessors.size() ? it->second : 0);
-        const int comps = size_t(it->second) < model.accessors.size() && acc.type == TINYGLTF_TYPE_VEC3 ? 3 : 4;
+        // COLOR_0 is VEC3 or VEC4; an invalid index falls through to readFloats, which reports it.
+        const bool known = it->second >= 0 && size_t(it->second) < model.accessors.size();
+        const int comps = known && model.accessors[size_t(it->second)].type == TINYGLTF_TYPE_VEC3 ? 3 : 4;
         auto c = attribute("COLOR_0", comps, {F, UB, US});
         if (!c) return c.error();
         for (size_t i = 0; i + comps - 1 < c->size(); i += comps)

@@ -110,6 +110,13 @@ TEST(GltfReader, rejectsAccessorRunningPastBufferView) {
     expectError(write("overrun", g.json()), "do not fit in bufferView 0");
 }
 
+TEST(GltfReader, rejectsAttributeAccessorThatDoesNotExist) {
+    TriangleGltf g;
+    std::string json = g.json();
+    json.replace(json.find(R"("POSITION":0)"), 12, R"("POSITION":0,"COLOR_0":9)");
+    expectError(write("badcolor", json), "accessor 9 does not exist");
+}
+
 TEST(GltfReader, rejectsAbsurdAccessorCount) {
     TriangleGltf g;
     g.positionCount = "4000000000";
