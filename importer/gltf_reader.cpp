@@ -495,7 +495,10 @@ Result<asset::Scene> readGltf(const fs::path& path, const GltfReadOptions& optio
     if (size == 0) return makeError(file + ": file is empty");
     if (size > options.maxFileBytes) return makeError(file + ": file is " + std::to_string(size) + " bytes, over the limit");
 
-    FsContext fsctx{fs::weakly_canonical(fs::absolute(path).parent_path()), options.maxFileBytes, {}};
+    const fs::path absolute = fs::absolute(path, ec);
+    const fs::path root = ec ? fs::path() : fs::weakly_canonical(absolute.parent_path(), ec);
+    if (ec || root.empty()) return makeError(file + ": cannot resolve the file's folder: " + ec.message());
+    FsContext fsctx{root, options.maxFileBytes, {}};
     ImageCapture images;
     tinygltf::TinyGLTF loader;
     loader.SetFsCallbacks({&fsFileExists, &fsExpand, &fsReadWholeFile, &fsWriteWholeFile, &fsctx});
