@@ -2,6 +2,7 @@
 #include "args.h"
 #include "command.h"
 
+#include "vitrine/pipeline/colour/camera_image.h"
 #include "vitrine/pipeline/denoise/cbm3d.h"
 #include "vitrine/pipeline/denoise/noise.h"
 #include "vitrine/pipeline/denoise/tiff_output.h"
@@ -19,6 +20,9 @@ constexpr std::string_view kUsage = R"(usage: vitrine denoise IMAGES... --out DI
 Denoises each image with CBM3D (Dabov et al. 2007; parameters of Lebrun 2012, IPOL) and writes
 DIR/<name>.tif, 16 bits per channel, atomically. Run it on the camera's RGB before colour correction
 (RAW -> denoise -> colour correction). Grey, grey+alpha, RGB and RGBA inputs; alpha is copied.
+RAW/DNG files (.dng .cr2 .nef .arw ...) are developed linearly first, exactly as `vitrine color` reads
+them (LibRaw: camera RGB, no white balance, no auto-brightness, gamma 1, no denoise); their output TIFF
+holds that linear camera RGB, so correct it with `vitrine color apply --encoding linear`.
 
   --out DIR               output folder (created if missing)
   --sigma auto|S          noise sigma in 8-bit units (0..255 scale, whatever the file's bit depth);
@@ -34,6 +38,18 @@ DIR/<name>.tif, 16 bits per channel, atomically. Run it on the camera's RGB befo
 
 Exit codes: 0 all written, 2 bad arguments or an unreadable/unwritable image.
 )";
+
+// A RAW/DNG file as 16-bit linear camera RGB (the colour stage's reader, so both stages see the same data).
+Result<ImageData> developRaw(const std::string& path) {
+    auto cam = pipeline::colour::readCameraImage(path);
+    if (!cam) return cam.error();
+    const auto& lin = cam->image;
+    ImageData img(lin.width, lin.height, 3, PixelType::U16);
+    for (int y = 0; y < lin.height; ++y)
+        for (int x = 0; x < lin.width; ++x)
+            for (int c = 0; c < 3; ++c) img.set(x, y, c, lin.pixel(x, y)[c]);
+    return img;
+}
 
 int run(std::span<const std::string> args) {
     const std::vector<OptionSpec> spec{{"--out"}, {"--sigma"}, {"--profile"}, {"--threads"}, {"--noise-report"}};
@@ -94,7 +110,8 @@ int run(std::span<const std::string> args) {
 
     int status = kExitOk;
     for (const auto& in : parsed->positional) {
-        auto image = readImage(in);
+        const bool raw = pipeline::colour::isRawFile(in);
+        auto image = raw ? developRaw(in) : readImage(in);
         if (!image) {
             std::fprintf(stderr, "vitrine denoise: %s\n", image.message().c_str());
             status = kExitUsage;
@@ -114,9 +131,9 @@ int run(std::span<const std::string> args) {
             status = kExitUsage;
             continue;
         }
-        std::printf("%s -> %s: sigma %.2f (%s), profile %s, %.2f s\n", in.c_str(), target.c_str(), result->sigma,
-                    sigmaSource.c_str(), pipeline::denoise::denoiseProfileName(result->profile).c_str(),
-                    seconds);
+        std::printf("%s -> %s: sigma %.2f (%s), profile %s, %.2f s%s\n", in.c_str(), target.c_str(), result->sigma,
+                    sigmaSource.c_str(), pipeline::denoise::denoiseProfileName(result->profile).c_str(), seconds,
+                    raw ? " (RAW developed linearly: colour-correct it with --encoding linear)" : "");
     }
     return status;
 }

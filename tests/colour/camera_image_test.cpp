@@ -1,5 +1,6 @@
 // Camera-linear input (issue 8, "Input"): RAW/DNG through LibRaw developed linearly, 8/16-bit files
 // through OpenImageIO with the encoding honoured or set, and clear errors for bad files.
+#include "dng.h"
 #include "test_helpers.h"
 
 #include "vitrine/pipeline/colour/camera_image.h"
@@ -13,42 +14,9 @@ using namespace vitrine::pipeline::colour;
 
 namespace {
 
-// A minimal LinearRaw DNG (DNG 1.4 spec, PhotometricInterpretation 34892: demosaiced linear camera
-// RGB), 16 bits per sample, white level 65535. `rgb` is linear in [0, 1].
+// The LinearRaw DNG writer is shared with the denoise tests (tests/support/dng.h).
 bool writeLinearDng(const std::filesystem::path& path, const LinearImage& rgb) {
-    TIFF* t = TIFFOpen(path.c_str(), "w");
-    if (!t) return false;
-    TIFFSetField(t, TIFFTAG_SUBFILETYPE, 0);
-    TIFFSetField(t, TIFFTAG_IMAGEWIDTH, rgb.width);
-    TIFFSetField(t, TIFFTAG_IMAGELENGTH, rgb.height);
-    TIFFSetField(t, TIFFTAG_BITSPERSAMPLE, 16);
-    TIFFSetField(t, TIFFTAG_SAMPLESPERPIXEL, 3);
-    TIFFSetField(t, TIFFTAG_PHOTOMETRIC, 34892);
-    TIFFSetField(t, TIFFTAG_PLANARCONFIG, PLANARCONFIG_CONTIG);
-    TIFFSetField(t, TIFFTAG_COMPRESSION, COMPRESSION_NONE);
-    TIFFSetField(t, TIFFTAG_ROWSPERSTRIP, rgb.height);
-    TIFFSetField(t, TIFFTAG_MAKE, "Vitrine");
-    TIFFSetField(t, TIFFTAG_MODEL, "Synthetic");
-    static const unsigned char version[4] = {1, 4, 0, 0}, backward[4] = {1, 1, 0, 0};
-    TIFFSetField(t, TIFFTAG_DNGVERSION, version);
-    TIFFSetField(t, TIFFTAG_DNGBACKWARDVERSION, backward);
-    TIFFSetField(t, TIFFTAG_UNIQUECAMERAMODEL, "Vitrine Synthetic");
-    std::uint32_t white[3] = {65535, 65535, 65535};
-    TIFFSetField(t, TIFFTAG_WHITELEVEL, 3, white);
-    float matrix[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-    TIFFSetField(t, TIFFTAG_COLORMATRIX1, 9, matrix);
-    float neutral[3] = {1, 1, 1};
-    TIFFSetField(t, TIFFTAG_ASSHOTNEUTRAL, 3, neutral);
-    TIFFSetField(t, TIFFTAG_CALIBRATIONILLUMINANT1, 21);
-    std::vector<std::uint16_t> row(size_t(rgb.width) * 3);
-    bool ok = true;
-    for (int y = 0; y < rgb.height && ok; ++y) {
-        for (int x = 0; x < rgb.width * 3; ++x)
-            row[x] = std::uint16_t(std::lround(std::clamp(rgb.pixel(0, y)[x], 0.0f, 1.0f) * 65535));
-        ok = TIFFWriteScanline(t, row.data(), std::uint32_t(y), 0) == 1;
-    }
-    TIFFClose(t);
-    return ok;
+    return test::writeLinearDng(path, rgb.width, rgb.height, rgb.rgb);
 }
 
 // A Bayer DNG (PhotometricInterpretation 32803, CFA), RGGB 2x2 repeat, one 16-bit sample per pixel:

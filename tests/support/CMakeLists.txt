@@ -1,6 +1,7 @@
-add_library(vitrine_testsupport STATIC testsupport.cpp golden.cpp)
+pkg_check_modules(VITRINE_TEST_TIFF REQUIRED IMPORTED_TARGET libtiff-4) # dng.cpp writes synthetic RAW files
+add_library(vitrine_testsupport STATIC testsupport.cpp golden.cpp dng.cpp)
 target_include_directories(vitrine_testsupport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vitrine_testsupport PUBLIC vitrine_importer GTest::gtest)
+target_link_libraries(vitrine_testsupport PUBLIC vitrine_importer GTest::gtest PRIVATE PkgConfig::VITRINE_TEST_TIFF)
 target_compile_definitions(vitrine_testsupport PRIVATE
   VITRINE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   VITRINE_TEST_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
