@@ -6,6 +6,19 @@
 #include <cstring>
 
 namespace vitrine::vk {
+namespace {
+
+// One dedicated allocation for one resource (resources.h: scenes here hold tens of resources).
+UniqueMemory allocate(Context& ctx, const VkMemoryRequirements& req, VkMemoryPropertyFlags flags) {
+    VkMemoryAllocateInfo mai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+    mai.allocationSize = req.size;
+    mai.memoryTypeIndex = ctx.memoryType(req.memoryTypeBits, flags);
+    VkDeviceMemory mem;
+    VK_CHECK(vkAllocateMemory(ctx.device(), &mai, nullptr, &mem));
+    return UniqueMemory(ctx.device(), mem);
+}
+
+} // namespace
 
 Buffer createBuffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, bool hostVisible) {
     Buffer b;
@@ -19,16 +32,10 @@ Buffer createBuffer(Context& ctx, VkDeviceSize size, VkBufferUsageFlags usage, b
     b.buffer = UniqueBuffer(ctx.device(), buffer);
     VkMemoryRequirements req;
     vkGetBufferMemoryRequirements(ctx.device(), buffer, &req);
-    VkMemoryAllocateInfo mai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-    mai.allocationSize = req.size;
-    mai.memoryTypeIndex = ctx.memoryType(req.memoryTypeBits, hostVisible ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT |
-                                                                               VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
-                                                                         : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-    VkDeviceMemory mem;
-    VK_CHECK(vkAllocateMemory(ctx.device(), &mai, nullptr, &mem));
-    b.memory = UniqueMemory(ctx.device(), mem);
-    VK_CHECK(vkBindBufferMemory(ctx.device(), buffer, mem, 0));
-    if (hostVisible) VK_CHECK(vkMapMemory(ctx.device(), mem, 0, VK_WHOLE_SIZE, 0, &b.mapped));
+    b.memory = allocate(ctx, req, hostVisible ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
+                                              : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+    VK_CHECK(vkBindBufferMemory(ctx.device(), buffer, b.memory, 0));
+    if (hostVisible) VK_CHECK(vkMapMemory(ctx.device(), b.memory, 0, VK_WHOLE_SIZE, 0, &b.mapped));
     return b;
 }
 
@@ -71,13 +78,8 @@ Image createImage(Context& ctx, uint32_t width, uint32_t height, VkFormat format
     img.image = UniqueImage(ctx.device(), image);
     VkMemoryRequirements req;
     vkGetImageMemoryRequirements(ctx.device(), image, &req);
-    VkMemoryAllocateInfo mai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-    mai.allocationSize = req.size;
-    mai.memoryTypeIndex = ctx.memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-    VkDeviceMemory mem;
-    VK_CHECK(vkAllocateMemory(ctx.device(), &mai, nullptr, &mem));
-    img.memory = UniqueMemory(ctx.device(), mem);
-    VK_CHECK(vkBindImageMemory(ctx.device(), image, mem, 0));
+    img.memory = allocate(ctx, req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
+    VK_CHECK(vkBindImageMemory(ctx.device(), image, img.memory, 0));
     VkImageViewCreateInfo vci{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     vci.image = image;
     vci.viewType = VK_IMAGE_VIEW_TYPE_2D;
