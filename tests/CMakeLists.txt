@@ -7,12 +7,6 @@ include(GoogleTest)
 # `vitrine` executable. tests/support/test_main.cpp also forces the Vulkan validation layer on and gives
 # the loader a private XDG_RUNTIME_DIR. (Passing a list through gtest_discover_tests' ENVIRONMENT
 # property does not work in CMake 3.25: only its first entry arrives.)
-set(VITRINE_TEST_ENV
-  "VITRINE_VALIDATION=1"
-  "VITRINE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-  "VITRINE_SHARED_DATA=${PROJECT_SOURCE_DIR}/../shared/data"
-  "VITRINE_TEST_OUTPUT=${CMAKE_BINARY_DIR}/test-output"
-  "VITRINE_BIN=$<TARGET_FILE:vitrine>")
 
 # vitrine_add_test_binary(NAME SOURCES... LIBS ...): one gtest binary, its tests discovered by ctest.
 function(vitrine_add_test_binary name)

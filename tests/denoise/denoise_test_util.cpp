@@ -1,5 +1,7 @@
 #include "denoise_test_util.h"
 
+#include "testsupport.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -7,23 +9,12 @@
 
 namespace vitrine::test::denoise {
 
-std::filesystem::path sharedData() {
-    if (const char* e = std::getenv("VITRINE_SHARED_DATA")) return e;
-    return VITRINE_DENOISE_SHARED_DATA;
-}
+// The shared test support knows the paths (tests/support/testsupport.h); these keep the stage's names.
+std::filesystem::path sharedData() { return test::sharedDataDir(); }
 
-std::filesystem::path vitrineBin() {
-    if (const char* e = std::getenv("VITRINE_BIN")) return e;
-    return VITRINE_DENOISE_BIN;
-}
+std::filesystem::path vitrineBin() { return test::vitrineBinary(); }
 
-std::filesystem::path scratch(const std::string& name) {
-    const char* e = std::getenv("VITRINE_TEST_OUTPUT");
-    const std::filesystem::path dir = std::filesystem::path(e ? e : VITRINE_DENOISE_OUTPUT) / "denoise" / name;
-    std::filesystem::remove_all(dir);
-    std::filesystem::create_directories(dir);
-    return dir;
-}
+std::filesystem::path scratch(const std::string& name) { return test::scratchDir("denoise/" + name); }
 
 std::filesystem::path skimageImage(const std::string& name) {
     return std::filesystem::path("/usr/lib/python3/dist-packages/skimage/data") / (name + ".png");

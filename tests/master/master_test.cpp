@@ -18,12 +18,7 @@ using namespace vitrine;
 using namespace vitrine::pipeline::master;
 
 namespace {
-TriMesh fromPrimitive(const asset::Primitive& p) {
-    TriMesh m;
-    for (auto& q : p.positions) m.positions.push_back(glm::dvec3(q));
-    for (size_t i = 0; i < p.indices.size(); i += 3) m.faces.push_back({p.indices[i], p.indices[i + 1], p.indices[i + 2]});
-    return m;
-}
+using test::fromPrimitive;
 std::filesystem::path bunny() { return std::filesystem::path(VITRINE_NODE_MODULES) / "stl-models/objects/bunny.bin.stl"; }
 std::string vitrineCmd() { return "'" + test::vitrineBinary().string() + "'"; }
 nlohmann::json readJson(const std::filesystem::path& p) {

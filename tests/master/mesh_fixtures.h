@@ -1,6 +1,7 @@
 #pragma once
 // Generated test meshes (mm): spheres, subdivided cubes, and ways to damage them.
 #include "vitrine/asset.h"
+#include "vitrine/pipeline/master/tri_mesh.h"
 
 #include <algorithm>
 #include <cmath>
@@ -67,6 +68,14 @@ inline asset::Primitive gridCube(float h, int n) {
                     p.indices.insert(p.indices.end(), {q[0], q[1], q[2], q[0], q[2], q[3]});
                 }
     return p;
+}
+
+// A primitive as the master stage's working mesh, optionally moved by `offset` (mm).
+inline pipeline::master::TriMesh fromPrimitive(const asset::Primitive& p, glm::dvec3 offset = glm::dvec3(0)) {
+    pipeline::master::TriMesh m;
+    for (auto& q : p.positions) m.positions.push_back(glm::dvec3(q) + offset);
+    for (size_t i = 0; i < p.indices.size(); i += 3) m.faces.push_back({p.indices[i], p.indices[i + 1], p.indices[i + 2]});
+    return m;
 }
 
 } // namespace vitrine::test

@@ -16,12 +16,7 @@ using namespace vitrine;
 using namespace vitrine::pipeline::master;
 
 namespace {
-TriMesh fromPrimitive(const asset::Primitive& p) {
-    TriMesh m;
-    for (auto& q : p.positions) m.positions.push_back(glm::dvec3(q));
-    for (size_t i = 0; i < p.indices.size(); i += 3) m.faces.push_back({p.indices[i], p.indices[i + 1], p.indices[i + 2]});
-    return m;
-}
+using test::fromPrimitive;
 // Largest |distance to centre - radius| over vertices and face centroids (exact for a sphere).
 double sphereDeviation(const TriMesh& m, double radius) {
     double dev = 0;

@@ -8,12 +8,7 @@ using namespace vitrine;
 using namespace vitrine::pipeline::master;
 
 namespace {
-TriMesh fromPrimitive(const asset::Primitive& p, glm::dvec3 offset = glm::dvec3(0)) {
-    TriMesh m;
-    for (auto& q : p.positions) m.positions.push_back(glm::dvec3(q) + offset);
-    for (size_t i = 0; i < p.indices.size(); i += 3) m.faces.push_back({p.indices[i], p.indices[i + 1], p.indices[i + 2]});
-    return m;
-}
+using test::fromPrimitive;
 void append(TriMesh& a, const TriMesh& b) {
     const auto base = std::uint32_t(a.positions.size());
     a.positions.insert(a.positions.end(), b.positions.begin(), b.positions.end());
