@@ -16,6 +16,15 @@ namespace {
 
 bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\r'; }
 
+// The line starting at `pos` (without its '\n'); advances `pos` past it.
+std::string_view nextLine(std::string_view text, size_t& pos) {
+    size_t nl = text.find('\n', pos);
+    if (nl == std::string_view::npos) nl = text.size();
+    const std::string_view line = text.substr(pos, nl - pos);
+    pos = nl + 1;
+    return line;
+}
+
 struct Cursor {
     std::string_view s;
     size_t i = 0;
@@ -73,10 +82,7 @@ Result<void> readMtl(const std::filesystem::path& path, asset::Scene& scene, Mtl
     asset::Material* m = nullptr;
     size_t pos = 0, lineNo = 0;
     while (pos < text.size()) {
-        size_t nl = text.find('\n', pos);
-        if (nl == std::string_view::npos) nl = text.size();
-        Cursor c{text.substr(pos, nl - pos)};
-        pos = nl + 1;
+        Cursor c{nextLine(text, pos)};
         ++lineNo;
         const std::string_view k = c.word();
         if (k.empty() || k[0] == '#') continue;
@@ -159,10 +165,7 @@ Result<asset::Scene> readObj(const std::filesystem::path& path, const MeshReadOp
     std::vector<CornerKey> poly;
     size_t pos = 0, lineNo = 0, triangles = 0;
     while (pos < text.size()) {
-        size_t nl = text.find('\n', pos);
-        if (nl == std::string_view::npos) nl = text.size();
-        Cursor c{text.substr(pos, nl - pos)};
-        pos = nl + 1;
+        Cursor c{nextLine(text, pos)};
         ++lineNo;
         const std::string_view k = c.word();
         if (k.empty() || k[0] == '#') continue;
