@@ -94,6 +94,25 @@ struct Material {
     glm::vec3 specularFactorSG{1.0f};
     float glossinessFactor = 1.0f;
     TextureRef specularGlossinessTexture; // RGB specular (sRGB), A glossiness (linear)
+
+    // Height map (Vitrine's VITRINE_materials_height extension, docs/gltf-extensions.md): a signed
+    // displacement in mm along the surface normal, height = heightOffsetMm + heightScaleMm * R (R linear
+    // in [0,1], 16-bit in the pipeline's output). Drives parallax occlusion mapping in the renderer.
+    TextureRef heightTexture;
+    float heightScaleMm = 0.0f;
+    float heightOffsetMm = 0.0f;
+
+    // KHR_materials_diffuse_transmission: the fraction of diffuse light transmitted through the surface
+    // (Carrara marble), tinted by diffuseTransmissionColorFactor (linear).
+    float diffuseTransmissionFactor = 0.0f;
+    TextureRef diffuseTransmissionTexture;          // A channel
+    glm::vec3 diffuseTransmissionColorFactor{1.0f};
+    TextureRef diffuseTransmissionColorTexture;     // sRGB
+    // KHR_materials_volume: thickness in mm (converted from the file's metres), Beer-Lambert attenuation.
+    float thicknessFactor = 0.0f;
+    TextureRef thicknessTexture;                    // G channel
+    float attenuationDistanceMm = std::numeric_limits<float>::infinity();
+    glm::vec3 attenuationColor{1.0f};
 };
 
 // One draw: triangles only (readers triangulate or reject other modes).
@@ -152,7 +171,10 @@ struct Scene {
     std::vector<Material> materials;
     std::vector<Texture> textures;
     std::vector<Sampler> samplers;
-    std::vector<ImageData> images; // decoded pixels
+    std::vector<ImageData> images; // decoded pixels (level 0)
+    // Optional, per image: its full mip chain, level 0 first, read from the KTX2 file that the image's
+    // extras name (docs/gltf-extensions.md). Empty (or shorter than images): the renderer generates mips.
+    std::vector<std::vector<ImageData>> imageLevels;
     std::vector<Camera> cameras;
     std::vector<Light> lights;
 };
