@@ -11,12 +11,18 @@
 #include "vitrine/result.h"
 
 #include <filesystem>
+#include <string>
+#include <vector>
 
 namespace vitrine {
 
 struct GltfWriteOptions {
     std::string generator = "vitrine";
     std::string copyright;
+    // Per image (same order as Scene::images; shorter or "" = none): the URI of its KTX2 mip chain, relative
+    // to the glb's folder, written as images[i].extras.vitrine_ktx2 (docs/gltf-extensions.md). The level-0
+    // PNG is embedded either way, so every glTF viewer still shows the maps.
+    std::vector<std::string> imageKtx2Uris;
 };
 
 Result<void> writeGlb(const std::filesystem::path& path, const asset::Scene& scene, const GltfWriteOptions& options = {});
