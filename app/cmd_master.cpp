@@ -2,6 +2,7 @@
 // classify, bounded isotropic remeshing; writes DIR/master.glb, DIR/master.ply, DIR/report.json.
 #include "args.h"
 #include "command.h"
+#include "master_args.h"
 
 #include "vitrine/pipeline/master/master.h"
 
@@ -10,7 +11,7 @@
 namespace vitrine::app {
 namespace {
 
-constexpr std::string_view kUsage = R"(usage: vitrine master SCAN --out DIR [options]
+const std::string kUsage = std::string(R"(usage: vitrine master SCAN --out DIR [options]
 
 Builds the master model (the scholars' replica) from a scan (.ply .obj .stl .gltf .glb):
 repair -> scale/align -> classify -> isotropic remesh (distance to the scan bounded and measured).
@@ -18,62 +19,14 @@ Writes DIR/master.glb (metres), DIR/master.ply (mm, double precision) and DIR/re
 figure, docs/report.md), all three or none.
 
   --out DIR               output folder (created if needed)
-  --units mm|cm|m|in      unit of a PLY/OBJ/STL scan (default mm; glTF is always metres)
-  --scale A;B;MM          a marker pair and its known distance in mm (repeatable). A and B are
-                          points "x,y,z" (in the scan's units) or vertex ids "v123"; e.g.
-                          --scale "0,0,0;100,0,0;99.5" or --scale "v12;v4077;210"
-  --targets FILE          coded targets' reference positions, "id x y z" per line, mm
-  --target-points FILE    the same ids measured on the scan, "id x y z" (scan units)
-                          (the pair is solved as a similarity, Umeyama 1991; residual per target)
-  --reference MESH        refine the alignment by point-to-plane ICP against this mesh (mm; glTF m)
-  --edge MM               target edge length (default: the classification's, the scan's mean edge)
-  --min-edge MM / --max-edge MM
-                          bounds of the curvature-adaptive edge length (default edge/4 and edge)
-  --uniform               uniform edge length (no curvature adaptation)
-  --max-distance MM       bound on the distance to the scan (default: the classification's,
-                          min(0.05 mm, diagonal/4000)); 0 disables the bound
-  --iterations N          remeshing iterations (default 5)
-  --feature-angle DEG     dihedral angle of sharp features (default 45)
-  --no-remesh             repair, scale and classify only
-  --max-hole-edges N      fill holes up to N boundary edges (default 200)
-  --floater-fraction F    remove components smaller than F x the bounding-box diagonal (default 0.05)
-
+)") + std::string(masterOptionsHelp()) + R"(
 Exit codes: 0 written, 1 written but the distance bound was not met, 2 bad input or usage.
 )";
 
-const OptionSpec kSpec[] = {
-    {"--out"}, {"--units"}, {"--scale", true, true}, {"--targets"}, {"--target-points"}, {"--reference"},
-    {"--edge"}, {"--min-edge"}, {"--max-edge"}, {"--uniform", false}, {"--max-distance"}, {"--iterations"},
-    {"--feature-angle"}, {"--no-remesh", false}, {"--max-hole-edges"}, {"--floater-fraction"}, {"--help", false},
-};
-
-Result<pipeline::master::MarkerPair> parseMarker(const std::string& text, double unitToMm) {
-    const auto parts = split(text, ';');
-    if (parts.size() != 3) return makeError("--scale '" + text + "': expected A;B;MM");
-    pipeline::master::MarkerPair m;
-    for (int k = 0; k < 2; ++k) {
-        const std::string& p = parts[k];
-        if (!p.empty() && p[0] == 'v') {
-            auto id = parseInt(p.substr(1), "--scale vertex id");
-            if (!id) return id.error();
-            if (*id < 0) return makeError("--scale: vertex id must be >= 0");
-            (k == 0 ? m.vertexA : m.vertexB) = std::uint32_t(*id);
-        } else {
-            auto v = parseNumberList(p, "--scale point", 3);
-            if (!v) return v.error();
-            (k == 0 ? m.a : m.b) = glm::dvec3((*v)[0], (*v)[1], (*v)[2]) * unitToMm;
-        }
-    }
-    if (m.vertexA.has_value() != m.vertexB.has_value()) return makeError("--scale '" + text + "': give two points or two vertex ids");
-    auto d = parseNumber(parts[2], "--scale distance");
-    if (!d) return d.error();
-    if (!(*d > 0)) return makeError("--scale '" + text + "': the known distance must be positive");
-    m.knownMm = *d;
-    return m;
-}
-
 int run(std::span<const std::string> args) {
-    auto parsed = parseArgs(args, kSpec);
+    std::vector<OptionSpec> spec = masterOptions();
+    spec.push_back({"--out"});
+    auto parsed = parseArgs(args, spec);
     auto usage = [](const std::string& msg) {
         std::fprintf(stderr, "vitrine master: %s\n", msg.c_str());
         return kExitUsage;
@@ -82,48 +35,9 @@ int run(std::span<const std::string> args) {
     const ParsedArgs& a = *parsed;
     if (a.positional.size() != 1) return usage("expected one SCAN file (see vitrine master --help)");
     if (!a.has("--out")) return usage("--out DIR is required");
-    pipeline::master::MasterSettings s;
-    s.remesh.maxDistance = -1; // from the classification unless given
-    if (auto u = a.get("--units")) {
-        auto mm = unitToMm(*u);
-        if (!mm) return usage("--units: " + mm.message());
-        s.read.unitToMm = *mm;
-    }
-    auto number = [&](const char* name, double& out, double min) -> bool {
-        if (auto v = a.get(name)) {
-            auto x = parseNumber(*v, name);
-            if (!x) { usage(x.message()); return false; }
-            if (*x < min) { usage(std::string(name) + " must be >= " + std::to_string(min)); return false; }
-            out = *x;
-        }
-        return true;
-    };
-    double iterations = 5, holeEdges = 200;
-    if (!number("--edge", s.remesh.targetEdge, 1e-9) || !number("--min-edge", s.remesh.minEdge, 0) ||
-        !number("--max-edge", s.remesh.maxEdge, 0) || !number("--max-distance", s.remesh.maxDistance, 0) ||
-        !number("--iterations", iterations, 0) || !number("--feature-angle", s.remesh.featureAngleDeg, 0) ||
-        !number("--max-hole-edges", holeEdges, 0) || !number("--floater-fraction", s.repair.floaterFraction, 0))
-        return kExitUsage;
-    s.remesh.iterations = int(iterations);
-    s.repair.maxHoleEdges = size_t(holeEdges);
-    s.remesh.adaptive = !a.has("--uniform");
-    s.remeshEnabled = !a.has("--no-remesh");
-    for (const auto& text : a.all("--scale")) {
-        auto m = parseMarker(text, s.read.unitToMm);
-        if (!m) return usage(m.message());
-        s.scale.markers.push_back(*m);
-    }
-    if (a.has("--targets") != a.has("--target-points")) return usage("--targets and --target-points go together");
-    if (auto t = a.get("--targets")) {
-        auto ref = pipeline::master::readTargets(*t);
-        if (!ref) return usage(ref.message());
-        auto pts = pipeline::master::readTargets(*a.get("--target-points"));
-        if (!pts) return usage(pts.message());
-        for (auto& p : *pts) p.p *= s.read.unitToMm;
-        s.scale.targets = *ref;
-        s.scale.meshTargets = *pts;
-    }
-    if (auto r = a.get("--reference")) s.referencePath = *r;
+    auto settings = parseMasterSettings(a);
+    if (!settings) return usage(settings.message());
+    const pipeline::master::MasterSettings& s = *settings;
 
     auto result = pipeline::master::buildMaster(a.positional[0], s, pipeline::stderrProgress());
     if (!result) {

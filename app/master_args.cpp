@@ -1,0 +1,116 @@
+// The master stage's options (master_args.h).
+#include "master_args.h"
+
+#include "vitrine/mesh_readers.h"
+
+namespace vitrine::app {
+namespace {
+
+Result<pipeline::master::MarkerPair> parseMarker(const std::string& text, double unitToMm) {
+    const auto parts = split(text, ';');
+    if (parts.size() != 3) return makeError("--scale '" + text + "': expected A;B;MM");
+    pipeline::master::MarkerPair m;
+    for (int k = 0; k < 2; ++k) {
+        const std::string& p = parts[k];
+        if (!p.empty() && p[0] == 'v') {
+            auto id = parseInt(p.substr(1), "--scale vertex id");
+            if (!id) return id.error();
+            if (*id < 0) return makeError("--scale: vertex id must be >= 0");
+            (k == 0 ? m.vertexA : m.vertexB) = std::uint32_t(*id);
+        } else {
+            auto v = parseNumberList(p, "--scale point", 3);
+            if (!v) return v.error();
+            (k == 0 ? m.a : m.b) = glm::dvec3((*v)[0], (*v)[1], (*v)[2]) * unitToMm;
+        }
+    }
+    if (m.vertexA.has_value() != m.vertexB.has_value()) return makeError("--scale '" + text + "': give two points or two vertex ids");
+    auto d = parseNumber(parts[2], "--scale distance");
+    if (!d) return d.error();
+    if (!(*d > 0)) return makeError("--scale '" + text + "': the known distance must be positive");
+    m.knownMm = *d;
+    return m;
+}
+
+} // namespace
+
+const std::vector<OptionSpec>& masterOptions() {
+    static const std::vector<OptionSpec> spec{
+        {"--units"}, {"--scale", true, true}, {"--targets"}, {"--target-points"}, {"--reference"},
+        {"--edge"}, {"--min-edge"}, {"--max-edge"}, {"--uniform", false}, {"--max-distance"}, {"--iterations"},
+        {"--feature-angle"}, {"--no-remesh", false}, {"--max-hole-edges"}, {"--floater-fraction"},
+    };
+    return spec;
+}
+
+std::string_view masterOptionsHelp() {
+    return R"(  --units mm|cm|m|in      unit of a PLY/OBJ/STL scan (default mm; glTF is always metres)
+  --scale A;B;MM          a marker pair and its known distance in mm (repeatable). A and B are
+                          points "x,y,z" (in the scan's units) or vertex ids "v123"; e.g.
+                          --scale "0,0,0;100,0,0;99.5" or --scale "v12;v4077;210"
+  --targets FILE          coded targets' reference positions, "id x y z" per line, mm
+  --target-points FILE    the same ids measured on the scan, "id x y z" (scan units)
+                          (the pair is solved as a similarity, Umeyama 1991; residual per target)
+  --reference MESH        refine the alignment by point-to-plane ICP against this mesh (mm; glTF m)
+  --edge MM               target edge length (default: the classification's, the scan's mean edge)
+  --min-edge MM / --max-edge MM
+                          bounds of the curvature-adaptive edge length (default edge/4 and edge)
+  --uniform               uniform edge length (no curvature adaptation)
+  --max-distance MM       bound on the distance to the scan (default: the classification's,
+                          min(0.05 mm, diagonal/4000)); 0 disables the bound
+  --iterations N          remeshing iterations (default 5)
+  --feature-angle DEG     dihedral angle of sharp features (default 45)
+  --no-remesh             repair, scale and classify only
+  --max-hole-edges N      fill holes up to N boundary edges (default 200)
+  --floater-fraction F    remove components smaller than F x the bounding-box diagonal (default 0.05)
+)";
+}
+
+Result<pipeline::master::MasterSettings> parseMasterSettings(const ParsedArgs& a) {
+    pipeline::master::MasterSettings s;
+    s.remesh.maxDistance = -1; // from the classification unless given
+    if (auto u = a.get("--units")) {
+        auto mm = unitToMm(*u);
+        if (!mm) return makeError("--units: " + mm.message());
+        s.read.unitToMm = *mm;
+    }
+    std::string error;
+    auto number = [&](const char* name, double& out, double min) -> bool {
+        if (auto v = a.get(name)) {
+            auto x = parseNumber(*v, name);
+            if (!x) { error = x.message(); return false; }
+            if (*x < min) { error = std::string(name) + " must be >= " + std::to_string(min); return false; }
+            out = *x;
+        }
+        return true;
+    };
+    double iterations = 5, holeEdges = 200;
+    if (!number("--edge", s.remesh.targetEdge, 1e-9) || !number("--min-edge", s.remesh.minEdge, 0) ||
+        !number("--max-edge", s.remesh.maxEdge, 0) || !number("--max-distance", s.remesh.maxDistance, 0) ||
+        !number("--iterations", iterations, 0) || !number("--feature-angle", s.remesh.featureAngleDeg, 0) ||
+        !number("--max-hole-edges", holeEdges, 0) || !number("--floater-fraction", s.repair.floaterFraction, 0))
+        return makeError(error);
+    s.remesh.iterations = int(iterations);
+    s.repair.maxHoleEdges = size_t(holeEdges);
+    s.remesh.adaptive = !a.has("--uniform");
+    s.remeshEnabled = !a.has("--no-remesh");
+    for (const auto& text : a.all("--scale")) {
+        auto m = parseMarker(text, s.read.unitToMm);
+        if (!m) return makeError(m.message());
+        s.scale.markers.push_back(*m);
+    }
+    if (a.has("--targets") != a.has("--target-points")) return makeError("--targets and --target-points go together");
+    if (auto t = a.get("--targets")) {
+        auto ref = pipeline::master::readTargets(*t);
+        if (!ref) return makeError(ref.message());
+        auto pts = pipeline::master::readTargets(*a.get("--target-points"));
+        if (!pts) return makeError(pts.message());
+        for (auto& p : *pts) p.p *= s.read.unitToMm;
+        s.scale.targets = *ref;
+        s.scale.meshTargets = *pts;
+    }
+    if (auto r = a.get("--reference")) s.referencePath = *r;
+
+    return s;
+}
+
+} // namespace vitrine::app

@@ -1,0 +1,53 @@
+// Package pictures (pictures.h).
+#include "pictures.h"
+
+#include "vitrine/mesh_readers.h"
+#include "vitrine/renderer/scene_renderer.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vitrine::app {
+
+PictureCamera pictureCameraFor(const asset::Bounds& bounds, int size) {
+    PictureCamera c;
+    c.size = size;
+    c.targetMm = bounds.center();
+    const render::CameraSpec orbit; // the orbit camera's default field of view
+    const float radius = std::max(0.5f * bounds.diagonal(), 1e-3f);
+    c.distanceMm = 1.05f * radius / std::sin(0.5f * glm::radians(orbit.yfovDeg));
+    return c;
+}
+
+render::RenderSettings pictureSettings(const PictureCamera& camera, PictureStyle style) {
+    render::RenderSettings s;
+    s.width = s.height = camera.size;
+    s.camera.kind = render::CameraSpec::Kind::Orbit;
+    s.camera.azimuthDeg = camera.azimuthDeg;
+    s.camera.elevationDeg = camera.elevationDeg;
+    s.camera.distanceMm = camera.distanceMm;
+    s.camera.targetMm = camera.targetMm;
+    if (style == PictureStyle::Colours) {
+        // Radiance 1 everywhere and no key light: a Lambertian surface shows its albedo (the colour map).
+        s.environment.kind = render::EnvironmentSpec::Kind::Uniform;
+        s.environment.radiance = glm::vec3(1.0f);
+        s.lights.push_back({glm::vec3(0, 0, -1), 0.0f, glm::vec3(1.0f)});
+    }
+    return s;
+}
+
+Result<ImageData> renderPicture(const std::filesystem::path& model, const std::filesystem::path& out, const PictureCamera& camera,
+                                PictureStyle style, double unitToMm) {
+    MeshReadOptions read;
+    read.unitToMm = unitToMm;
+    auto scene = readScene(model, read);
+    if (!scene) return scene.error();
+    int messages = 0;
+    auto image = render::renderOffscreen(*scene, pictureSettings(camera, style), &messages);
+    if (!image) return makeError(model.string() + ": render failed: " + image.message());
+    if (messages > 0) return makeError(model.string() + ": the Vulkan validation layer reported " + std::to_string(messages) + " message(s)");
+    if (auto w = writeImage(out, *image); !w) return w.error();
+    return image;
+}
+
+} // namespace vitrine::app
