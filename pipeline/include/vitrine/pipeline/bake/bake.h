@@ -1,0 +1,87 @@
+#pragma once
+// The map baker (DESIGN.md, "bake: UV atlas -> hardening -> rays -> maps -> mips"): transfers the detail of
+// the master model onto a parameterised derived model as five texture maps with their mip chains.
+//
+// Units: lengths in MILLIMETRES (master and derived positions, heights, distances in the report).
+// Conventions (DESIGN.md, "Units and conventions"):
+//   - uv0 in glTF convention, (0,0) = top-left of the image; texel (x, y) covers uv [x/W, (x+1)/W] x [y/H, (y+1)/H];
+//   - normal map: tangent space of vitrine::computeTangents (the frame the renderer's shader builds), +Y up
+//     per glTF, linear, encoded n * 0.5 + 0.5;
+//   - height: signed displacement along the derived normal, height_mm = heightOffsetMm + heightScaleMm * value,
+//     value linear in [0,1] (16-bit);
+//   - diffuse: sRGB-encoded (exact IEC 61966-2-1 curve), the only sRGB map; gloss and occlusion linear 8-bit;
+//   - gloss g, perceptual roughness r = 1 - g, GGX alpha = r^2 (vitrine/material_math.h).
+// Algorithm and formulas: docs/bake.md.
+#include "vitrine/asset.h"
+#include "vitrine/image.h"
+#include "vitrine/pipeline/master/tri_mesh.h"
+#include "vitrine/pipeline/progress.h"
+#include "vitrine/result.h"
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace vitrine::pipeline::bake {
+
+// What the surface is made of, where the scan does not say: the diffuse colour of a master without vertex
+// colours and the base glossiness g0 of a surface whose normals do not vary inside a texel.
+struct MaterialClass {
+    std::string name = "plaster";
+    glm::vec3 baseColor{0.6f}; // linear
+    float glossiness = 0.4f;   // g0 in [0,1]; the renderer's default plaster has roughness 0.6
+};
+
+struct BakeSettings {
+    int size = 1024;              // level-0 width = height, texels; 1..16384
+    int supersample = 2;          // rays per texel side (baked at size*supersample, then box-filtered); 1..4
+    double maxDistanceRel = 0.02; // Δmax: the search distance along ±normal, fraction of the master's bbox diagonal
+    double ambiguityRel = 0.05;   // front and back hits whose distances differ by less than this * Δmax are ambiguous
+    int dilatePx = 8;             // rings of neighbour fill around each island (level-0 texels); the rest push-pull
+    MaterialClass material;
+    int normalBits = 8;           // 8 or 16
+    int occlusionRays = 32;       // cosine-weighted hemisphere rays per supersample; 0: occlusion = 1
+    double occlusionDistanceRel = 0.05; // occlusion rays' length, fraction of the master's bbox diagonal
+};
+
+struct BakeReport {
+    int size = 0, supersample = 0;
+    std::size_t samples = 0;      // supersamples inside a derived UV triangle (rays cast along ±normal)
+    std::size_t misses = 0;       // of those, no master hit within Δmax either way (filled like padding)
+    std::size_t ambiguous = 0;    // hits in both directions at near-equal distances (the nearer one is used)
+    std::size_t backFacing = 0;   // the chosen hit's master normal faces away from the derived normal
+    double maxDistanceMm = 0;     // Δmax in mm
+    double maxAbsHeightMm = 0;    // largest |signed distance| found, mm
+    double coveredFraction = 0;   // level-0 texels with at least one supersample hitting the master
+    double seconds = 0;           // wall time of bakeMaps
+};
+
+// Level-0 texel states, for checking the padding: what put a value into each texel.
+enum class TexelState : std::uint8_t { Empty = 0, Covered = 1, Dilated = 2, PushPull = 3 };
+
+struct BakedMaps {
+    // Mip chains, level 0 first, down to 1x1 (level i is max(1, size >> i) square).
+    std::vector<ImageData> diffuse;   // RGBA8, sRGB-encoded (alpha = 1)
+    std::vector<ImageData> normal;    // RGBA8 or RGBA16 (normalBits), linear, alpha = 1
+    std::vector<ImageData> height;    // R16, linear
+    std::vector<ImageData> gloss;     // R8, linear
+    std::vector<ImageData> occlusion; // R8, linear
+    double heightScaleMm = 0, heightOffsetMm = 0;
+    std::vector<TexelState> states;   // level 0, row-major, size*size
+    BakeReport report;
+};
+
+// Bakes the master's detail onto the derived model. Preconditions (each violation is an error, nothing is
+// computed): master has triangles with valid indices and finite positions; derived has triangles, uv0 and
+// (optionally) normals for every vertex, all finite, valid indices; settings in the ranges above.
+// Empty derived normals are replaced by area-weighted smooth normals.
+Result<BakedMaps> bakeMaps(const master::TriMesh& master, const asset::Primitive& derived,
+                           const BakeSettings& settings, const ProgressFn& progress = {});
+
+// Writes dir/textures/<stem>_{diffuse,normal,height,gloss,occlusion}.png (level 0) and, where vitrine::writeKtx2
+// is available, the .ktx2 mip chains. Each file appears atomically; on a failure the files already written by
+// this call are removed and the error names the file.
+Result<void> writeMaps(const std::filesystem::path& dir, const std::string& stem, const BakedMaps& maps);
+
+} // namespace vitrine::pipeline::bake

@@ -1,0 +1,98 @@
+// Bad inputs to the baker: each is an error that says what is wrong, and nothing is baked or written.
+#include "bake_fixtures.h"
+#include "testsupport.h"
+#include "vitrine/image.h"
+#include "vitrine/pipeline/bake/bake.h"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+using namespace vitrine;
+using namespace vitrine::pipeline;
+
+namespace {
+struct Inputs {
+    master::TriMesh master = test::bake::bumpyPlane(test::bake::Bumps{}, 20, false);
+    asset::Primitive derived = test::bake::flatPlane(test::bake::PlaneUv{}, 4);
+    bake::BakeSettings settings = [] { bake::BakeSettings s; s.size = 16; s.occlusionRays = 0; return s; }();
+};
+
+std::string bakeError(const Inputs& in) {
+    auto r = bake::bakeMaps(in.master, in.derived, in.settings);
+    return r.ok() ? std::string("(no error)") : r.message();
+}
+} // namespace
+
+TEST(BakeErrors, validInputsBake) { EXPECT_EQ(bakeError(Inputs{}), "(no error)"); }
+
+TEST(BakeErrors, derivedWithoutUvsIsRejected) {
+    Inputs in;
+    in.derived.uv0.clear();
+    EXPECT_NE(bakeError(in).find("UVs"), std::string::npos) << bakeError(in);
+}
+
+TEST(BakeErrors, nanPositionsAreRejected) {
+    Inputs in;
+    in.derived.positions[3].y = std::numeric_limits<float>::quiet_NaN();
+    EXPECT_NE(bakeError(in).find("derived vertex 3 position is not finite"), std::string::npos) << bakeError(in);
+    Inputs m;
+    m.master.positions[5].x = std::numeric_limits<double>::quiet_NaN();
+    EXPECT_NE(bakeError(m).find("master vertex 5"), std::string::npos) << bakeError(m);
+    Inputs u;
+    u.derived.uv0[2].x = std::numeric_limits<float>::infinity();
+    EXPECT_NE(bakeError(u).find("UV is not finite"), std::string::npos) << bakeError(u);
+}
+
+TEST(BakeErrors, sizeZeroOrAbove16384IsRejected) {
+    for (int size : {0, -4, 16385}) {
+        Inputs in;
+        in.settings.size = size;
+        EXPECT_NE(bakeError(in).find("outside 1..16384"), std::string::npos) << bakeError(in);
+    }
+}
+
+TEST(BakeErrors, otherSettingsAndIndicesAreChecked) {
+    Inputs a;
+    a.settings.normalBits = 12;
+    EXPECT_NE(bakeError(a).find("normalBits"), std::string::npos);
+    Inputs b;
+    b.settings.maxDistanceRel = 0;
+    EXPECT_NE(bakeError(b).find("maxDistanceRel"), std::string::npos);
+    Inputs c;
+    c.derived.indices[7] = 100000;
+    EXPECT_NE(bakeError(c).find("derived index 7"), std::string::npos) << bakeError(c);
+    Inputs d;
+    d.master.faces.clear();
+    EXPECT_NE(bakeError(d).find("no triangles"), std::string::npos);
+    Inputs e;
+    e.derived.indices.pop_back();
+    EXPECT_NE(bakeError(e).find("no triangles"), std::string::npos);
+}
+
+TEST(BakeErrors, writeMapsWritesFivePngsOrNothing) {
+    const Inputs in;
+    auto maps = bake::bakeMaps(in.master, in.derived, in.settings);
+    ASSERT_TRUE(maps.ok()) << maps.message();
+    const auto dir = test::scratchDir("bake_write");
+    ASSERT_TRUE(bake::writeMaps(dir, "low", *maps).ok());
+    for (const char* name : {"diffuse", "normal", "height", "gloss", "occlusion"}) {
+        const auto path = dir / "textures" / (std::string("low_") + name + ".png");
+        auto img = readImage(path);
+        ASSERT_TRUE(img.ok()) << path << ": " << img.message();
+        EXPECT_EQ(img->width, 16);
+    }
+    auto& diffuse0 = maps->diffuse[0];
+    auto back = readImage(dir / "textures" / "low_diffuse.png");
+    ASSERT_TRUE(back.ok());
+    EXPECT_EQ(back->bytes, diffuse0.bytes);
+
+    const auto empty = test::scratchDir("bake_write_bad");
+    EXPECT_FALSE(bake::writeMaps(empty, "a/b", *maps).ok());
+    bake::BakedMaps broken = *maps;
+    broken.gloss.clear();
+    auto r = bake::writeMaps(empty, "low", broken);
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.message().find("gloss"), std::string::npos);
+    EXPECT_FALSE(std::filesystem::exists(empty / "textures" / "low_diffuse.png"));
+}
