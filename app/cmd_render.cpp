@@ -1,6 +1,7 @@
 // `vitrine render MODEL --out FILE.png [...]`: offscreen render, no window, no display server.
 #include "args.h"
 #include "command.h"
+#include "render_args.h"
 
 #include "vitrine/colour.h"
 #include "vitrine/mesh_readers.h"
@@ -265,6 +266,11 @@ int run(std::span<const std::string> args) {
     return kExitOk;
 }
 
+} // namespace
+
+Result<render::RenderSettings> parseRenderSettings(const ParsedArgs& args) { return parseSettings(args); }
+
+namespace {
 const Registrar kRegistrar({"render", "render a model offscreen to PNG or EXR (no window)", kUsage, &run});
 
 } // namespace

@@ -360,6 +360,7 @@ Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(vk::Context& ctx, c
     if (!env) return env.error();
     impl->environment = std::move(*env);
     impl->defaultLighting = useDefault;
+    impl->uploadSettings = settings;
     try {
         if (settings.format != OutputFormat::Png8 && supportsBlendedAttachment(ctx, VK_FORMAT_R32G32B32A32_SFLOAT))
             impl->hdrFormat = VK_FORMAT_R32G32B32A32_SFLOAT; // full float precision for 16-bit and EXR output
@@ -370,10 +371,149 @@ Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(vk::Context& ctx, c
         impl->framing = framingOf(scene);
         impl->upload(scene);
         impl->createPipelines();
+        // Frames write their uniforms with vkCmdUpdateBuffer (recordUniforms), so that several frames
+        // in flight can share this one buffer: replace the upload's buffer by a transfer destination.
+        impl->frameUniforms = vk::createBuffer(ctx, sizeof(gpu::FrameUniforms),
+                                               VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false);
+        VkDescriptorBufferInfo bi{impl->frameUniforms.buffer, 0, sizeof(gpu::FrameUniforms)};
+        VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+        w.dstSet = impl->frameSet;
+        w.dstBinding = 0;
+        w.descriptorCount = 1;
+        w.descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER;
+        w.pBufferInfo = &bi;
+        vkUpdateDescriptorSets(ctx.device(), 1, &w, 0, nullptr);
     } catch (const vk::VulkanError& e) {
         return makeError(std::string("renderer: ") + e.what());
     }
     return std::unique_ptr<SceneRenderer>(new SceneRenderer(std::move(impl)));
+}
+
+FrameResources::FrameResources(std::unique_ptr<Impl> impl) : m_impl(std::move(impl)) {}
+FrameResources::~FrameResources() = default;
+VkExtent2D FrameResources::extent() const { return m_impl->extent; }
+
+const SceneFraming& SceneRenderer::framing() const { return m_impl->framing; }
+
+void SceneRenderer::setEnvironmentTransform(float intensity, float rotationDeg) {
+    if (std::isfinite(intensity) && intensity >= 0.0f) m_impl->environment.intensity = intensity;
+    if (std::isfinite(rotationDeg)) m_impl->environment.rotation = rotationDeg * 3.14159265358979f / 180.0f;
+}
+
+Result<std::unique_ptr<FrameResources>> SceneRenderer::createFrame(VkExtent2D extent) {
+    Impl& r = *m_impl;
+    vk::Context& ctx = r.ctx;
+    if (extent.width < 1 || extent.height < 1 || extent.width > uint32_t(kMaxRenderSide) || extent.height > uint32_t(kMaxRenderSide))
+        return makeError("render size " + std::to_string(extent.width) + "x" + std::to_string(extent.height) +
+                         " is out of range (1.." + std::to_string(kMaxRenderSide) + ")");
+    try {
+        auto f = std::make_unique<FrameResources::Impl>();
+        f->extent = extent;
+        f->hdr = vk::createImage(ctx, extent.width, extent.height, r.hdrFormat,
+                                 VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
+        f->depth = vk::createImage(ctx, extent.width, extent.height, Impl::kDepthFormat,
+                                   VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, 1, VK_IMAGE_ASPECT_DEPTH_BIT, r.samples);
+        if (r.samples != VK_SAMPLE_COUNT_1_BIT)
+            f->msaa = vk::createImage(ctx, extent.width, extent.height, r.hdrFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, 1,
+                                      VK_IMAGE_ASPECT_COLOR_BIT, r.samples);
+
+        // The output pass samples the HDR target through its own small descriptor pool.
+        VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1};
+        VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+        pci.maxSets = 1;
+        pci.poolSizeCount = 1;
+        pci.pPoolSizes = &size;
+        VkDescriptorPool rawPool;
+        VK_CHECK(vkCreateDescriptorPool(ctx.device(), &pci, nullptr, &rawPool));
+        f->pool = vk::UniqueDescriptorPool(ctx.device(), rawPool);
+        VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+        ai.descriptorPool = f->pool;
+        ai.descriptorSetCount = 1;
+        ai.pSetLayouts = r.tonemapLayout.ptr();
+        VK_CHECK(vkAllocateDescriptorSets(ctx.device(), &ai, &f->hdrSet));
+        VkDescriptorImageInfo ii{r.clampSampler, f->hdr.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+        VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+        w.dstSet = f->hdrSet;
+        w.descriptorCount = 1;
+        w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+        w.pImageInfo = &ii;
+        vkUpdateDescriptorSets(ctx.device(), 1, &w, 0, nullptr);
+        return std::make_unique<FrameResources>(std::move(f));
+    } catch (const vk::VulkanError& e) {
+        return makeError(std::string("renderer: ") + e.what());
+    }
+}
+
+void SceneRenderer::Impl::recordUniforms(VkCommandBuffer cmd, const gpu::FrameUniforms& u) const {
+    // Earlier frames on this queue may still read the buffer: order the write after their reads
+    // (a barrier's first scope covers every command submitted before it, Vulkan spec §7.1).
+    VkBufferMemoryBarrier2 before{VK_STRUCTURE_TYPE_BUFFER_MEMORY_BARRIER_2};
+    before.srcStageMask = VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
+    before.srcAccessMask = VK_ACCESS_2_UNIFORM_READ_BIT;
+    before.dstStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+    before.dstAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+    before.srcQueueFamilyIndex = before.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+    before.buffer = frameUniforms.buffer;
+    before.size = VK_WHOLE_SIZE;
+    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+    dep.bufferMemoryBarrierCount = 1;
+    dep.pBufferMemoryBarriers = &before;
+    vkCmdPipelineBarrier2(cmd, &dep);
+    static_assert(sizeof(gpu::FrameUniforms) % 4 == 0 && sizeof(gpu::FrameUniforms) <= 65536,
+                  "vkCmdUpdateBuffer takes at most 65536 bytes, a multiple of 4");
+    vkCmdUpdateBuffer(cmd, frameUniforms.buffer, 0, sizeof u, &u);
+    VkBufferMemoryBarrier2 after = before;
+    after.srcStageMask = VK_PIPELINE_STAGE_2_COPY_BIT;
+    after.srcAccessMask = VK_ACCESS_2_TRANSFER_WRITE_BIT;
+    after.dstStageMask = VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT;
+    after.dstAccessMask = VK_ACCESS_2_UNIFORM_READ_BIT;
+    dep.pBufferMemoryBarriers = &after;
+    vkCmdPipelineBarrier2(cmd, &dep);
+}
+
+Result<void> SceneRenderer::recordFrame(VkCommandBuffer cmd, FrameResources& frameResources, const RenderTarget& target,
+                                        const RenderSettings& settings, FrameStats* stats) {
+    Impl& r = *m_impl;
+    FrameResources::Impl& f = *frameResources.m_impl;
+    const VkExtent2D extent = target.extent;
+    if (extent.width != f.extent.width || extent.height != f.extent.height)
+        return makeError("renderer: frame resources are " + std::to_string(f.extent.width) + "x" + std::to_string(f.extent.height) +
+                         " but the target is " + std::to_string(extent.width) + "x" + std::to_string(extent.height));
+    auto cam = resolveCamera(r.framing, settings.camera, float(extent.width) / float(extent.height));
+    if (!cam) return cam.error();
+    try {
+        r.tonemapPipeline(target.format);
+        r.recordUniforms(cmd, r.frameUniformsFor(settings, *cam));
+        using namespace vk;
+        imageBarrier(cmd, f.hdr.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                     VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                     VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+        imageBarrier(cmd, f.depth.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                     VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT, VK_ACCESS_2_NONE,
+                     VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                     VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT,
+                     VK_IMAGE_ASPECT_DEPTH_BIT);
+        if (f.msaa.image)
+            imageBarrier(cmd, f.msaa.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                         VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_NONE,
+                         VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+        r.recordShadows(cmd);
+        r.recordScene(cmd, f.msaa.image ? f.msaa.view.get() : f.hdr.view.get(), f.hdr.view, f.depth.view, extent, stats);
+        imageBarrier(cmd, f.hdr.image, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+                     VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
+                     VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
+        imageBarrier(cmd, target.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, target.srcStage,
+                     VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+        r.recordOutput(cmd, f.hdrSet, target.view, target.format, extent, settings);
+        if (target.finalLayout != VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL ||
+            target.dstStage != VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT)
+            imageBarrier(cmd, target.image, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, target.finalLayout,
+                         VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, target.dstStage,
+                         target.dstAccess);
+    } catch (const vk::VulkanError& e) {
+        return makeError(std::string("renderer: ") + e.what());
+    }
+    return {};
 }
 
 Result<ImageData> SceneRenderer::renderToImage(const RenderSettings& settings, FrameStats* stats) {
@@ -386,71 +526,23 @@ Result<ImageData> SceneRenderer::renderToImage(const RenderSettings& settings, F
     if (!cam) return cam.error();
     try {
         const VkExtent2D extent{uint32_t(settings.width), uint32_t(settings.height)};
-        const gpu::FrameUniforms u = r.frameUniformsFor(settings, *cam);
-        std::memcpy(r.frameUniforms.mapped, &u, sizeof u);
-
-        const VkFormat outFormat = outputFormat(settings.format);
-        r.tonemapPipeline(outFormat);
-        vk::Image hdr = vk::createImage(ctx, extent.width, extent.height, r.hdrFormat,
-                                        VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
-        vk::Image depth = vk::createImage(ctx, extent.width, extent.height, Impl::kDepthFormat,
-                                          VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, 1, VK_IMAGE_ASPECT_DEPTH_BIT, r.samples);
-        vk::Image msaa; // the multisampled colour target, resolved into `hdr`
-        if (r.samples != VK_SAMPLE_COUNT_1_BIT)
-            msaa = vk::createImage(ctx, extent.width, extent.height, r.hdrFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT, 1,
-                                   VK_IMAGE_ASPECT_COLOR_BIT, r.samples);
-        vk::Image out = vk::createImage(ctx, extent.width, extent.height, outFormat,
+        auto frame = createFrame(extent);
+        if (!frame) return frame.error();
+        RenderTarget target;
+        target.format = outputFormat(settings.format);
+        target.extent = extent;
+        vk::Image out = vk::createImage(ctx, extent.width, extent.height, target.format,
                                         VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
-        const size_t texel = outFormat == VK_FORMAT_R8G8B8A8_UNORM ? 4 : outFormat == VK_FORMAT_R16G16B16A16_UNORM ? 8 : 16;
+        target.image = out.image;
+        target.view = out.view;
+        const size_t texel = target.format == VK_FORMAT_R8G8B8A8_UNORM ? 4 : target.format == VK_FORMAT_R16G16B16A16_UNORM ? 8 : 16;
         vk::Buffer readback = vk::createBuffer(ctx, VkDeviceSize(extent.width) * extent.height * texel,
                                                VK_BUFFER_USAGE_TRANSFER_DST_BIT, true);
 
-        // The output pass samples the HDR target through its own small descriptor pool.
-        VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1};
-        VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-        pci.maxSets = 1;
-        pci.poolSizeCount = 1;
-        pci.pPoolSizes = &size;
-        VkDescriptorPool rawPool;
-        VK_CHECK(vkCreateDescriptorPool(ctx.device(), &pci, nullptr, &rawPool));
-        vk::UniqueDescriptorPool pool(ctx.device(), rawPool);
-        VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
-        ai.descriptorPool = pool;
-        ai.descriptorSetCount = 1;
-        ai.pSetLayouts = r.tonemapLayout.ptr();
-        VkDescriptorSet hdrSet;
-        VK_CHECK(vkAllocateDescriptorSets(ctx.device(), &ai, &hdrSet));
-        VkDescriptorImageInfo ii{r.clampSampler, hdr.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-        VkWriteDescriptorSet w{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
-        w.dstSet = hdrSet;
-        w.descriptorCount = 1;
-        w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-        w.pImageInfo = &ii;
-        vkUpdateDescriptorSets(ctx.device(), 1, &w, 0, nullptr);
-
+        Result<void> recorded;
         ctx.submitAndWait([&](VkCommandBuffer cmd) {
-            using namespace vk;
-            imageBarrier(cmd, hdr.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE,
-                         VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
-            imageBarrier(cmd, depth.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE,
-                         VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                         VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT,
-                         VK_IMAGE_ASPECT_DEPTH_BIT);
-            if (msaa.image)
-                imageBarrier(cmd, msaa.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                             VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                             VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
-            r.recordShadows(cmd);
-            r.recordScene(cmd, msaa.image ? msaa.view.get() : hdr.view.get(), hdr.view, depth.view, extent, stats);
-            imageBarrier(cmd, hdr.image, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
-                         VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                         VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
-            imageBarrier(cmd, out.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_NONE,
-                         VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
-            r.recordOutput(cmd, hdrSet, out.view, outFormat, extent, settings);
-            imageBarrier(cmd, out.image, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                         VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
-                         VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_READ_BIT);
+            recorded = recordFrame(cmd, **frame, target, settings, stats);
+            if (!recorded) return;
             VkBufferImageCopy copy{};
             copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
             copy.imageExtent = {extent.width, extent.height, 1};
@@ -468,6 +560,7 @@ Result<ImageData> SceneRenderer::renderToImage(const RenderSettings& settings, F
             dep.pBufferMemoryBarriers = &hb;
             vkCmdPipelineBarrier2(cmd, &dep);
         });
+        if (!recorded) return recorded.error();
 
         // RGBA on the GPU -> RGB on disk.
         const PixelType type = settings.format == OutputFormat::Png8    ? PixelType::U8

@@ -36,6 +36,15 @@ struct Draw {
     gpu::DrawPush push; // object (mm) -> world (m) and its normal matrix, computed once at upload
 };
 
+struct FrameResources::Impl {
+    VkExtent2D extent{};
+    vk::Image hdr;   // resolved scene radiance, sampled by the output pass
+    vk::Image msaa;  // the multisampled colour target (when samples > 1)
+    vk::Image depth;
+    vk::UniqueDescriptorPool pool;
+    VkDescriptorSet hdrSet = VK_NULL_HANDLE; // tonemapLayout: binding 0 = hdr
+};
+
 struct SceneRenderer::Impl {
     vk::Context& ctx;
     explicit Impl(vk::Context& c) : ctx(c) {}
@@ -52,6 +61,7 @@ struct SceneRenderer::Impl {
     EnvironmentData environment;
     SceneFraming framing;
     bool defaultLighting = false;
+    RenderSettings uploadSettings; // what create() was given: sampler anisotropy, parallax (gpu_scene.cpp)
 
     vk::UniqueDescriptorSetLayout frameLayout, materialLayout, tonemapLayout;
     vk::UniqueDescriptorPool pool;
@@ -79,6 +89,8 @@ struct SceneRenderer::Impl {
     // `resolve`; all in attachment layouts).
     void recordScene(VkCommandBuffer cmd, VkImageView color, VkImageView resolve, VkImageView depth, VkExtent2D extent,
                      FrameStats* stats) const;
+    // Writes `u` into frameUniforms inside the command buffer, ordered after earlier frames' reads.
+    void recordUniforms(VkCommandBuffer cmd, const gpu::FrameUniforms& u) const;
     void recordOutput(VkCommandBuffer cmd, VkDescriptorSet hdrSet, VkImageView target, VkFormat format, VkExtent2D extent,
                       const RenderSettings& settings) const;
 };

@@ -11,7 +11,7 @@ packages=(
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers glslc spirv-tools vulkan-tools
   # window, maths, glTF, images, UI
   libglfw3-dev libglm-dev libtinygltf-dev nlohmann-json3-dev libopenimageio-dev openimageio-tools
-  libimgui-dev libstb-dev libeigen3-dev
+  libimgui-dev libstb-dev libeigen3-dev libx11-dev libxi-dev libxrandr-dev
   # geometry and image processing
   libtbb-dev libmeshoptimizer-dev libembree-dev libnanoflann-dev libcgal-dev libopencv-dev
   libopencv-contrib-dev libraw-dev liblcms2-dev

@@ -1,0 +1,35 @@
+#pragma once
+// The models a `vitrine view MODEL` can switch between (DESIGN.md, "Package layout"):
+//   MODEL a package folder      -> OUT/master.glb, OUT/derived/mid.glb, OUT/derived/low.glb
+//   MODEL .../master.glb        -> the same, when derived/ lies beside it
+//   any other model file        -> that file alone, as "master"
+// and, for each level, its deviation-coloured twin (derived/<lod>_deviation.glb) when present.
+// Levels are found on disk here and read lazily (a master can be large).
+#include "vitrine/asset.h"
+#include "vitrine/result.h"
+
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace vitrine::render {
+
+enum class Lod { Master = 0, Mid = 1, Low = 2 };
+inline constexpr int kLodCount = 3;
+const char* lodName(Lod lod);
+// "master", "mid", "low"; nullopt otherwise.
+std::optional<Lod> parseLod(const std::string& name);
+
+struct LodSet {
+    std::array<std::filesystem::path, kLodCount> files;     // empty where the level is missing
+    std::array<std::filesystem::path, kLodCount> deviation; // empty where there is no deviation map
+    bool has(Lod l) const { return !files[size_t(l)].empty(); }
+    // The next lighter level that exists after `l`, if any.
+    std::optional<Lod> lighter(Lod l) const;
+};
+
+// Errors: MODEL does not exist; a folder without master.glb.
+Result<LodSet> findLods(const std::filesystem::path& model);
+
+} // namespace vitrine::render
