@@ -1,0 +1,226 @@
+// Chart packing (atlas.h, step 3; uv_detail.h).
+//   Orientation: each chart is rotated to the minimal-area bounding box of its convex hull (one of the
+//   hull's edge directions, Freeman & Shapira 1975), then stood upright (height >= width).
+//   Placement: the "Tetris" horizon packer of Lévy et al. 2002 §5. The atlas is a grid of cells of
+//   ct = max(1, size / 1024) texels (exact texels up to 1024^2; coarser cells keep 8k atlases fast and
+//   only ever over-estimate coverage). Each chart is rasterised conservatively into per-column
+//   [bottom, top] cell ranges (every cell the chart touches, with a 1e-3 texel margin) and dilated by
+//   d = ceil(ceil(padding / ct) / 2) cells, so that two placed charts are at least padding texels apart.
+//   Charts go in by decreasing height; for each of the four 90-degree rotations and every column x the
+//   chart drops onto the horizon; the position with the lowest resulting top, then the least wasted
+//   area under the chart, wins.
+//   Scale: one scale s (texels per mm) for every chart (even texel density); the largest s that fits is
+//   found by secant steps and bisection (ratio 1.005).
+#include "uv_detail.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace vitrine::pipeline::uv::detail {
+
+namespace {
+
+glm::dvec2 rotate90(const glm::dvec2& p, int r) {
+    switch (r & 3) {
+    case 1: return {-p.y, p.x};
+    case 2: return {-p.x, -p.y};
+    case 3: return {p.y, -p.x};
+    default: return p;
+    }
+}
+
+std::vector<glm::dvec2> convexHull(std::vector<glm::dvec2> pts) {
+    std::sort(pts.begin(), pts.end(), [](auto& a, auto& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+    if (pts.size() < 3) return pts;
+    std::vector<glm::dvec2> h(2 * pts.size());
+    size_t k = 0;
+    auto cross = [](const glm::dvec2& o, const glm::dvec2& a, const glm::dvec2& b) {
+        return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+    };
+    for (size_t i = 0; i < pts.size(); ++i) {
+        while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+        h[k++] = pts[i];
+    }
+    for (size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
+        while (k >= t && cross(h[k - 2], h[k - 1], pts[i - 1]) <= 0) --k;
+        h[k++] = pts[i - 1];
+    }
+    h.resize(k - 1);
+    return h;
+}
+
+// One chart in one rotation at one scale: its cell profile.
+struct Footprint {
+    glm::dvec2 offset;          // local texel = rotate90(uv, r) * s + offset
+    int width = 0, height = 0;  // cells
+    std::vector<int> bottom, top; // per column, dilated; bottom > top: empty column
+};
+
+Footprint footprint(const Chart& c, int r, double s, int ct, int d) {
+    Footprint f;
+    glm::dvec2 lo(1e300), hi(-1e300);
+    std::vector<glm::dvec2> q(c.uv.size());
+    for (size_t i = 0; i < q.size(); ++i) q[i] = rotate90(c.uv[i], r) * s, lo = glm::min(lo, q[i]), hi = glm::max(hi, q[i]);
+    f.offset = glm::dvec2(d * ct) - lo;
+    for (auto& p : q) p += f.offset;
+    const double eps = 1e-3;
+    const int w = int(std::floor((hi.x - lo.x + d * ct + eps) / ct)) + 1;
+    std::vector<int> bot(w, std::numeric_limits<int>::max()), top(w, std::numeric_limits<int>::min());
+    for (const auto& L : c.local) {
+        const glm::dvec2 v[3] = {q[L[0]], q[L[1]], q[L[2]]};
+        const double x0 = std::min({v[0].x, v[1].x, v[2].x}) - eps, x1 = std::max({v[0].x, v[1].x, v[2].x}) + eps;
+        for (int col = std::max(0, int(std::floor(x0 / ct))); col <= std::min(w - 1, int(std::floor(x1 / ct))); ++col) {
+            const double sa = col * ct - eps, sb = (col + 1) * ct + eps;
+            double ymin = 1e300, ymax = -1e300;
+            for (int e = 0; e < 3; ++e) {
+                const glm::dvec2 a = v[e], b = v[(e + 1) % 3];
+                // Clip segment ab to the slab sa <= x <= sb.
+                double t0 = 0, t1 = 1;
+                const double dx = b.x - a.x;
+                if (std::abs(dx) < 1e-300) {
+                    if (a.x < sa || a.x > sb) continue;
+                } else {
+                    double ta = (sa - a.x) / dx, tb = (sb - a.x) / dx;
+                    if (ta > tb) std::swap(ta, tb);
+                    t0 = std::max(t0, ta), t1 = std::min(t1, tb);
+                    if (t0 > t1) continue;
+                }
+                const double ya = a.y + (b.y - a.y) * t0, yb = a.y + (b.y - a.y) * t1;
+                ymin = std::min({ymin, ya, yb}), ymax = std::max({ymax, ya, yb});
+            }
+            if (ymin > ymax) continue;
+            bot[col] = std::min(bot[col], int(std::floor((ymin - eps) / ct)));
+            top[col] = std::max(top[col], int(std::floor((ymax + eps) / ct)));
+        }
+    }
+    f.width = w + d;
+    f.bottom.assign(f.width, std::numeric_limits<int>::max());
+    f.top.assign(f.width, std::numeric_limits<int>::min());
+    for (int col = 0; col < w; ++col) {
+        if (bot[col] > top[col]) continue;
+        for (int k = std::max(0, col - d); k <= std::min(f.width - 1, col + d); ++k)
+            f.bottom[k] = std::min(f.bottom[k], bot[col] - d), f.top[k] = std::max(f.top[k], top[col] + d);
+    }
+    for (int col = 0; col < f.width; ++col)
+        if (f.bottom[col] <= f.top[col]) f.height = std::max(f.height, f.top[col] + 1);
+    return f;
+}
+
+struct Placement {
+    int rotation = 0, x = 0, y = 0;
+    glm::dvec2 offset;
+};
+
+// Packs at scale s into a strip `grid` cells wide; returns the used height in cells.
+int packStrip(const std::vector<Chart>& charts, const std::vector<size_t>& order, double s, int grid, int ct, int d,
+              std::vector<Placement>& out) {
+    std::vector<int> sky(grid, 0);
+    out.assign(charts.size(), {});
+    int used = 0;
+    for (size_t ci : order) {
+        long long bestTop = std::numeric_limits<long long>::max(), bestWaste = 0;
+        Placement best;
+        for (int r = 0; r < 4; ++r) {
+            const Footprint f = footprint(charts[ci], r, s, ct, d);
+            if (f.width > grid) continue;
+            for (int x = 0; x + f.width <= grid; ++x) {
+                int y = 0;
+                for (int c = 0; c < f.width; ++c)
+                    if (f.bottom[c] <= f.top[c]) y = std::max(y, sky[x + c] - f.bottom[c]);
+                const long long top = y + f.height;
+                if (top > bestTop) continue;
+                long long waste = 0;
+                for (int c = 0; c < f.width; ++c)
+                    if (f.bottom[c] <= f.top[c]) waste += y + f.bottom[c] - sky[x + c];
+                if (top < bestTop || waste < bestWaste) bestTop = top, bestWaste = waste, best = {r, x, y, f.offset};
+            }
+        }
+        if (bestTop == std::numeric_limits<long long>::max()) return std::numeric_limits<int>::max(); // wider than the atlas
+        const Footprint f = footprint(charts[ci], best.rotation, s, ct, d);
+        for (int c = 0; c < f.width; ++c)
+            if (f.bottom[c] <= f.top[c]) sky[best.x + c] = std::max(sky[best.x + c], best.y + f.top[c] + 1);
+        used = std::max(used, int(bestTop));
+        out[ci] = best;
+    }
+    return used;
+}
+
+} // namespace
+
+void orientToMinimalBox(Chart& chart) {
+    const auto hull = convexHull(chart.uv);
+    double bestArea = 1e300, bestAngle = 0;
+    for (size_t i = 0; i < hull.size() && hull.size() >= 3; ++i) {
+        const glm::dvec2 e = hull[(i + 1) % hull.size()] - hull[i];
+        if (glm::length(e) <= 0) continue;
+        const double a = std::atan2(e.y, e.x), ca = std::cos(-a), sa = std::sin(-a);
+        glm::dvec2 lo(1e300), hi(-1e300);
+        for (const auto& p : hull) {
+            const glm::dvec2 q(ca * p.x - sa * p.y, sa * p.x + ca * p.y);
+            lo = glm::min(lo, q), hi = glm::max(hi, q);
+        }
+        const double area = (hi.x - lo.x) * (hi.y - lo.y);
+        if (area < bestArea) bestArea = area, bestAngle = a;
+    }
+    const double ca = std::cos(-bestAngle), sa = std::sin(-bestAngle);
+    glm::dvec2 lo(1e300), hi(-1e300);
+    for (auto& p : chart.uv) {
+        p = {ca * p.x - sa * p.y, sa * p.x + ca * p.y};
+        lo = glm::min(lo, p), hi = glm::max(hi, p);
+    }
+    const bool stand = hi.x - lo.x > hi.y - lo.y;
+    lo = glm::dvec2(1e300);
+    for (auto& p : chart.uv) {
+        if (stand) p = rotate90(p, 1);
+        lo = glm::min(lo, p);
+    }
+    for (auto& p : chart.uv) p -= lo;
+}
+
+Packed packToSize(const std::vector<Chart>& charts, int size, int paddingPx) {
+    Packed result;
+    const int ct = std::max(1, size / 1024), grid = size / ct;
+    const int d = (paddingPx + ct - 1) / ct > 0 ? ((paddingPx + ct - 1) / ct + 1) / 2 : 0;
+    double area = 0;
+    std::vector<double> height(charts.size(), 0);
+    for (size_t i = 0; i < charts.size(); ++i) {
+        area += charts[i].area3d;
+        for (const auto& p : charts[i].uv) height[i] = std::max(height[i], p.y);
+    }
+    if (!(area > 0)) return result;
+    std::vector<size_t> order(charts.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return height[a] > height[b]; });
+
+    double s = std::sqrt(0.6 * double(size) * size / area), lo = 0, hi = 0;
+    std::vector<Placement> place, bestPlace;
+    for (int iter = 0; iter < 40; ++iter) {
+        const int used = packStrip(charts, order, s, grid, ct, d, place);
+        if (used <= grid) {
+            lo = s, bestPlace = place;
+        } else {
+            hi = s;
+        }
+        if (lo > 0 && hi > 0) {
+            if (hi / lo < 1.005) break;
+            s = std::sqrt(lo * hi);
+        } else if (lo > 0) {
+            s *= std::clamp(std::sqrt(double(grid) / std::max(used, 1)), 1.01, 2.0);
+        } else {
+            s *= used == std::numeric_limits<int>::max() ? 0.5 : std::clamp(std::sqrt(double(grid) / used), 0.5, 0.99);
+        }
+    }
+    if (lo <= 0) return result; // nothing fits (too many charts for this size and padding)
+    result.scale = lo;
+    result.fillRate = lo * lo * area / (double(size) * size);
+    result.uv.resize(charts.size());
+    for (size_t i = 0; i < charts.size(); ++i) {
+        const Placement& p = bestPlace[i];
+        const glm::dvec2 origin(double(p.x) * ct, double(p.y) * ct);
+        for (const auto& q : charts[i].uv) result.uv[i].push_back((origin + rotate90(q, p.rotation) * lo + p.offset) / double(size));
+    }
+    return result;
+}
+
+} // namespace vitrine::pipeline::uv::detail
