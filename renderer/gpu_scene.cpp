@@ -8,6 +8,7 @@
 
 #include <glm/gtc/packing.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -29,7 +30,8 @@ std::array<SlotInfo, gpu::kTextureSlots> slotsOf(const asset::Material& m) {
              {&m.occlusionTexture, false},
              {&m.emissiveTexture, true},
              {&m.specularTexture, false},
-             {&m.specularColorTexture, true}}};
+             {&m.specularColorTexture, true},
+             {&m.heightTexture, false}}};
 }
 
 // Expands any ImageData to 4 channels in an uploadable format.
@@ -85,6 +87,43 @@ vk::Image uploadTexture(vk::Context& ctx, const ImageData& img, bool srgb) {
     return out;
 }
 
+// Uploads image `index` of the scene: its own mip chain when Scene::imageLevels has one (a KTX2 file's
+// levels, KTX 2.0 §4 "Level Index": level k is max(1, floor(w / 2^k)) x max(1, floor(h / 2^k))), else
+// level 0 with generated levels. A chain whose sizes, pixel type or channel count do not follow level 0
+// is an error naming the file, the image and the level (thrown as VulkanError; create() returns it).
+vk::Image uploadSceneImage(vk::Context& ctx, const asset::Scene& scene, int index, bool srgb) {
+    const ImageData& base = scene.images[size_t(index)];
+    if (size_t(index) >= scene.imageLevels.size() || scene.imageLevels[size_t(index)].empty())
+        return uploadTexture(ctx, base, srgb);
+    const auto& chain = scene.imageLevels[size_t(index)];
+    auto fail = [&](size_t k, const std::string& what) {
+        throw vk::VulkanError(VK_ERROR_FORMAT_NOT_SUPPORTED, (scene.sourcePath.empty() ? std::string("scene") : scene.sourcePath) +
+                                                                 ": image " + std::to_string(index) + " mip level " +
+                                                                 std::to_string(k) + ": " + what);
+    };
+    const uint32_t w0 = uint32_t(chain[0].width), h0 = uint32_t(chain[0].height);
+    if (chain.size() > vk::mipCount(w0, h0))
+        fail(chain.size() - 1, "the chain has " + std::to_string(chain.size()) + " levels, a " + std::to_string(w0) + "x" +
+                                   std::to_string(h0) + " image at most " + std::to_string(vk::mipCount(w0, h0)));
+    std::vector<std::vector<uint8_t>> levels;
+    VkFormat format = VK_FORMAT_UNDEFINED;
+    for (size_t k = 0; k < chain.size(); ++k) {
+        const ImageData& l = chain[k];
+        const uint32_t ew = std::max(1u, w0 >> k), eh = std::max(1u, h0 >> k);
+        if (uint32_t(l.width) != ew || uint32_t(l.height) != eh)
+            fail(k, "is " + std::to_string(l.width) + "x" + std::to_string(l.height) + ", expected " + std::to_string(ew) + "x" +
+                        std::to_string(eh));
+        if (l.type != chain[0].type || l.channels != chain[0].channels) fail(k, "pixel type or channel count differs from level 0");
+        auto [f, bytes] = toRgba(l, srgb);
+        format = f;
+        levels.push_back(std::move(bytes));
+    }
+    vk::Image out = vk::createImage(ctx, w0, h0, format, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                                    uint32_t(levels.size()));
+    vk::uploadImageLevels(ctx, out, levels);
+    return out;
+}
+
 vk::Image solidTexture(vk::Context& ctx, uint8_t r, uint8_t g, uint8_t b, uint8_t a) {
     ImageData img(1, 1, 4, PixelType::U8);
     img.bytes = {r, g, b, a};
@@ -99,7 +138,9 @@ VkSamplerAddressMode wrapMode(asset::Wrap w) {
     }
 }
 
-vk::UniqueSampler createSampler(vk::Context& ctx, const asset::Sampler& s) {
+// Trilinear filtering, and anisotropic filtering up to `maxAnisotropy` (clamped to the device limit)
+// where the device has the samplerAnisotropy feature (Vulkan 1.3 §16.3 "Texel Anisotropic Filtering").
+vk::UniqueSampler createSampler(vk::Context& ctx, const asset::Sampler& s, float maxAnisotropy = 16.0f) {
     VkPhysicalDeviceFeatures f;
     vkGetPhysicalDeviceFeatures(ctx.physicalDevice(), &f);
     VkSamplerCreateInfo ci{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
@@ -110,14 +151,14 @@ vk::UniqueSampler createSampler(vk::Context& ctx, const asset::Sampler& s) {
     ci.addressModeV = wrapMode(s.wrapT);
     ci.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
     ci.maxLod = s.mipmaps ? VK_LOD_CLAMP_NONE : 0.0f;
-    ci.anisotropyEnable = f.samplerAnisotropy && s.mipmaps;
-    ci.maxAnisotropy = ci.anisotropyEnable ? std::min(16.0f, ctx.properties().limits.maxSamplerAnisotropy) : 1.0f;
+    ci.anisotropyEnable = f.samplerAnisotropy && s.mipmaps && maxAnisotropy > 1.0f;
+    ci.maxAnisotropy = ci.anisotropyEnable ? std::min(maxAnisotropy, ctx.properties().limits.maxSamplerAnisotropy) : 1.0f;
     VkSampler sampler;
     VK_CHECK(vkCreateSampler(ctx.device(), &ci, nullptr, &sampler));
     return vk::UniqueSampler(ctx.device(), sampler);
 }
 
-gpu::MaterialUniforms materialUniforms(const asset::Material& m) {
+gpu::MaterialUniforms materialUniforms(const asset::Material& m, bool parallax) {
     gpu::MaterialUniforms u{};
     const bool sg = m.workflow == asset::Workflow::SpecularGlossiness;
     u.baseColorFactor = sg ? m.diffuseFactor : m.baseColorFactor;
@@ -126,6 +167,13 @@ gpu::MaterialUniforms materialUniforms(const asset::Material& m) {
     u.specular = glm::vec4(m.specularColorFactor, m.specularFactor);
     u.flags = glm::vec4(sg ? 1.0f : 0.0f, float(int(m.alphaMode)), m.unlit ? 1.0f : 0.0f, m.ior);
     u.specGloss = glm::vec4(m.specularFactorSG, m.glossinessFactor);
+    const bool pom = parallax && m.heightTexture.valid() && m.heightScaleMm != 0.0f;
+    u.height = glm::vec4(m.heightScaleMm, m.heightOffsetMm, pom ? 1.0f : 0.0f, 0.0f);
+    const bool attenuates = std::isfinite(m.attenuationDistanceMm) && m.attenuationDistanceMm > 0.0f;
+    u.transmission = glm::vec4(std::clamp(m.diffuseTransmissionFactor, 0.0f, 1.0f), std::max(m.thicknessFactor, 0.0f),
+                               attenuates ? m.attenuationDistanceMm : 0.0f, 0.0f);
+    u.transmissionColor = glm::vec4(m.diffuseTransmissionColorFactor, 0.0f);
+    u.attenuationColor = glm::vec4(m.attenuationColor, 0.0f);
     const auto slots = slotsOf(m);
     for (int s = 0; s < gpu::kTextureSlots; ++s) {
         const asset::TextureRef& r = *slots[s].ref;
@@ -162,8 +210,8 @@ void SceneRenderer::Impl::upload(const asset::Scene& scene) {
     }
     shadowMap = vk::createImage(ctx, gpu::kShadowMapSize, gpu::kShadowMapSize, kDepthFormat,
                                 VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT, 1, VK_IMAGE_ASPECT_DEPTH_BIT);
-    for (const auto& s : scene.samplers) samplers.push_back(createSampler(ctx, s));
-    samplers.push_back(createSampler(ctx, asset::Sampler{}));
+    for (const auto& s : scene.samplers) samplers.push_back(createSampler(ctx, s, uploadSettings.maxAnisotropy));
+    samplers.push_back(createSampler(ctx, asset::Sampler{}, uploadSettings.maxAnisotropy));
 
     // Environment map (with mips for the roughness-dependent lookup) and the DFG table.
     if (environment.mode == gpu::kEnvMap) {
@@ -203,7 +251,7 @@ void SceneRenderer::Impl::upload(const asset::Scene& scene) {
 
     for (const auto& m : mats) {
         GpuMaterial gm;
-        const auto u = materialUniforms(m);
+        const auto u = materialUniforms(m, uploadSettings.parallax);
         gm.uniforms = vk::createBufferWithData(ctx, &u, sizeof u, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
         gm.blend = m.alphaMode == asset::AlphaMode::Blend;
         gm.doubleSided = m.doubleSided;
@@ -224,7 +272,7 @@ void SceneRenderer::Impl::upload(const asset::Scene& scene) {
                 const auto key = std::make_pair(t.image, slots[s].srgb);
                 auto it = textures.find(key);
                 if (it == textures.end() && !scene.images[size_t(t.image)].empty())
-                    it = textures.emplace(key, uploadTexture(ctx, scene.images[size_t(t.image)], slots[s].srgb)).first;
+                    it = textures.emplace(key, uploadSceneImage(ctx, scene, t.image, slots[s].srgb)).first;
                 if (it != textures.end()) view = it->second.view;
                 if (t.sampler >= 0) sampler = samplers[size_t(t.sampler)];
             }

@@ -7,6 +7,11 @@
 //        JCGT 8(1), Eqs. 8-13 (environment);
 //  [MS2] Kulla & Conty 2017, "Revisiting Physically Based Shading at Imageworks", and Filament's
 //        "energy compensation" 1 + F0 (1/Ess - 1) (punctual lights).
+//  [DT]  KHR_materials_diffuse_transmission, "BTDF": a fraction t of the diffuse lobe is transmitted
+//        as a Lambertian BTDF t * colour / pi for light from the back hemisphere; with
+//        KHR_materials_volume, Beer-Lambert attenuation over the thickness d: c^(d / attenuationDistance)
+//        (KHR_materials_volume, "Attenuation"). Thin slab: the surface itself is both interfaces.
+// Parallax occlusion mapping of height maps: parallax.glsl.
 #extension GL_GOOGLE_include_directive : require
 #include "shared_types.h"
 #include "brdf.glsl"
@@ -14,6 +19,7 @@
 #include "environment.glsl"
 #include "lights.glsl"
 #include "material.glsl"
+#include "parallax.glsl"
 #include "shadows.glsl"
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
@@ -31,9 +37,19 @@ layout(location = 4) in vec2 inUv1;
 layout(location = 5) in vec4 inColor;
 layout(location = 0) out vec4 outColor;
 
+// The uv sets after parallax displacement, and the undisplaced sets' screen-space derivatives.
+vec2 gUv0, gUv1, gDx0, gDy0, gDx1, gDy1;
+bool gParallax = false;
+
 vec4 sampleSlot(int slot, vec4 fallback) {
     if (!slotBound(material, slot)) return fallback;
-    return texture(textures[slot], slotUv(material, slot, inUv0, inUv1));
+    vec2 uv = slotUv(material, slot, gUv0, gUv1);
+    if (!gParallax) return texture(textures[slot], uv);
+    // Displaced uvs jump between linear-search steps: take the gradients of the undisplaced mapping
+    // (through the slot's KHR_texture_transform) so that the mip level does not ([1] of parallax.glsl).
+    vec4 r0 = material.uvTransform[2 * slot], r1 = material.uvTransform[2 * slot + 1];
+    vec2 gx = r0.w > 0.5 ? gDx1 : gDx0, gy = r0.w > 0.5 ? gDy1 : gDy0;
+    return textureGrad(textures[slot], uv, vec2(dot(r0.xy, gx), dot(r1.xy, gx)), vec2(dot(r0.xy, gy), dot(r1.xy, gy)));
 }
 
 MaterialSample sampleMaterial() {
@@ -76,7 +92,7 @@ vec3 shadingNormal(bool frontFacing) {
     if (slotBound(material, kSlotNormal) && dot(inTangent.xyz, inTangent.xyz) > 1e-12) {
         vec3 T = normalize(inTangent.xyz - N * dot(N, inTangent.xyz));
         vec3 B = cross(N, T) * inTangent.w;
-        vec3 t = texture(textures[kSlotNormal], slotUv(material, kSlotNormal, inUv0, inUv1)).xyz * 2.0 - 1.0;
+        vec3 t = sampleSlot(kSlotNormal, vec4(0.5, 0.5, 1.0, 1.0)).xyz * 2.0 - 1.0;
         t.xy *= material.params.z;
         N = normalize(mat3(T, B, N) * t);
     }
@@ -84,6 +100,32 @@ vec3 shadingNormal(bool frontFacing) {
 }
 
 void main() {
+    gUv0 = inUv0;
+    gUv1 = inUv1;
+    gDx0 = dFdx(inUv0);
+    gDy0 = dFdy(inUv0);
+    gDx1 = dFdx(inUv1);
+    gDy1 = dFdy(inUv1);
+    vec3 geomN = normalize(inNormal) * (gl_FrontFacing ? 1.0 : -1.0);
+    vec3 worldPos = inWorldPos;
+    // Parallax occlusion mapping: the frame is computed in uniform control flow (derivatives).
+    UvFrame pf = uvFrame(inWorldPos * 1000.0, slotUv(material, kSlotHeight, inUv0, inUv1), geomN);
+    vec2 heightUv = vec2(0.0);
+    float hitHeight = 0.0;
+    if (material.height.z > 0.5 && pf.valid) {
+        vec3 V0 = frame.cameraPosition.w > 0.5 ? -frame.cameraForward.xyz : normalize(frame.cameraPosition.xyz - inWorldPos);
+        vec2 uvH = slotUv(material, kSlotHeight, inUv0, inUv1);
+        heightUv = parallaxUv(textures[kSlotHeight], uvH, pf, V0, material.height.xy, hitHeight);
+        vec2 d = heightUv - uvH;
+        // Back to the height map's own uv set through the inverse of its texture transform's linear part.
+        vec4 r0 = material.uvTransform[2 * kSlotHeight], r1 = material.uvTransform[2 * kSlotHeight + 1];
+        mat2 lin = mat2(r0.x, r1.x, r0.y, r1.y);
+        vec2 raw = abs(determinant(lin)) > 1e-12 ? inverse(lin) * d : d;
+        if (r0.w > 0.5) gUv1 += raw; else gUv0 += raw;
+        worldPos += (pf.dpdu * d.x + pf.dpdv * d.y + pf.N * hitHeight) * 0.001; // mm -> m
+        gParallax = true;
+    }
+
     MaterialSample m = sampleMaterial();
     if (material.flags.y == 1.0 && m.alpha < material.emissive.w) discard;
     if (material.flags.z > 0.5) { // KHR_materials_unlit
@@ -92,13 +134,22 @@ void main() {
     }
     Surface s;
     s.N = shadingNormal(gl_FrontFacing);
-    s.V = frame.cameraPosition.w > 0.5 ? -frame.cameraForward.xyz : normalize(frame.cameraPosition.xyz - inWorldPos);
+    s.V = frame.cameraPosition.w > 0.5 ? -frame.cameraForward.xyz : normalize(frame.cameraPosition.xyz - worldPos);
     s.NoV = max(dot(s.N, s.V), 1e-4);
-    s.diffuseColor = m.diffuseColor;
+    // [DT]: the reflected diffuse lobe keeps 1 - t; the transmitted part is t * colour * attenuation.
+    float transmitFraction = material.transmission.x;
+    vec3 transmitted = vec3(0.0);
+    if (transmitFraction > 0.0) {
+        vec3 beer = material.transmission.z > 0.0 ? pow(material.attenuationColor.rgb, vec3(material.transmission.y / material.transmission.z))
+                                                  : vec3(1.0);
+        transmitted = transmitFraction * material.transmissionColor.rgb * beer;
+    }
+    s.diffuseColor = m.diffuseColor * (1.0 - transmitFraction);
     s.f0 = m.f0;
     s.f90 = m.f90;
     s.perceptualRoughness = m.perceptualRoughness;
     s.alpha = alphaFromRoughness(m.perceptualRoughness);
+    vec3 transmitWeight = transmitted * (1.0 - F_Schlick(s.f0, s.f90, s.NoV)); // leaves through the front interface
 
     // Directional albedo of the single-scattering lobe (Ess) and the split-sum weights [Karis 2013].
     // Table entries sit at 0, 1/(n-1), ..., 1 (environment.h): map [0,1] onto the texel centres.
@@ -108,23 +159,36 @@ void main() {
     float Ess = dfg.x + dfg.y;
     vec3 energyCompensation = 1.0 + s.f0 * (1.0 / max(Ess, 1e-3) - 1.0); // [MS2]
 
+    int keyLight = frame.counts.y >= 0 ? frame.counts.y : 0; // parallax self-shadows follow the key light
+    // The shadow map holds the rendered (undisplaced) surface: a parallax-displaced point below it would
+    // shadow itself, so the map is read at the rendered position; parallaxShadow adds the relief's own.
     vec3 color = vec3(0.0);
     for (int i = 0; i < frame.counts.x; ++i) {
         vec3 L;
-        vec3 E = lightIlluminance(frame.lights[i], inWorldPos, L);
-        if (i == frame.counts.y) E *= shadowVisibility(shadowMap, frame.shadowViewProj, frame.shadowParams, inWorldPos, normalize(inNormal) * (gl_FrontFacing ? 1.0 : -1.0), L);
+        vec3 E = lightIlluminance(frame.lights[i], worldPos, L);
+        float NoLg = dot(geomN, L);
+        if (transmitFraction > 0.0 && NoLg < 0.0) {
+            // [DT]: light reaching the back. The shadow lookup offsets towards the light (the back side).
+            vec3 Et = E;
+            if (i == frame.counts.y) Et *= shadowVisibility(shadowMap, frame.shadowViewProj, frame.shadowParams, inWorldPos, -geomN, L);
+            color += transmitWeight * (max(-dot(s.N, L), 0.0) / PI) * Et;
+        }
+        if (i == frame.counts.y) E *= shadowVisibility(shadowMap, frame.shadowViewProj, frame.shadowParams, inWorldPos, geomN, L);
+        if (gParallax && i == keyLight) E *= parallaxShadow(textures[kSlotHeight], heightUv, hitHeight, pf, L, material.height.xy);
         color += evaluateBsdfCompensated(s, L, energyCompensation) * E;
     }
 
     int envMode = int(frame.env.x);
     if (envMode != kEnvNone) {
         vec3 R = reflect(-s.V, s.N);
-        vec3 diffuseRadiance, specularRadiance;
+        vec3 diffuseRadiance, specularRadiance, backRadiance;
         if (envMode == kEnvUniform) {
             diffuseRadiance = frame.envColor.rgb;
             specularRadiance = frame.envColor.rgb;
+            backRadiance = frame.envColor.rgb;
         } else {
             diffuseRadiance = shIrradiance(frame.sh, rotateY(s.N, frame.env.z));
+            backRadiance = transmitFraction > 0.0 ? shIrradiance(frame.sh, rotateY(-s.N, frame.env.z)) : vec3(0.0);
             float lod = s.perceptualRoughness * (frame.env.w - 1.0);
             specularRadiance = textureLod(envMap, equirectUv(rotateY(R, frame.env.z)), lod).rgb;
         }
@@ -136,6 +200,7 @@ void main() {
         vec3 Fms = FssEss * Favg / (1.0 - Ems * Favg);
         vec3 kd = s.diffuseColor * (1.0 - FssEss - Fms * Ems);
         vec3 ambient = FssEss * specularRadiance + (Fms * Ems + kd) * diffuseRadiance;
+        ambient += transmitted * (1.0 - FssEss - Fms * Ems) * backRadiance; // [DT] from the back hemisphere
         color += ambient * frame.env.y * m.occlusion;
     }
     color += m.emissive;

@@ -31,7 +31,7 @@ VITRINE_CONST kToneNeutral = 1;    // Khronos PBR Neutral
 VITRINE_CONST kToneAces = 2;       // ACES (Hill's RRT+ODT fit)
 VITRINE_CONST kToneLinear = 3;     // 2^EV * L, no clamp, no encoding (EXR output)
 
-VITRINE_CONST kTextureSlots = 7;
+VITRINE_CONST kTextureSlots = 8;
 VITRINE_CONST kSlotBaseColor = 0;  // base colour or spec-gloss diffuse (sRGB)
 VITRINE_CONST kSlotMetalRough = 1; // metallic-roughness (linear) or specular-glossiness (sRGB rgb, linear a)
 VITRINE_CONST kSlotNormal = 2;
@@ -39,6 +39,7 @@ VITRINE_CONST kSlotOcclusion = 3;
 VITRINE_CONST kSlotEmissive = 4;
 VITRINE_CONST kSlotSpecular = 5;      // KHR_materials_specular specularTexture (A)
 VITRINE_CONST kSlotSpecularColor = 6; // KHR_materials_specular specularColorTexture (sRGB)
+VITRINE_CONST kSlotHeight = 7;        // VITRINE_materials_height (R, linear): height = offset + scale * R, mm
 
 struct GpuLight {
     vec4 positionType;    // xyz position (m), w type
@@ -69,6 +70,11 @@ struct MaterialUniforms {
     vec4 specular;         // rgb KHR_materials_specular colour factor, w specular factor
     vec4 flags;            // x workflow (0 metal-rough, 1 spec-gloss), y alpha mode (0 opaque, 1 mask, 2 blend), z unlit, w ior
     vec4 specGloss;        // rgb spec-gloss specularFactor, w glossinessFactor
+    vec4 height;           // x height scale (mm), y height offset (mm), z 1 = parallax occlusion mapping on
+    vec4 transmission;     // x KHR_materials_diffuse_transmission factor, y KHR_materials_volume thickness (mm),
+                           // z attenuation distance (mm; 0 = no attenuation)
+    vec4 transmissionColor; // rgb diffuse transmission colour (linear)
+    vec4 attenuationColor;  // rgb KHR_materials_volume attenuation colour (linear)
     // Per texture slot: uv' = (dot(row0.xyz, (u,v,1)), dot(row1.xyz, (u,v,1))); row0.w = UV set, row1.w = 1 if bound.
     vec4 uvTransform[2 * kTextureSlots];
 };

@@ -57,6 +57,10 @@ struct RenderSettings {
     std::optional<PhysicalCamera> physicalCamera; // when set: output = 2^stops * L / (1.2 * 2^EV100)
     OutputFormat format = OutputFormat::Png8;
     bool msaa = true;                         // 4x multisampling where the device has it
+    // Fixed when the scene is uploaded (SceneRenderer::create), not per frame:
+    float maxAnisotropy = 16.0f;              // texture filtering; <= 1 turns anisotropy off (trilinear only);
+                                              // clamped to the device limit, unused without samplerAnisotropy
+    bool parallax = true;                     // parallax occlusion mapping of materials with a height map
 };
 
 // The lighting used when neither the file nor the settings bring any light and no environment was
