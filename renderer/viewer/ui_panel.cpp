@@ -165,7 +165,7 @@ void UiPanel::build(PanelState& s, const glm::mat3& camToWorld) {
     ImGui::NewFrame();
     const float scale = ImGui::GetIO().FontGlobalScale;
     if (s.overlayVisible) {
-        ImGui::SetNextWindowPos(ImVec2(float(m_extent.width) - 10.0f, 10.0f), ImGuiCond_Always, ImVec2(1.0f, 0.0f));
+        ImGui::SetNextWindowPos(ImVec2(float(m_extent.width) - 10.0f, float(m_extent.height) - 10.0f), ImGuiCond_Always, ImVec2(1.0f, 1.0f));
         ImGui::SetNextWindowBgAlpha(0.5f);
         ImGui::Begin("##overlay", nullptr,
                      ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoInputs |

@@ -1,0 +1,186 @@
+// `vitrine view` in a real window: Xvfb (xvfb-run -a picks a free display) and lavapipe, with the
+// validation layer on (test_main.cpp sets VITRINE_VALIDATION=1, which the child inherits; any
+// message makes the viewer exit 1). The screenshot is read back from the swapchain image itself.
+#include "golden.h"
+#include "testsupport.h"
+
+#include "vitrine/image.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <regex>
+
+namespace fs = std::filesystem;
+using namespace vitrine;
+
+namespace {
+
+const fs::path kBox = "/usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"; // assimp-testmodels
+
+// "xvfb-run -a ... " when an X server can be started, else empty (the test skips).
+std::string xvfb() {
+    static const std::string prefix = [] {
+        const std::string p = "xvfb-run -a -s '-screen 0 1024x768x24' ";
+        return test::runCommand(p + "true") == 0 ? p : std::string();
+    }();
+    return prefix;
+}
+
+std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
+
+struct CliRun {
+    int code = -1;
+    std::string output;
+};
+CliRun view(const std::string& args) {
+    CliRun r;
+    r.code = test::runCommand(xvfb() + q(test::vitrineBinary()) + " view " + args, &r.output);
+    return r;
+}
+CliRun render(const std::string& args) {
+    CliRun r;
+    r.code = test::runCommand(q(test::vitrineBinary()) + " render " + args, &r.output);
+    return r;
+}
+
+int swapchainsIn(const std::string& out) {
+    std::smatch m;
+    return std::regex_search(out, m, std::regex(R"((\d+) swapchain\(s\))")) ? std::stoi(m[1]) : -1;
+}
+
+#define REQUIRE_X()                                                                                         \
+    do {                                                                                                    \
+        if (xvfb().empty()) GTEST_SKIP() << "no X server can be started (xvfb-run -a true failed)";         \
+    } while (0)
+
+// The swapchain frame and the offscreen render of the same view agree within the golden tolerance
+// (tests/support/golden.h: at most 0.1 % of pixels beyond 5/255, mean under 0.1/255).
+void expectSameImage(const fs::path& a, const fs::path& b) {
+    auto ia = readImage(a);
+    auto ib = readImage(b);
+    ASSERT_TRUE(ia) << ia.message();
+    ASSERT_TRUE(ib) << ib.message();
+    const test::ImageTolerance tol;
+    const auto d = test::compareImages(*ia, *ib, tol.maxChannelDiff);
+    ASSERT_FALSE(d.sizeMismatch) << ia->width << "x" << ia->height << " vs " << ib->width << "x" << ib->height;
+    std::printf("swapchain vs offscreen: max %d/255, %.4f %% of pixels over %d, mean %.5f/255, PSNR %.1f dB\n", d.maxDiff,
+                d.fractionOver * 100, tol.maxChannelDiff, d.meanDiff, d.psnr);
+    EXPECT_LE(d.fractionOver, tol.maxFractionOver);
+    EXPECT_LE(d.meanDiff, tol.maxMeanDiff);
+    // The camera of the viewer's orbit controller equals camera.cpp's default framing to ~1e-6 m:
+    // only single edge pixels may round differently.
+    EXPECT_LE(d.maxDiff, 8);
+}
+
+} // namespace
+
+TEST(ViewerWindow, swapchainScreenshotMatchesOffscreenRender) {
+    REQUIRE_X();
+    const fs::path dir = test::scratchDir("viewer_screenshot");
+    const CliRun v = view(q(kBox) + " --size 320x240 --no-ui --frames 4 --screenshot " + q(dir / "view.png"));
+    ASSERT_EQ(v.code, 0) << v.output;
+    EXPECT_NE(v.output.find("viewed 4 frames"), std::string::npos) << v.output;
+    const CliRun r = render(q(kBox) + " --size 320x240 --out " + q(dir / "render.png"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    expectSameImage(dir / "view.png", dir / "render.png");
+}
+
+TEST(ViewerWindow, sameSettingsGiveTheSameImageOnAScan) {
+    REQUIRE_X();
+    const fs::path dir = test::scratchDir("viewer_settings");
+    const fs::path bunny = test::sourceDir() / "tests/node_modules/stl-models/objects/bunny.bin.stl";
+    const std::string common = " --size 300x200 --camera orbit:40,25 --exposure 0.5 --tonemap aces --light directional:1,-1,-1:4:4000K";
+    const CliRun v = view(q(bunny) + common + " --no-ui --frames 3 --screenshot " + q(dir / "view.png"));
+    ASSERT_EQ(v.code, 0) << v.output;
+    const CliRun r = render(q(bunny) + common + " --out " + q(dir / "render.png"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    expectSameImage(dir / "view.png", dir / "render.png");
+}
+
+TEST(ViewerWindow, resizeAndMinimiseRecreateTheSwapchainCleanly) {
+    REQUIRE_X();
+    const fs::path dir = test::scratchDir("viewer_resize");
+    // Shrinks the window at frame 4, restores it at frame 8, iconifies at 5 and restores at 8; the last
+    // frame is at the original size again, so it still matches the offscreen render.
+    const CliRun v = view(q(kBox) + " --size 320x240 --no-ui --frames 14 --test-script resize,minimise --screenshot " + q(dir / "view.png"));
+    ASSERT_EQ(v.code, 0) << v.output; // exit 1 would mean a validation message
+    EXPECT_GE(swapchainsIn(v.output), 3) << "the resize should have recreated the swapchain twice\n" << v.output;
+    const CliRun r = render(q(kBox) + " --size 320x240 --out " + q(dir / "render.png"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    expectSameImage(dir / "view.png", dir / "render.png");
+}
+
+TEST(ViewerWindow, panelAndOverlayDrawWithoutValidationMessages) {
+    REQUIRE_X();
+    const fs::path dir = test::scratchDir("viewer_ui");
+    const CliRun v = view(q(kBox) + " --size 480x360 --frames 6 --test-script resize --screenshot " + q(dir / "ui.png"));
+    ASSERT_EQ(v.code, 0) << v.output;
+    auto img = readImage(dir / "ui.png");
+    ASSERT_TRUE(img) << img.message();
+    const CliRun r = render(q(kBox) + " --size 480x360 --out " + q(dir / "render.png"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    auto ref = readImage(dir / "render.png");
+    ASSERT_TRUE(ref);
+    // The panel covers the top left: there the frames differ; the bottom right stays the model's image.
+    const auto d = test::compareImages(*img, *ref, 5);
+    EXPECT_GT(d.fractionOver, 0.02) << "the ImGui panel should be visible";
+    int diffBottomRight = 0;
+    for (int y = img->height * 3 / 4; y < img->height; ++y)
+        for (int x = img->width / 2; x < img->width * 3 / 4; ++x)
+            for (int c = 0; c < 3; ++c) {
+                const size_t i = (size_t(y) * img->width + x) * 3 + c;
+                diffBottomRight = std::max(diffBottomRight, std::abs(int(img->bytes[i]) - int(ref->bytes[i])));
+            }
+    EXPECT_LE(diffBottomRight, 5);
+}
+
+TEST(ViewerWindow, kioskModeIsFullscreenWithoutPanel) {
+    REQUIRE_X();
+    const CliRun v = view(q(kBox) + " --kiosk --frames 2");
+    ASSERT_EQ(v.code, 0) << v.output;
+    EXPECT_NE(v.output.find("(1024x768,"), std::string::npos) << "fullscreen on the 1024x768 Xvfb screen\n" << v.output;
+}
+
+TEST(ViewerWindow, slowFramesSwitchToALighterLevelAndSaySo) {
+    REQUIRE_X();
+    // A package folder: master.glb with derived/low.glb beside it (the same box: only the switch is tested).
+    const fs::path pkg = test::scratchDir("viewer_autolod");
+    fs::create_directories(pkg / "derived");
+    fs::copy_file(kBox, pkg / "master.glb");
+    fs::copy_file(kBox, pkg / "derived/low.glb");
+    const CliRun v = view(q(pkg) + " --size 160x120 --no-ui --frames 6 --auto-lod-ms 0.001 --auto-lod-frames 2");
+    ASSERT_EQ(v.code, 0) << v.output;
+    EXPECT_NE(v.output.find("switched to low"), std::string::npos) << v.output;
+    EXPECT_NE(v.output.find("level low"), std::string::npos) << v.output;
+    // Without the switch (0 turns it off) it stays on the master.
+    const CliRun off = view(q(pkg) + " --size 160x120 --no-ui --frames 4 --auto-lod-ms 0");
+    ASSERT_EQ(off.code, 0) << off.output;
+    EXPECT_NE(off.output.find("level master"), std::string::npos) << off.output;
+}
+
+TEST(ViewerWindow, badInputIsAClearErrorWithExitCode2) {
+    const fs::path dir = test::scratchDir("viewer_bad");
+    // These fail before a window opens, so they need no X server.
+    CliRun r;
+    r.code = test::runCommand(q(test::vitrineBinary()) + " view " + q(dir / "missing.glb") + " --frames 1", &r.output);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.output.find("missing.glb: no such file"), std::string::npos) << r.output;
+    r.code = test::runCommand(q(test::vitrineBinary()) + " view " + q(dir) + " --frames 1", &r.output);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.output.find("must hold master.glb"), std::string::npos) << r.output;
+    r.code = test::runCommand(q(test::vitrineBinary()) + " view " + q(kBox) + " --screenshot x.png", &r.output);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.output.find("--screenshot needs --frames"), std::string::npos) << r.output;
+    r.code = test::runCommand(q(test::vitrineBinary()) + " view " + q(kBox) + " --lod mid --frames 1", &r.output);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.output.find("has no 'mid' level"), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists("x.png"));
+}
+
+TEST(ViewerWindow, noDisplayIsAClearError) {
+    CliRun r;
+    r.code = test::runCommand("env -u DISPLAY -u WAYLAND_DISPLAY " + q(test::vitrineBinary()) + " view " + q(kBox) + " --frames 1", &r.output);
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("cannot open a window"), std::string::npos) << r.output;
+}
