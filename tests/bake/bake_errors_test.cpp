@@ -2,6 +2,7 @@
 #include "bake_fixtures.h"
 #include "testsupport.h"
 #include "vitrine/image.h"
+#include "vitrine/ktx2.h"
 #include "vitrine/pipeline/bake/bake.h"
 
 #include <gtest/gtest.h>
@@ -70,7 +71,7 @@ TEST(BakeErrors, otherSettingsAndIndicesAreChecked) {
     EXPECT_NE(bakeError(e).find("no triangles"), std::string::npos);
 }
 
-TEST(BakeErrors, writeMapsWritesFivePngsOrNothing) {
+TEST(BakeErrors, writeMapsWritesPngsAndKtx2ChainsOrNothing) {
     const Inputs in;
     auto maps = bake::bakeMaps(in.master, in.derived, in.settings);
     ASSERT_TRUE(maps.ok()) << maps.message();
@@ -81,6 +82,16 @@ TEST(BakeErrors, writeMapsWritesFivePngsOrNothing) {
         auto img = readImage(path);
         ASSERT_TRUE(img.ok()) << path << ": " << img.message();
         EXPECT_EQ(img->width, 16);
+    }
+    const std::pair<const char*, const std::vector<ImageData>*> chains[] = {
+        {"diffuse", &maps->diffuse}, {"normal", &maps->normal}, {"height", &maps->height}, {"gloss", &maps->gloss}, {"occlusion", &maps->occlusion}};
+    for (const auto& [name, chain] : chains) {
+        const auto path = dir / "textures" / (std::string("low_") + name + ".ktx2");
+        auto ktx = readKtx2(path);
+        ASSERT_TRUE(ktx.ok()) << path << ": " << ktx.message();
+        EXPECT_EQ(ktx->encoding, std::string(name) == "diffuse" ? Ktx2Encoding::Srgb : Ktx2Encoding::Linear) << name;
+        ASSERT_EQ(ktx->levels.size(), 5u) << name; // 16, 8, 4, 2, 1
+        for (size_t l = 0; l < chain->size(); ++l) EXPECT_EQ(ktx->levels[l].bytes, (*chain)[l].bytes) << name << " level " << l;
     }
     auto& diffuse0 = maps->diffuse[0];
     auto back = readImage(dir / "textures" / "low_diffuse.png");

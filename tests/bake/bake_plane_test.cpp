@@ -1,5 +1,6 @@
 // The baker on a bumpy height field over a flat derived plane (bake_fixtures.h), against analytic answers.
 #include "bake_fixtures.h"
+#include "testsupport.h"
 #include "vitrine/colour.h"
 #include "vitrine/pipeline/bake/bake.h"
 #include "vitrine/tangents.h"
@@ -189,6 +190,8 @@ TEST(BakePlane, troughsAreMoreOccludedThanCrests) {
         }
     ASSERT_GT(nc, 0);
     ASSERT_GT(nt, 0);
+    // Kept for looking at (build/.../test-output/scratch/bake_plane_deep/textures).
+    EXPECT_TRUE(bake::writeMaps(vitrine::test::scratchDir("bake_plane_deep"), "plane", b.maps).ok());
     std::printf("occlusion: crests %.3f, troughs %.3f\n", crest / nc, trough / nt);
     EXPECT_GT(crest / nc, 0.85);
     EXPECT_LT(trough / nt, crest / nc - 0.1);

@@ -79,9 +79,9 @@ struct BakedMaps {
 Result<BakedMaps> bakeMaps(const master::TriMesh& master, const asset::Primitive& derived,
                            const BakeSettings& settings, const ProgressFn& progress = {});
 
-// Writes dir/textures/<stem>_{diffuse,normal,height,gloss,occlusion}.png (level 0) and, where vitrine::writeKtx2
-// is available, the .ktx2 mip chains. Each file appears atomically; on a failure the files already written by
-// this call are removed and the error names the file.
+// Writes dir/textures/<stem>_{diffuse,normal,height,gloss,occlusion}.png (level 0) and .ktx2 (the whole mip
+// chain; diffuse R8G8B8A8_SRGB, the others linear UNORM). Each file appears atomically; on a failure the files
+// already written by this call are removed and the error names the file.
 Result<void> writeMaps(const std::filesystem::path& dir, const std::string& stem, const BakedMaps& maps);
 
 } // namespace vitrine::pipeline::bake
