@@ -50,7 +50,7 @@ struct Sample {
     double height = 0;
     glm::vec3 nTangent{0, 0, 1};
     glm::vec3 colour{0};
-    float occlusion = 1;
+    int aoRays = 0, aoBlocked = 0; // this supersample's share of the texel's occlusion rays
 };
 
 } // namespace
@@ -73,6 +73,8 @@ Level0 bakeLevel0(const master::TriMesh& master, const MasterRays& rays, const a
     std::atomic<size_t> samples{0}, misses{0}, ambiguous{0}, backFacing{0}, rowsDone{0}, inTriangle{0};
     std::atomic<double> maxAbsHeight{0};
 
+    // seed: per supersample (its Cranley-Patterson rotation of the occlusion directions).
+    const int aoPerSample = s.occlusionRays > 0 ? (s.occlusionRays + ss * ss - 1) / (ss * ss) : 0;
     auto sampleAt = [&](const TexelHit& th, std::uint32_t seed, Sample& smp, size_t& amb, size_t& back) {
         const std::uint32_t* tri = &d.indices[size_t(th.tri) * 3];
         const float w[3] = {1.0f - th.b1 - th.b2, th.b1, th.b2};
@@ -114,7 +116,9 @@ Level0 bakeLevel0(const master::TriMesh& master, const MasterRays& rays, const a
         smp.colour = colours ? glm::vec3(col) : s.material.baseColor;
 
         // Ambient occlusion (cosine-weighted hemisphere about the master's shading normal; Pharr et al. PBRT 3
-        // §13.6.3 Malley's method), distance-limited to aoDist. The origin is lifted off the face along its
+        // §13.6.3 Malley's method), distance-limited to aoDist. A texel's occlusionRays are shared out among its
+        // supersamples: each casts ceil(occlusionRays / ss^2) from its own hit, a Hammersley set (PBRT 3 §7.4.1)
+        // with its own Cranley-Patterson rotation, so every supersample's estimate is unbiased on its own. The origin is lifted off the face along its
         // geometric normal, oriented like the shading normal; directions below the face count as occluded.
         if (s.occlusionRays > 0) {
             glm::dvec3 ng = glm::normalize(glm::cross(master.positions[f[1]] - master.positions[f[0]],
@@ -125,15 +129,14 @@ Level0 bakeLevel0(const master::TriMesh& master, const MasterRays& rays, const a
             const glm::vec3 tb = glm::cross(nmf, ta);
             const glm::dvec3 origin = q + ng * (1e-5 * diag);
             const float r1 = hashToUnit(seed), r2 = hashToUnit(seed ^ 0x9e3779b9u);
-            int blocked = 0;
-            for (int k = 0; k < s.occlusionRays; ++k) {
-                float u1 = (float(k) + 0.5f) / float(s.occlusionRays) + r1, u2 = radicalInverse2(std::uint32_t(k)) + r2;
+            for (int k = 0; k < aoPerSample; ++k) {
+                float u1 = (float(k) + 0.5f) / float(aoPerSample) + r1, u2 = radicalInverse2(std::uint32_t(k)) + r2;
                 u1 -= std::floor(u1), u2 -= std::floor(u2);
                 const float rad = std::sqrt(u1), phi = 2.0f * std::numbers::pi_v<float> * u2;
                 const glm::vec3 dir = glm::normalize(ta * (rad * std::cos(phi)) + tb * (rad * std::sin(phi)) + nmf * std::sqrt(std::max(0.0f, 1.0f - u1)));
-                if (glm::dot(glm::dvec3(dir), ng) <= 0 || rays.occluded(origin, dir, aoDist)) ++blocked;
+                ++smp.aoRays;
+                if (glm::dot(glm::dvec3(dir), ng) <= 0 || rays.occluded(origin, dir, aoDist)) ++smp.aoBlocked;
             }
-            smp.occlusion = 1.0f - float(blocked) / float(s.occlusionRays);
         }
     };
 
@@ -143,7 +146,7 @@ Level0 bakeLevel0(const master::TriMesh& master, const MasterRays& rays, const a
         for (int y = rows.begin(); y < rows.end(); ++y) {
             for (int x = 0; x < size; ++x) {
                 double acc[kChannels] = {};
-                int hits = 0;
+                int hits = 0, aoRays = 0, aoBlocked = 0;
                 for (int sy = 0; sy < ss; ++sy) {
                     for (int sx = 0; sx < ss; ++sx) {
                         const int X = x * ss + sx, Y = y * ss + sy;
@@ -159,12 +162,13 @@ Level0 bakeLevel0(const master::TriMesh& master, const MasterRays& rays, const a
                         acc[kR] += smp.colour.r, acc[kG] += smp.colour.g, acc[kB] += smp.colour.b;
                         acc[kNx] += smp.nTangent.x, acc[kNy] += smp.nTangent.y, acc[kNz] += smp.nTangent.z;
                         acc[kHeight] += smp.height;
-                        acc[kOcclusion] += smp.occlusion;
+                        aoRays += smp.aoRays, aoBlocked += smp.aoBlocked;
                     }
                 }
                 if (hits == 0) continue;
                 float* texel = out.texels.at(x, y);
                 for (int c = 0; c < kAlphaSq; ++c) texel[c] = float(acc[c] / hits);
+                texel[kOcclusion] = aoRays > 0 ? 1.0f - float(aoBlocked) / float(aoRays) : 1.0f;
                 const glm::vec3 mean(texel[kNx], texel[kNy], texel[kNz]);
                 const float len = glm::length(mean);
                 const glm::vec3 unit = len > 0 ? mean / len : glm::vec3(0, 0, 1);

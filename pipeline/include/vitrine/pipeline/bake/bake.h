@@ -41,7 +41,7 @@ struct BakeSettings {
     int dilatePx = 8;             // rings of neighbour fill around each island (level-0 texels); the rest push-pull
     MaterialClass material;
     int normalBits = 8;           // 8 or 16
-    int occlusionRays = 32;       // cosine-weighted hemisphere rays per supersample; 0: occlusion = 1
+    int occlusionRays = 32;       // cosine-weighted hemisphere rays per level-0 texel, shared by its supersamples; 0: occlusion = 1
     double occlusionDistanceRel = 0.05; // occlusion rays' length, fraction of the master's bbox diagonal
 };
 
