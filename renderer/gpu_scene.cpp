@@ -357,7 +357,7 @@ void SceneRenderer::Impl::upload(const asset::Scene& scene) {
             // KHR_lights_punctual: angular attenuation from the cone angles.
             const float cosOuter = std::cos(l.outerConeAngle), cosInner = std::cos(l.innerConeAngle);
             const float scale = 1.0f / std::max(0.001f, cosInner - cosOuter);
-            g.spot = glm::vec4(scale, -cosOuter * scale, 0.0f, 0.0f);
+            g.spot = glm::vec4(scale, -cosOuter * scale, l.outerConeAngle, 0.0f); // z: the shadow frustum
             sceneLights.push_back(g);
         }
     }

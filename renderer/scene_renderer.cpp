@@ -1,5 +1,6 @@
 // Pipelines and frames of the one render path (see scene_renderer.h).
 #include "scene_renderer_impl.h"
+#include "shadow_caster.h"
 
 #include "vitrine/renderer/vk_check.h"
 #include "vitrine/shaders.h"
@@ -209,24 +210,8 @@ gpu::FrameUniforms SceneRenderer::Impl::frameUniformsFor(const RenderSettings& s
     }
     const size_t n = std::min(lights.size(), size_t(gpu::kMaxLights));
     for (size_t i = 0; i < n; ++i) u.lights[i] = lights[i];
-    // The brightest directional light casts the shadow; its map covers the scene's bounding sphere.
-    int shadowLight = -1;
-    for (size_t i = 0; i < n; ++i)
-        if (int(lights[i].positionType.w) == gpu::kLightDirectional &&
-            (shadowLight < 0 || lights[i].colorIntensity.w > lights[size_t(shadowLight)].colorIntensity.w))
-            shadowLight = int(i);
-    u.counts = glm::ivec4(int(n), shadowLight, 0, 0);
-    if (shadowLight >= 0 && !framing.bounds.empty()) {
-        const glm::vec3 centre = framing.bounds.center() * kMmToMetres;
-        const float radius = std::max(0.5f * framing.bounds.diagonal() * kMmToMetres, 1e-6f);
-        const glm::vec3 dir = glm::vec3(lights[size_t(shadowLight)].directionRange);
-        const glm::vec3 up = std::abs(dir.y) > 0.99f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
-        const glm::mat4 view = glm::lookAt(centre - dir * (2.0f * radius), centre, up);
-        const glm::mat4 proj = glm::orthoRH_ZO(-radius, radius, -radius, radius, 0.0f, 4.0f * radius);
-        u.shadowViewProj = proj * view;
-        const float texel = 2.0f * radius / float(gpu::kShadowMapSize);
-        u.shadowParams = glm::vec4(texel, 2.5f, 0.5f, 1.0f / float(gpu::kShadowMapSize));
-    }
+    u.counts = glm::ivec4(int(n), -1, 0, 0);
+    setupShadowCaster(u, lights, n, framing); // shadow_caster.h: which light casts, and its projection
     return u;
 }
 

@@ -170,10 +170,10 @@ void main() {
         if (transmitFraction > 0.0 && NoLg < 0.0) {
             // [DT]: light reaching the back. The shadow lookup offsets towards the light (the back side).
             vec3 Et = E;
-            if (i == frame.counts.y) Et *= shadowVisibility(shadowMap, frame.shadowViewProj, frame.shadowParams, inWorldPos, -geomN, L);
+            if (i == frame.counts.y) Et *= shadowVisibility(shadowMap, frame.shadowViewProj, frame.shadowParams, frame.shadowLight, inWorldPos, -geomN, L);
             color += transmitWeight * (max(-dot(s.N, L), 0.0) / PI) * Et;
         }
-        if (i == frame.counts.y) E *= shadowVisibility(shadowMap, frame.shadowViewProj, frame.shadowParams, inWorldPos, geomN, L);
+        if (i == frame.counts.y) E *= shadowVisibility(shadowMap, frame.shadowViewProj, frame.shadowParams, frame.shadowLight, inWorldPos, geomN, L);
         if (gParallax && i == keyLight) E *= parallaxShadow(textures[kSlotHeight], heightUv, hitHeight, pf, L, material.height.xy);
         color += evaluateBsdfCompensated(s, L, energyCompensation) * E;
     }

@@ -59,7 +59,9 @@ struct FrameUniforms {
     vec4 outputParams;    // x exposure scale 2^EV, y tone mapping mode
     ivec4 counts;         // x light count, y index of the shadow-casting light (-1: none)
     mat4 shadowViewProj;  // world (m) -> the shadow map's clip space
-    vec4 shadowParams;    // x texel size (m), y filter radius (texels), z normal offset (texels), w 1/size
+    vec4 shadowParams;    // x texel size (m; perspective: at 1 m from the light), y filter radius (texels),
+                          // z normal offset (texels), w 1/size
+    vec4 shadowLight;     // xyz position of a spot light casting the shadow (m), w 1 = perspective map
     GpuLight lights[kMaxLights];
 };
 

@@ -2,6 +2,7 @@
 // from the file, anisotropic filtering, parallax occlusion mapping with self-shadows, normal mapping,
 // and diffuse transmission through a thin slab. Scenes are built in code (asset::Scene).
 #include "golden.h"
+#include "render_fixture.h"
 #include "scenes.h"
 #include "testsupport.h"
 
@@ -22,31 +23,7 @@ using namespace vitrine::render;
 
 namespace {
 
-class MaterialFeatures : public ::testing::Test {
-protected:
-    static void SetUpTestSuite() {
-        auto c = vk::Context::create();
-        ASSERT_TRUE(c.ok()) << c.message();
-        s_ctx = std::move(*c);
-    }
-    static void TearDownTestSuite() { s_ctx.reset(); }
-    void SetUp() override { ASSERT_TRUE(s_ctx); m_before = s_ctx->validationMessages(); }
-    void TearDown() override {
-        if (!s_ctx) return;
-        EXPECT_EQ(s_ctx->validationMessages(), m_before) << "the Vulkan validation layer reported messages (see stderr)";
-    }
-    static ImageData render(const asset::Scene& scene, const RenderSettings& s) {
-        auto r = SceneRenderer::create(*s_ctx, scene, s);
-        EXPECT_TRUE(r.ok()) << r.message();
-        if (!r) return {};
-        auto img = (*r)->renderToImage(s);
-        EXPECT_TRUE(img.ok()) << img.message();
-        return img ? std::move(*img) : ImageData{};
-    }
-    static std::unique_ptr<vk::Context> s_ctx;
-    int m_before = 0;
-};
-std::unique_ptr<vk::Context> MaterialFeatures::s_ctx;
+class MaterialFeatures : public test::RenderFixture {};
 
 constexpr float kPi = std::numbers::pi_v<float>;
 
@@ -155,7 +132,7 @@ TEST_F(MaterialFeatures, rejectsAMipChainWhoseSizesDoNotHalve) {
     s.imageLevels = {{s.images[0], solid(30, 32, {0, 1, 0})}};
     test::addObject(s, test::quad(100.0f, glm::vec3(0)), unlitTextured(tex));
     test::addOrthoCamera(s, 60.0f);
-    auto r = SceneRenderer::create(*s_ctx, s, fileCamera(16, 16));
+    auto r = SceneRenderer::create(*context(), s, fileCamera(16, 16));
     ASSERT_FALSE(r.ok());
     EXPECT_NE(r.message().find("broken.gltf"), std::string::npos) << r.message();
     EXPECT_NE(r.message().find("mip level 1"), std::string::npos) << r.message();
