@@ -27,7 +27,9 @@ holds the bytes of `vitrine render --format png8`.
   --screenshot FILE.png   with --frames: write the last frame's swapchain image (png8)
   --auto-lod-ms MS        switch to a lighter level when frames take longer than MS (default 50; 0 off)
   --auto-lod-frames K     ... for K frames in a row (default 30)
-  --test-script STEPS     with --frames: resize and/or minimise (comma-separated) the window on the way
+  --test-script STEPS     with --frames, comma-separated: resize, minimise (the window), drag (a 100 px
+                          left drag), wheel (two notches at the centre); see viewer.h
+  --kiosk-idle S[,H]      kiosk: turntable after S s idle (default 20), home after H s (default 4.5 S)
   --units mm|cm|m|in      units of a PLY/OBJ/STL model (default mm)
   --size WxH              window size (default 1280x960)
   --camera orbit:AZ,EL    the home view (default orbit:0,15, as `vitrine render`); the distance is framed
@@ -46,7 +48,7 @@ input or no display/device.
 int run(std::span<const std::string> args) {
     static const OptionSpec spec[] = {
         {"--lod"},        {"--kiosk", false}, {"--fullscreen", false}, {"--no-vsync", false}, {"--no-ui", false},
-        {"--frames"},     {"--screenshot"},   {"--auto-lod-ms"},       {"--auto-lod-frames"}, {"--test-script"},
+        {"--frames"},     {"--screenshot"},   {"--auto-lod-ms"},       {"--auto-lod-frames"}, {"--test-script"}, {"--kiosk-idle"},
         {"--units"},      {"--size"},         {"--camera"},            {"--light", true, true}, {"--env"},
         {"--env-intensity"}, {"--env-rotation"}, {"--tonemap"},        {"--exposure"},        {"--camera-exposure"},
         {"--msaa"}};
@@ -102,8 +104,18 @@ int run(std::span<const std::string> args) {
     if (auto t = a.get("--test-script")) {
         if (o.frames == 0) return fail("--test-script needs --frames N");
         for (const auto& step : split(*t, ','))
-            if (step != "resize" && step != "minimise") return fail("--test-script: unknown step '" + step + "' (resize, minimise)");
+            if (step != "resize" && step != "minimise" && step != "drag" && step != "wheel")
+                return fail("--test-script: unknown step '" + step + "' (resize, minimise, drag, wheel)");
         o.testScript = *t;
+    }
+    if (auto k = a.get("--kiosk-idle")) {
+        auto v = parseNumberList(*k, "--kiosk-idle");
+        if (!v) return fail(v.message());
+        if (v->empty() || v->size() > 2 || (*v)[0] <= 0) return fail("--kiosk-idle: expected S[,H] with S > 0, got '" + *k + "'");
+        o.kioskSettings.idleBeforeTurntableS = (*v)[0];
+        o.kioskSettings.idleBeforeHomeS = v->size() == 2 ? (*v)[1] : 4.5 * (*v)[0];
+        if (o.kioskSettings.idleBeforeHomeS <= o.kioskSettings.idleBeforeTurntableS)
+            return fail("--kiosk-idle: H must be greater than S");
     }
     if (auto u = a.get("--units")) {
         auto mm = unitToMm(*u);
@@ -116,6 +128,8 @@ int run(std::span<const std::string> args) {
     std::printf("viewed %d frames of %s on %s (%ux%u, %s, %d swapchain(s), %d minimised turn(s), GPU %.2f ms, CPU %.2f ms per frame, level %s); touch: %s\n",
                 r.frames, o.model.string().c_str(), r.device.c_str(), r.lastExtent.width, r.lastExtent.height, r.presentMode.c_str(),
                 r.swapchainCreations, r.minimisedFrames, r.meanGpuMs, r.meanCpuMs, render::lodName(r.finalLod), r.touchNote.c_str());
+    std::printf("camera orbit:%.6f,%.6f,%.6f target %.6f,%.6f,%.6f mm\n", r.azimuthDeg, r.elevationDeg, r.distanceMm, r.targetMm.x,
+                r.targetMm.y, r.targetMm.z);
     if (!o.screenshot.empty()) std::printf("screenshot %s\n", o.screenshot.string().c_str());
     if (r.validationMessages > 0) {
         std::fprintf(stderr, "vitrine view: the Vulkan validation layer reported %d message(s)\n", r.validationMessages);

@@ -88,6 +88,7 @@ private:
     int m_gpuCount = 0;
     double m_cpuSum = 0.0;
     int m_iconifyAt = -1;
+    bool m_scriptInputDone = false;
     vk::Buffer m_shot; // swapchain readback of the screenshot frame
     ViewerReport m_report;
 };
@@ -424,6 +425,18 @@ void Viewer::autoLod(double frameMs) {
 
 void Viewer::scriptStep() {
     const int n = m_report.frames;
+    if (n == 1 && m_scriptInputDone == false) {
+        m_scriptInputDone = true;
+        const VkExtent2D e = m_swapchain->extent();
+        const glm::vec2 c(0.5f * float(e.width), 0.5f * float(e.height));
+        const double t = m_window->time();
+        if (m_o.testScript.find("drag") != std::string::npos) {
+            m_gestures.mouseButton(MouseButton::Left, true, c, t);
+            for (int i = 1; i <= 5; ++i) m_gestures.mouseMove(c + glm::vec2(20.0f * float(i), 0.0f), t + 0.01 * i);
+            m_gestures.mouseButton(MouseButton::Left, false, c + glm::vec2(100.0f, 0.0f), t + 0.45);
+        }
+        if (m_o.testScript.find("wheel") != std::string::npos) m_gestures.wheel(2.0f, c, t + 0.5);
+    }
     const int quarter = std::max(1, m_o.frames / 4), half = std::max(2, m_o.frames / 2);
     if (m_o.testScript.find("resize") != std::string::npos) {
         if (n == quarter) m_window->setSize(std::max(1, m_o.settings.width * 3 / 4), std::max(1, m_o.settings.height * 2 / 3));
@@ -626,6 +639,10 @@ Result<ViewerReport> Viewer::run() {
     m_report.meanGpuMs = m_gpuCount ? m_gpuSum / m_gpuCount : -1.0;
     m_report.meanCpuMs = m_report.frames ? m_cpuSum / m_report.frames : 0.0;
     m_report.finalLod = m_lod;
+    m_report.azimuthDeg = m_orbit->azimuthDeg();
+    m_report.elevationDeg = m_orbit->elevationDeg();
+    m_report.distanceMm = m_orbit->distanceMm();
+    m_report.targetMm = m_orbit->targetMm();
     m_ui.reset();
     m_renderer.reset();
     for (auto& f : m_frameRes) f.reset();

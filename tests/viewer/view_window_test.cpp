@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <regex>
 
@@ -122,17 +123,18 @@ TEST(ViewerWindow, panelAndOverlayDrawWithoutValidationMessages) {
     ASSERT_EQ(r.code, 0) << r.output;
     auto ref = readImage(dir / "render.png");
     ASSERT_TRUE(ref);
-    // The panel covers the top left: there the frames differ; the bottom right stays the model's image.
+    // The panel covers the top left and the overlay the bottom right: there the frames differ; the
+    // bottom of the left half stays the model's image.
     const auto d = test::compareImages(*img, *ref, 5);
     EXPECT_GT(d.fractionOver, 0.02) << "the ImGui panel should be visible";
-    int diffBottomRight = 0;
+    int diffBottom = 0;
     for (int y = img->height * 3 / 4; y < img->height; ++y)
-        for (int x = img->width / 2; x < img->width * 3 / 4; ++x)
+        for (int x = img->width / 4; x < img->width / 2; ++x)
             for (int c = 0; c < 3; ++c) {
                 const size_t i = (size_t(y) * img->width + x) * 3 + c;
-                diffBottomRight = std::max(diffBottomRight, std::abs(int(img->bytes[i]) - int(ref->bytes[i])));
+                diffBottom = std::max(diffBottom, std::abs(int(img->bytes[i]) - int(ref->bytes[i])));
             }
-    EXPECT_LE(diffBottomRight, 5);
+    EXPECT_LE(diffBottom, 5);
 }
 
 TEST(ViewerWindow, kioskModeIsFullscreenWithoutPanel) {
@@ -183,4 +185,57 @@ TEST(ViewerWindow, noDisplayIsAClearError) {
     r.code = test::runCommand("env -u DISPLAY -u WAYLAND_DISPLAY " + q(test::vitrineBinary()) + " view " + q(kBox) + " --frames 1", &r.output);
     EXPECT_EQ(r.code, 2) << r.output;
     EXPECT_NE(r.output.find("cannot open a window"), std::string::npos) << r.output;
+}
+
+namespace {
+struct Orbit {
+    double az = NAN, el = NAN, dist = NAN;
+};
+Orbit orbitIn(const std::string& out) {
+    std::smatch m;
+    Orbit o;
+    if (std::regex_search(out, m, std::regex(R"(camera orbit:(-?[0-9.]+),(-?[0-9.]+),([0-9.]+))")))
+        o = {std::stod(m[1]), std::stod(m[2]), std::stod(m[3])};
+    return o;
+}
+} // namespace
+
+TEST(ViewerWindow, mouseDragOrbitsAndWheelZoomsThroughTheGestureRecognizer) {
+    REQUIRE_X();
+    const fs::path dir = test::scratchDir("viewer_mouse");
+    const CliRun home = view(q(kBox) + " --size 320x240 --no-ui --frames 2");
+    ASSERT_EQ(home.code, 0) << home.output;
+    const Orbit h = orbitIn(home.output);
+    EXPECT_NEAR(h.az, 0.0, 1e-4);
+    EXPECT_NEAR(h.el, 15.0, 1e-4);
+    // Synthetic GLFW-level mouse events: 100 px drag right (0.3 deg/px: -30 deg azimuth), then two wheel
+    // notches at the centre (zoom 1.15^2 about the target).
+    const CliRun v = view(q(kBox) + " --size 320x240 --no-ui --frames 3 --test-script drag,wheel --screenshot " + q(dir / "view.png"));
+    ASSERT_EQ(v.code, 0) << v.output;
+    const Orbit o = orbitIn(v.output);
+    EXPECT_NEAR(o.az, -30.0, 1e-3);
+    EXPECT_NEAR(o.el, 15.0, 1e-3);
+    EXPECT_NEAR(o.dist, h.dist / (1.15 * 1.15), h.dist * 1e-5);
+    // The window shows what `vitrine render` draws for that orbit.
+    char cam[128];
+    std::snprintf(cam, sizeof cam, " --camera orbit:%.6f,%.6f,%.6f", o.az, o.el, o.dist);
+    const CliRun r = render(q(kBox) + " --size 320x240" + cam + " --out " + q(dir / "render.png"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    expectSameImage(dir / "view.png", dir / "render.png");
+}
+
+TEST(ViewerWindow, kioskTurntableStartsWhenIdleAndShowsTheRenderedOrbit) {
+    REQUIRE_X();
+    const fs::path dir = test::scratchDir("viewer_kiosk_turn");
+    // Turntable after 0.05 s idle (home only after 1000 s): by the last frame the model has turned.
+    const CliRun v = view(q(kBox) + " --kiosk --kiosk-idle 0.05,1000 --frames 4 --screenshot " + q(dir / "view.png"));
+    ASSERT_EQ(v.code, 0) << v.output;
+    const Orbit o = orbitIn(v.output);
+    EXPECT_GT(o.az, 0.05) << "10 deg/s turntable\n" << v.output;
+    EXPECT_NEAR(o.el, 15.0, 1e-3);
+    char cam[128];
+    std::snprintf(cam, sizeof cam, " --camera orbit:%.6f,%.6f,%.6f", o.az, o.el, o.dist);
+    const CliRun r = render(q(kBox) + " --size 1024x768" + cam + " --out " + q(dir / "render.png"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    expectSameImage(dir / "view.png", dir / "render.png");
 }

@@ -20,6 +20,7 @@
 #include "vitrine/renderer/render_settings.h"
 #include "vitrine/result.h"
 
+#include <glm/glm.hpp>
 #include <vulkan/vulkan.h>
 
 #include <filesystem>
@@ -42,8 +43,10 @@ struct ViewerOptions {
     bool ui = true;                   // the ImGui panel and overlay (never in kiosk mode)
     int frames = 0;                   // > 0: render this many frames, then exit
     std::filesystem::path screenshot; // with frames: the last swapchain image as png8
-    // Scripted window actions for tests, comma-separated: "resize" (shrink at frames/4, grow back at
-    // frames/2) and "minimise" (iconify at frames/4 + 1 for 3 frames, then restore).
+    // Scripted actions for tests, comma-separated: "resize" (shrink at frames/4, grow back at
+    // frames/2), "minimise" (iconify at frames/4 + 1 for 3 frames, then restore), "drag" (at frame 1,
+    // synthetic mouse events: a left drag of 100 px to the right that rests 0.4 s before the
+    // release, so no fling) and "wheel" (at frame 1, two wheel notches at the window's centre).
     std::string testScript;
     double autoLodMs = 50.0;          // 0 turns the automatic LoD switch off
     int autoLodFrames = 30;
@@ -64,6 +67,9 @@ struct ViewerReport {
     std::string touchNote;           // why touch is not used, or how many touch devices
     std::vector<std::string> lodSwitches; // automatic switches, as printed
     Lod finalLod = Lod::Master;
+    // The orbit camera of the last frame (the CameraSpec conventions; distance and target in mm).
+    float azimuthDeg = 0.0f, elevationDeg = 0.0f, distanceMm = 0.0f;
+    glm::vec3 targetMm{0.0f};
 };
 
 // Errors (with the file or the problem named): the model cannot be read, no display, no Vulkan
