@@ -4,6 +4,8 @@
 
 #include "gltf_accessor.h"
 #include "vitrine/atomic_file.h"
+#include "vitrine/ktx2.h"
+#include "vitrine/tangents.h"
 
 #include <glm/gtc/type_ptr.hpp>
 #include <tiny_gltf.h>
@@ -119,7 +121,53 @@ private:
     Result<void> readMaterial(const tinygltf::Material& m, int index);
     Result<void> readPrimitive(const tinygltf::Primitive& p, const std::string& what, asset::Mesh& mesh);
     Result<void> readNodes();
+    void loadKtx2Levels();
 };
+
+// images[i].extras.vitrine_ktx2 (docs/gltf-extensions.md): the image's KTX2 mip chain, a relative URI
+// resolved against the glTF file's folder that may climb at most one level (OUT/derived/low.glb ->
+// OUT/textures/low_diffuse.ktx2). Any problem is a warning: the embedded level 0 still works.
+void Reader::loadKtx2Levels() {
+    const fs::path folder = fs::absolute(fs::path(file)).parent_path();
+    std::error_code ec;
+    const fs::path allowed = fs::weakly_canonical(folder / "..", ec);
+    for (size_t i = 0; i < model.images.size() && i < scene.images.size(); ++i) {
+        const auto& extras = model.images[i].extras;
+        if (!extras.IsObject() || !extras.Has("vitrine_ktx2")) continue;
+        const std::string what = file + ": image " + std::to_string(i) + ": vitrine_ktx2 ";
+        const auto& v = extras.Get("vitrine_ktx2");
+        if (!v.IsString() || v.Get<std::string>().empty()) {
+            scene.warnings.push_back(what + "is not a non-empty string; mip levels will be generated");
+            continue;
+        }
+        const std::string uri = v.Get<std::string>();
+        const fs::path rel(uri);
+        if (rel.is_absolute() || rel.has_root_name() || uri.find(':') != std::string::npos) {
+            scene.warnings.push_back(what + "'" + uri + "' is not a relative path; ignored");
+            continue;
+        }
+        const fs::path target = fs::weakly_canonical(folder / rel, ec);
+        if (ec || allowed.empty() || !insideRoot(allowed, target)) {
+            scene.warnings.push_back(what + "'" + uri + "' leaves the package (at most one folder up from " +
+                                     folder.string() + "); ignored");
+            continue;
+        }
+        auto k = readKtx2(target);
+        if (!k) {
+            scene.warnings.push_back(what + "'" + uri + "': " + k.message() + "; mip levels will be generated");
+            continue;
+        }
+        const ImageData& base = scene.images[i];
+        if (k->levels[0].width != base.width || k->levels[0].height != base.height) {
+            scene.warnings.push_back(what + "'" + uri + "' is " + std::to_string(k->levels[0].width) + "x" +
+                                     std::to_string(k->levels[0].height) + " but the image is " + std::to_string(base.width) +
+                                     "x" + std::to_string(base.height) + "; ignored");
+            continue;
+        }
+        if (scene.imageLevels.size() < scene.images.size()) scene.imageLevels.resize(scene.images.size());
+        scene.imageLevels[i] = std::move(k->levels);
+    }
+}
 
 Result<asset::TextureRef> Reader::textureRef(int index, int texCoord, const tinygltf::ExtensionMap& ext, float scale,
                                              const std::string& what) {
@@ -210,6 +258,28 @@ Result<void> Reader::readMaterial(const tinygltf::Material& m, int index) {
             if (v.Has("specularGlossinessTexture"))
                 VITRINE_TEX(mat.specularGlossinessTexture,
                             textureRefFromValue(v.Get("specularGlossinessTexture"), what + " specularGlossinessTexture"))
+        } else if (name == "KHR_materials_diffuse_transmission") {
+            mat.diffuseTransmissionFactor = float(number(v, "diffuseTransmissionFactor", 0.0));
+            mat.diffuseTransmissionColorFactor = vecN<3>(v, "diffuseTransmissionColorFactor", glm::vec3(1.0f));
+            if (v.Has("diffuseTransmissionTexture"))
+                VITRINE_TEX(mat.diffuseTransmissionTexture,
+                            textureRefFromValue(v.Get("diffuseTransmissionTexture"), what + " diffuseTransmissionTexture"))
+            if (v.Has("diffuseTransmissionColorTexture"))
+                VITRINE_TEX(mat.diffuseTransmissionColorTexture,
+                            textureRefFromValue(v.Get("diffuseTransmissionColorTexture"), what + " diffuseTransmissionColorTexture"))
+        } else if (name == "KHR_materials_volume") {
+            // Thickness and attenuation distance are metres in the file, mm in the asset model.
+            mat.thicknessFactor = float(number(v, "thicknessFactor", 0.0) * asset::kMetresToMm);
+            if (v.Has("attenuationDistance"))
+                mat.attenuationDistanceMm = float(number(v, "attenuationDistance", 0.0) * asset::kMetresToMm);
+            mat.attenuationColor = vecN<3>(v, "attenuationColor", glm::vec3(1.0f));
+            if (v.Has("thicknessTexture"))
+                VITRINE_TEX(mat.thicknessTexture, textureRefFromValue(v.Get("thicknessTexture"), what + " thicknessTexture"))
+        } else if (name == "VITRINE_materials_height") { // docs/gltf-extensions.md
+            if (!v.Has("heightTexture")) return fail(what + ": VITRINE_materials_height has no heightTexture");
+            VITRINE_TEX(mat.heightTexture, textureRefFromValue(v.Get("heightTexture"), what + " heightTexture"))
+            mat.heightScaleMm = float(number(v, "scale", 0.0) * asset::kMetresToMm);
+            mat.heightOffsetMm = float(number(v, "offset", 0.0) * asset::kMetresToMm);
         }
     }
 #undef VITRINE_TEX
@@ -217,6 +287,12 @@ Result<void> Reader::readMaterial(const tinygltf::Material& m, int index) {
     if (!finite(mat.metallicFactor) || !finite(mat.roughnessFactor) || !finite(mat.specularFactor) || !finite(mat.ior) ||
         !finite(mat.glossinessFactor) || mat.ior < 1.0f)
         return fail(what + ": a factor is NaN, infinite or out of range");
+    if (!finite(mat.diffuseTransmissionFactor) || mat.diffuseTransmissionFactor < 0.0f || mat.diffuseTransmissionFactor > 1.0f)
+        return fail(what + ": diffuseTransmissionFactor must be in [0, 1]");
+    if (!finite(mat.thicknessFactor) || mat.thicknessFactor < 0.0f || !(mat.attenuationDistanceMm > 0.0f))
+        return fail(what + ": KHR_materials_volume needs thicknessFactor >= 0 and attenuationDistance > 0");
+    if (!finite(mat.heightScaleMm) || !finite(mat.heightOffsetMm))
+        return fail(what + ": VITRINE_materials_height scale or offset is NaN or infinite");
     scene.materials.push_back(std::move(mat));
     return {};
 }
@@ -385,7 +461,8 @@ Result<asset::Scene> Reader::run(ImageCapture& images) {
     scene.sourcePath = file;
     static const std::set<std::string> kSupported = {
         "KHR_lights_punctual", "KHR_materials_specular", "KHR_materials_ior", "KHR_materials_pbrSpecularGlossiness",
-        "KHR_materials_unlit", "KHR_texture_transform"};
+        "KHR_materials_unlit", "KHR_texture_transform", "KHR_materials_diffuse_transmission", "KHR_materials_volume",
+        "VITRINE_materials_height"};
     for (const auto& e : model.extensionsRequired)
         if (!kSupported.count(e)) return fail("required extension " + e + " is not supported");
 
@@ -403,6 +480,7 @@ Result<asset::Scene> Reader::run(ImageCapture& images) {
         if (!decoded) return decoded.error();
         scene.images.push_back(std::move(*decoded));
     }
+    if (options.loadImages) loadKtx2Levels();
     for (const auto& s : model.samplers) {
         asset::Sampler out;
         out.magFilter = s.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST ? asset::Filter::Nearest : asset::Filter::Linear;
@@ -439,6 +517,20 @@ Result<asset::Scene> Reader::run(ImageCapture& images) {
                 return r.error();
         scene.meshes.push_back(std::move(mesh));
     }
+    // glTF 2.0 §3.7.2.1: without TANGENT, clients compute MikkTSpace from the normals and the normal
+    // texture's UVs. Done here, splitting vertices where the frame differs per corner, so that every
+    // consumer (renderer, baker) sees the frames the normal map was baked against.
+    for (size_t i = 0; i < scene.meshes.size(); ++i)
+        for (size_t k = 0; k < scene.meshes[i].primitives.size(); ++k) {
+            auto& prim = scene.meshes[i].primitives[k];
+            if (prim.material < 0 || !prim.tangents.empty()) continue;
+            const auto& normalTex = scene.materials[size_t(prim.material)].normalTexture;
+            if (!normalTex.valid()) continue;
+            const int set = normalTex.transform.texCoord.value_or(normalTex.texCoord);
+            if (!generateTangentsSplitting(prim, set))
+                scene.warnings.push_back(file + ": mesh " + std::to_string(i) + " primitive " + std::to_string(k) +
+                                         ": normal texture without TEXCOORD_" + std::to_string(set) + "; no tangents");
+        }
     for (size_t i = 0; i < model.cameras.size(); ++i) {
         const auto& c = model.cameras[i];
         asset::Camera cam;

@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <set>
 
 namespace vitrine {
 namespace {
@@ -49,12 +50,21 @@ struct Writer {
     }
 };
 
+// textureInfo (glTF 2.0 §5.22), with KHR_texture_transform when the reference has a transform.
 json textureRef(const asset::TextureRef& t, const char* scaleName = nullptr) {
     json j = {{"index", t.texture}};
     if (t.texCoord) j["texCoord"] = t.texCoord;
     if (scaleName && t.scale != 1.0f) j[scaleName] = t.scale;
+    if (!t.transform.isIdentity()) {
+        json x = {{"offset", {t.transform.offset.x, t.transform.offset.y}}, {"rotation", t.transform.rotation},
+                  {"scale", {t.transform.scale.x, t.transform.scale.y}}};
+        if (t.transform.texCoord) x["texCoord"] = *t.transform.texCoord;
+        j["extensions"]["KHR_texture_transform"] = x;
+    }
     return j;
 }
+json vec(const glm::vec3& v) { return {v.x, v.y, v.z}; }
+json vec(const glm::vec4& v) { return {v.x, v.y, v.z, v.w}; }
 
 int glFilter(asset::Filter f) { return f == asset::Filter::Nearest ? 9728 : 9729; }
 int glWrap(asset::Wrap w) { return w == asset::Wrap::Repeat ? 10497 : w == asset::Wrap::ClampToEdge ? 33071 : 33648; }
@@ -77,6 +87,7 @@ Result<std::vector<char>> encodePng(const ImageData& image, const std::string& n
     auto out = OIIO::ImageOutput::create("x.png");
     if (!out) return makeError(name + ": no PNG encoder");
     OIIO::ImageSpec spec(img.width, img.height, img.channels, td);
+    spec.attribute("oiio:UnassociatedAlpha", 1); // straight alpha, as stored (glTF PNGs are not premultiplied)
     if (!out->set_ioproxy(&proxy) || !out->open("x.png", spec) || !out->write_image(td, img.bytes.data()) || !out->close())
         return makeError(name + ": cannot encode PNG: " + out->geterror());
     return std::vector<char>(buf.begin(), buf.end());
@@ -92,7 +103,6 @@ Result<void> writeGlb(const std::filesystem::path& path, const asset::Scene& sce
     w.doc["buffers"] = json::array();
     w.doc["bufferViews"] = json::array();
     w.doc["accessors"] = json::array();
-    bool unlitUsed = false;
 
     for (size_t mi = 0; mi < scene.meshes.size(); ++mi) {
         json mesh = {{"primitives", json::array()}};
@@ -133,30 +143,89 @@ Result<void> writeGlb(const std::filesystem::path& path, const asset::Scene& sce
         w.doc["meshes"].push_back(mesh);
     }
 
-    for (const asset::Material& m : scene.materials) {
+    std::set<std::string> used; // extensionsUsed
+    const float toMetres = 1.0f / float(asset::kMetresToMm);
+    for (size_t mi = 0; mi < scene.materials.size(); ++mi) {
+        const asset::Material& m = scene.materials[mi];
         json j;
         if (!m.name.empty()) j["name"] = m.name;
+        const std::string what = name + ": material " + std::to_string(mi) + (m.name.empty() ? "" : " '" + m.name + "'");
+        for (const asset::TextureRef* t : {&m.baseColorTexture, &m.metallicRoughnessTexture, &m.normalTexture, &m.occlusionTexture,
+                                           &m.emissiveTexture, &m.specularTexture, &m.specularColorTexture, &m.diffuseTexture,
+                                           &m.specularGlossinessTexture, &m.heightTexture, &m.diffuseTransmissionTexture,
+                                           &m.diffuseTransmissionColorTexture, &m.thicknessTexture})
+            if (t->valid() && t->texture >= int(scene.textures.size())) return makeError(what + " refers to a missing texture");
+        for (float f : {m.specularFactor, m.ior, m.heightScaleMm, m.heightOffsetMm, m.diffuseTransmissionFactor, m.thicknessFactor,
+                        m.glossinessFactor, m.metallicFactor, m.roughnessFactor})
+            if (!std::isfinite(f)) return makeError(what + ": a factor is NaN or infinite");
+        json ext = json::object();
         json pbr;
         const bool sg = m.workflow == asset::Workflow::SpecularGlossiness;
         const glm::vec4 base = sg ? m.diffuseFactor : m.baseColorFactor;
-        pbr["baseColorFactor"] = {base.r, base.g, base.b, base.a};
+        pbr["baseColorFactor"] = vec(base);
         const asset::TextureRef& baseTex = sg ? m.diffuseTexture : m.baseColorTexture;
         if (baseTex.valid()) pbr["baseColorTexture"] = textureRef(baseTex);
-        // A spec-gloss material is written as its metal-rough approximation: dielectric, r = 1 - g.
+        // A spec-gloss material is written as its metal-rough approximation too (dielectric, r = 1 - g), for
+        // viewers without KHR_materials_pbrSpecularGlossiness.
         pbr["metallicFactor"] = sg ? 0.0f : m.metallicFactor;
         pbr["roughnessFactor"] = sg ? 1.0f - m.glossinessFactor : m.roughnessFactor;
         if (!sg && m.metallicRoughnessTexture.valid()) pbr["metallicRoughnessTexture"] = textureRef(m.metallicRoughnessTexture);
         j["pbrMetallicRoughness"] = pbr;
+        if (sg) { // KHR_materials_pbrSpecularGlossiness (archived Khronos extension)
+            json e = {{"diffuseFactor", vec(m.diffuseFactor)}, {"specularFactor", vec(m.specularFactorSG)},
+                      {"glossinessFactor", m.glossinessFactor}};
+            if (m.diffuseTexture.valid()) e["diffuseTexture"] = textureRef(m.diffuseTexture);
+            if (m.specularGlossinessTexture.valid()) e["specularGlossinessTexture"] = textureRef(m.specularGlossinessTexture);
+            ext["KHR_materials_pbrSpecularGlossiness"] = e;
+        }
         if (m.normalTexture.valid()) j["normalTexture"] = textureRef(m.normalTexture, "scale");
         if (m.occlusionTexture.valid()) j["occlusionTexture"] = textureRef(m.occlusionTexture, "strength");
         if (m.emissiveTexture.valid()) j["emissiveTexture"] = textureRef(m.emissiveTexture);
-        if (m.emissiveFactor != glm::vec3(0)) j["emissiveFactor"] = {m.emissiveFactor.r, m.emissiveFactor.g, m.emissiveFactor.b};
+        if (m.emissiveFactor != glm::vec3(0)) j["emissiveFactor"] = vec(m.emissiveFactor);
         if (m.alphaMode != asset::AlphaMode::Opaque) j["alphaMode"] = m.alphaMode == asset::AlphaMode::Mask ? "MASK" : "BLEND";
         if (m.alphaMode == asset::AlphaMode::Mask) j["alphaCutoff"] = m.alphaCutoff;
         if (m.doubleSided) j["doubleSided"] = true;
-        if (m.unlit) { j["extensions"]["KHR_materials_unlit"] = json::object(); unlitUsed = true; }
-        for (const asset::TextureRef* t : {&baseTex, &m.metallicRoughnessTexture, &m.normalTexture, &m.occlusionTexture, &m.emissiveTexture})
-            if (t->valid() && t->texture >= int(scene.textures.size())) return makeError(name + ": material '" + m.name + "' refers to a missing texture");
+        if (m.unlit) ext["KHR_materials_unlit"] = json::object();
+        if (m.specularFactor != 1.0f || m.specularColorFactor != glm::vec3(1.0f) || m.specularTexture.valid() ||
+            m.specularColorTexture.valid()) {
+            json e = {{"specularFactor", m.specularFactor}, {"specularColorFactor", vec(m.specularColorFactor)}};
+            if (m.specularTexture.valid()) e["specularTexture"] = textureRef(m.specularTexture);
+            if (m.specularColorTexture.valid()) e["specularColorTexture"] = textureRef(m.specularColorTexture);
+            ext["KHR_materials_specular"] = e;
+        }
+        if (m.ior != 1.5f) ext["KHR_materials_ior"] = {{"ior", m.ior}};
+        const bool transmits = m.diffuseTransmissionFactor != 0.0f || m.diffuseTransmissionTexture.valid();
+        if (transmits || m.diffuseTransmissionColorFactor != glm::vec3(1.0f) || m.diffuseTransmissionColorTexture.valid()) {
+            json e = {{"diffuseTransmissionFactor", m.diffuseTransmissionFactor},
+                      {"diffuseTransmissionColorFactor", vec(m.diffuseTransmissionColorFactor)}};
+            if (m.diffuseTransmissionTexture.valid()) e["diffuseTransmissionTexture"] = textureRef(m.diffuseTransmissionTexture);
+            if (m.diffuseTransmissionColorTexture.valid())
+                e["diffuseTransmissionColorTexture"] = textureRef(m.diffuseTransmissionColorTexture);
+            ext["KHR_materials_diffuse_transmission"] = e;
+        }
+        if (m.thicknessFactor != 0.0f || m.thicknessTexture.valid() || std::isfinite(m.attenuationDistanceMm) ||
+            m.attenuationColor != glm::vec3(1.0f)) {
+            // KHR_materials_volume: thickness and attenuation distance in the file's metres.
+            json e = {{"thicknessFactor", m.thicknessFactor * toMetres}, {"attenuationColor", vec(m.attenuationColor)}};
+            if (std::isfinite(m.attenuationDistanceMm)) {
+                if (!(m.attenuationDistanceMm > 0.0f)) return makeError(what + ": attenuation distance must be > 0 mm");
+                e["attenuationDistance"] = m.attenuationDistanceMm * toMetres;
+            }
+            if (m.thicknessTexture.valid()) e["thicknessTexture"] = textureRef(m.thicknessTexture);
+            ext["KHR_materials_volume"] = e;
+        }
+        if (m.heightTexture.valid()) { // docs/gltf-extensions.md
+            ext["VITRINE_materials_height"] = {{"heightTexture", textureRef(m.heightTexture)},
+                                               {"scale", m.heightScaleMm * toMetres},
+                                               {"offset", m.heightOffsetMm * toMetres}};
+        }
+        for (const asset::TextureRef* t : {&m.baseColorTexture, &m.metallicRoughnessTexture, &m.normalTexture, &m.occlusionTexture,
+                                           &m.emissiveTexture, &m.specularTexture, &m.specularColorTexture, &m.diffuseTexture,
+                                           &m.specularGlossinessTexture, &m.heightTexture, &m.diffuseTransmissionTexture,
+                                           &m.diffuseTransmissionColorTexture, &m.thicknessTexture})
+            if (t->valid() && !t->transform.isIdentity()) used.insert("KHR_texture_transform");
+        for (const auto& [k, v] : ext.items()) used.insert(k);
+        if (!ext.empty()) j["extensions"] = ext;
         w.doc["materials"].push_back(j);
     }
     for (const asset::Sampler& s : scene.samplers) {
@@ -167,7 +236,10 @@ Result<void> writeGlb(const std::filesystem::path& path, const asset::Scene& sce
         auto png = encodePng(scene.images[i], name);
         if (!png) return png.error();
         const int bv = w.view(png->data(), png->size(), 0);
-        w.doc["images"].push_back({{"bufferView", bv}, {"mimeType", "image/png"}});
+        json img = {{"bufferView", bv}, {"mimeType", "image/png"}};
+        if (i < options.imageKtx2Uris.size() && !options.imageKtx2Uris[i].empty())
+            img["extras"]["vitrine_ktx2"] = options.imageKtx2Uris[i]; // docs/gltf-extensions.md
+        w.doc["images"].push_back(img);
     }
     for (const asset::Texture& t : scene.textures) {
         if (t.image < 0 || t.image >= int(scene.images.size())) return makeError(name + ": a texture has no image");
@@ -200,7 +272,7 @@ Result<void> writeGlb(const std::filesystem::path& path, const asset::Scene& sce
         w.doc["scenes"] = json::array({json{{"nodes", scene.roots}}});
         w.doc["scene"] = 0;
     }
-    if (unlitUsed) w.doc["extensionsUsed"] = {"KHR_materials_unlit"};
+    if (!used.empty()) w.doc["extensionsUsed"] = used;
     w.align();
     w.doc["buffers"].push_back({{"byteLength", w.bin.size()}});
 

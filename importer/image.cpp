@@ -64,11 +64,20 @@ Result<ImageData> readFrom(OIIO::ImageInput* in, const std::string& name) {
 
 } // namespace
 
+// Samples as the file stores them: without this, OIIO premultiplies PNG/TIFF colour by alpha on read (and
+// divides on write), which would change every texel with alpha < 1. glTF's PNG alpha is straight.
+static OIIO::ImageSpec storedAlpha() {
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    return config;
+}
+
 Result<ImageData> readImage(const std::filesystem::path& path) {
     const std::string name = path.string();
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) return makeError(name + ": no such image file");
-    auto in = OIIO::ImageInput::open(name);
+    const OIIO::ImageSpec config = storedAlpha();
+    auto in = OIIO::ImageInput::open(name, &config);
     if (!in) return makeError(name + ": cannot read image: " + OIIO::geterror());
     return readFrom(in.get(), name);
 }
@@ -97,7 +106,10 @@ Result<ImageData> readImageFromMemory(std::span<const std::uint8_t> bytes, const
     const char* format = sniffFormat(bytes);
     if (!format) return makeError(name + ": not an image format this build can decode (png, jpeg, tiff, exr, hdr, bmp, webp)");
     OIIO::Filesystem::IOMemReader reader(const_cast<std::uint8_t*>(bytes.data()), bytes.size());
-    auto in = OIIO::ImageInput::open(std::string("memory.") + format, nullptr, &reader);
+    OIIO::ImageSpec config = storedAlpha();
+    OIIO::Filesystem::IOProxy* proxy = &reader; // with a config, OIIO takes the proxy from it
+    config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+    auto in = OIIO::ImageInput::open(std::string("memory.") + format, &config, &reader);
     if (!in) return makeError(name + ": cannot decode " + format + " image: " + OIIO::geterror());
     return readFrom(in.get(), name);
 }
@@ -114,6 +126,7 @@ Result<void> writeImage(const std::filesystem::path& path, const ImageData& imag
                                                                  : OIIO::TypeDesc::FLOAT;
         OIIO::ImageSpec spec(image.width, image.height, image.channels, td);
         if (path.extension() == ".exr") spec.attribute("compression", "zip");
+        spec.attribute("oiio:UnassociatedAlpha", 1); // the samples are written as stored (see storedAlpha)
         if (!out->open(tmp.string(), spec) || !out->write_image(td, image.bytes.data()) || !out->close())
             return makeError(path.string() + ": cannot write image: " + out->geterror());
         return {};

@@ -2,9 +2,16 @@
 // glTF 2.0 reader (.gltf with external or data-URI buffers and images, and .glb) into the asset model.
 // Supported: meshes (triangles), node hierarchy, metallic-roughness materials and textures, cameras,
 // KHR_lights_punctual, KHR_materials_specular, KHR_materials_ior, KHR_materials_pbrSpecularGlossiness,
-// KHR_materials_unlit, KHR_texture_transform. Images are decoded with OpenImageIO.
+// KHR_materials_unlit, KHR_texture_transform, KHR_materials_diffuse_transmission, KHR_materials_volume,
+// VITRINE_materials_height (docs/gltf-extensions.md). Images are decoded with OpenImageIO (alpha as stored).
+// A primitive whose material has a normal texture but which has no TANGENT gets MikkTSpace tangents
+// (vitrine/tangents.h, generateTangentsSplitting: vertices may be split at mirror seams).
+// images[i].extras.vitrine_ktx2 names the image's KTX2 mip chain (relative to the file's folder, at most
+// one level up); it fills Scene::imageLevels[i]. A missing, malformed, mis-sized or out-of-package KTX2
+// is a warning in Scene::warnings, never an error: level 0 comes from the embedded image either way.
 //
-// Positions, translations, clip planes and light ranges are converted from metres to millimetres.
+// Positions, translations, clip planes, light ranges, volume thickness / attenuation distance and height
+// scale / offset are converted from metres to millimetres.
 // Everything is validated: accessor and buffer-view bounds, index values, attribute types, image and
 // buffer references, URIs (none may leave the asset's folder), counts and sizes. Any problem is an
 // error naming the file and the element ("scene.glb: accessor 3: ..."); there is no partial load.

@@ -3,7 +3,12 @@
 // System and Units"): positions and node translations are converted from the asset model's
 // millimetres here, exactly once. Writes POSITION (with min/max), NORMAL, TANGENT, TEXCOORD_0/1,
 // COLOR_0 (float RGBA, linear), uint32 indices, the node hierarchy, metal-rough materials with their
-// textures (images embedded as PNG in the binary chunk), samplers, KHR_materials_unlit.
+// textures (images embedded as PNG in the binary chunk, 16-bit images as 16-bit PNG), samplers, and the
+// extensions of docs/gltf-extensions.md, each only when the material differs from its default:
+// KHR_materials_unlit, _specular, _ior, _pbrSpecularGlossiness (beside a metal-rough fallback),
+// _diffuse_transmission, _volume (thickness and attenuation distance converted to metres),
+// KHR_texture_transform, VITRINE_materials_height (scale and offset in metres), and per image
+// extras.vitrine_ktx2 (GltfWriteOptions::imageKtx2Uris).
 // Validation: the output passes the Khronos glTF-Validator with no errors (tests/master).
 // The file appears atomically. Bad input (an index out of range, a texture without an image,
 // NaN positions) is an error naming the file; nothing is written.
