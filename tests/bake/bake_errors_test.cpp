@@ -107,3 +107,38 @@ TEST(BakeErrors, writeMapsWritesPngsAndKtx2ChainsOrNothing) {
     EXPECT_NE(r.message().find("gloss"), std::string::npos);
     EXPECT_FALSE(std::filesystem::exists(empty / "textures" / "low_diffuse.png"));
 }
+
+namespace {
+// Two parallel sheets at z = +-gap/2 (upper one facing up, lower one facing down) over the derived z = 0
+// plane: every ray pair hits both at equal distances.
+master::TriMesh slab(double gap, bool flipUpper) {
+    master::TriMesh m;
+    for (double z : {gap / 2, -gap / 2}) {
+        const auto base = std::uint32_t(m.positions.size());
+        for (auto xy : {glm::dvec2(-10, -10), glm::dvec2(110, -10), glm::dvec2(110, 110), glm::dvec2(-10, 110)}) m.positions.push_back({xy.x, xy.y, z});
+        const bool up = (z > 0) != flipUpper;
+        if (up) m.faces.push_back({base, base + 1, base + 2}), m.faces.push_back({base, base + 2, base + 3});
+        else m.faces.push_back({base, base + 2, base + 1}), m.faces.push_back({base, base + 3, base + 2});
+    }
+    return m;
+}
+} // namespace
+
+TEST(BakeReport, equidistantFrontAndBackHitsAreAmbiguousAndFlippedMasterIsBackFacing) {
+    Inputs in;
+    in.master = slab(1.0, false);
+    auto r = bake::bakeMaps(in.master, in.derived, in.settings);
+    ASSERT_TRUE(r.ok()) << r.message();
+    EXPECT_EQ(r->report.misses, 0u);
+    EXPECT_EQ(r->report.ambiguous, r->report.samples);
+    EXPECT_EQ(r->report.backFacing, 0u);
+
+    // Only the upper sheet, wound downwards (its normals face away from the derived normal).
+    in.master = slab(1.0, true);
+    in.master.faces.resize(2);
+    auto f = bake::bakeMaps(in.master, in.derived, in.settings);
+    ASSERT_TRUE(f.ok()) << f.message();
+    EXPECT_EQ(f->report.ambiguous, 0u);
+    EXPECT_EQ(f->report.backFacing, f->report.samples);
+    EXPECT_NEAR(f->heightOffsetMm, 0.5, 1e-4);
+}
