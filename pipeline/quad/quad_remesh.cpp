@@ -1,0 +1,317 @@
+// Quad-dominant remeshing driver (quad_remesh.h): input checks, density, features, the hierarchy and
+// fields (hierarchy.h), extraction (extract.h), hole filling and projection onto the input.
+#include "vitrine/pipeline/quad/quad_remesh.h"
+
+#include "extract.h"
+#include "hierarchy.h"
+#include "vitrine/pipeline/master/aabb_tree.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
+
+namespace vitrine::pipeline::quad {
+
+size_t QuadMesh::quadCount() const {
+    return size_t(std::count_if(faces.begin(), faces.end(), [](const auto& f) { return f[3] != kNoVertex; }));
+}
+
+namespace {
+
+using detail::Constraint;
+using detail::Level;
+using master::TriMesh;
+
+double seconds(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::uint64_t edgeKey(std::uint32_t a, std::uint32_t b) { return (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b); }
+
+// 1-to-4 midpoint subdivision (the same surface, denser): the position field needs input edges
+// shorter than the lattice spacing, or edges would skip lattice points (IM15 §6 assumes it too).
+TriMesh subdivide(const TriMesh& m) {
+    TriMesh out;
+    out.positions = m.positions;
+    std::unordered_map<std::uint64_t, std::uint32_t> mid;
+    mid.reserve(m.faces.size() * 2);
+    auto mp = [&](std::uint32_t a, std::uint32_t b) {
+        auto [it, fresh] = mid.try_emplace(edgeKey(a, b), std::uint32_t(out.positions.size()));
+        if (fresh) out.positions.push_back(0.5 * (m.positions[a] + m.positions[b]));
+        return it->second;
+    };
+    out.faces.reserve(m.faces.size() * 4);
+    for (auto [a, b, c] : m.faces) {
+        const auto ab = mp(a, b), bc = mp(b, c), ca = mp(c, a);
+        out.faces.push_back({a, ab, ca}), out.faces.push_back({b, bc, ab}), out.faces.push_back({c, ca, bc}), out.faces.push_back({ab, bc, ca});
+    }
+    return out;
+}
+
+struct Features {
+    std::vector<std::uint8_t> boundary;
+    size_t feature = 0, corner = 0, boundaryCount = 0;
+};
+
+// Level 0 from the (possibly subdivided) input: positions, area-weighted normals, dual areas, the
+// vertex graph, and the constraints of sharp and boundary edges (quad_remesh.h, step 2).
+Features buildLevel0(const TriMesh& m, double featureAngleDeg, Level& l) {
+    const size_t n = m.positions.size(), nf = m.faces.size();
+    l.p = m.positions;
+    l.n.assign(n, glm::dvec3(0.0));
+    l.area.assign(n, 0.0);
+    std::vector<glm::dvec3> fn(nf);
+    for (size_t f = 0; f < nf; ++f) {
+        const auto& t = m.faces[f];
+        const glm::dvec3 c = glm::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]);
+        const double a2 = glm::length(c);
+        fn[f] = a2 > 0 ? c / a2 : glm::dvec3(0.0);
+        for (int k = 0; k < 3; ++k) l.n[t[k]] += c, l.area[t[k]] += a2 / 6.0;
+    }
+    for (size_t i = 0; i < n; ++i) {
+        const double len = glm::length(l.n[i]);
+        l.n[i] = len > 0 ? l.n[i] / len : glm::dvec3(0, 0, 1);
+    }
+    // Edges with their faces: (key, face) sorted by key.
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> ef;
+    ef.reserve(nf * 3);
+    for (std::uint32_t f = 0; f < nf; ++f)
+        for (int k = 0; k < 3; ++k) ef.push_back({edgeKey(m.faces[f][k], m.faces[f][(k + 1) % 3]), f});
+    tbb::parallel_sort(ef.begin(), ef.end());
+    const double cosFeature = std::cos(featureAngleDeg * 3.14159265358979323846 / 180.0);
+    std::vector<std::vector<std::uint32_t>> featureNb(n);
+    std::vector<std::uint64_t> edges;
+    edges.reserve(ef.size() / 2 + 16);
+    Features feat;
+    feat.boundary.assign(n, 0);
+    for (size_t s = 0; s < ef.size();) {
+        size_t e = s;
+        while (e < ef.size() && ef[e].first == ef[s].first) ++e;
+        const std::uint32_t a = std::uint32_t(ef[s].first >> 32), b = std::uint32_t(ef[s].first & 0xffffffffu);
+        edges.push_back(ef[s].first);
+        bool feature = false;
+        if (e - s == 1) feature = true, feat.boundary[a] = feat.boundary[b] = 1;
+        else if (e - s == 2) feature = glm::dot(fn[ef[s].second], fn[ef[s + 1].second]) < cosFeature;
+        if (feature) featureNb[a].push_back(b), featureNb[b].push_back(a);
+        s = e;
+    }
+    // CSR graph.
+    l.adjStart.assign(n + 1, 0);
+    for (std::uint64_t k : edges) ++l.adjStart[(k >> 32) + 1], ++l.adjStart[(k & 0xffffffffu) + 1];
+    for (size_t i = 0; i < n; ++i) l.adjStart[i + 1] += l.adjStart[i];
+    l.adj.resize(l.adjStart[n]);
+    std::vector<std::uint32_t> fill(l.adjStart.begin(), l.adjStart.end() - 1);
+    for (std::uint64_t k : edges) {
+        const std::uint32_t a = std::uint32_t(k >> 32), b = std::uint32_t(k & 0xffffffffu);
+        l.adj[fill[a]++] = b, l.adj[fill[b]++] = a;
+    }
+    // Constraints: two feature edges in (nearly) one line -> a line; one, or three and more -> a point.
+    l.kind.assign(n, Constraint::None);
+    l.cPoint = l.p;
+    l.cDir.assign(n, glm::dvec3(0.0));
+    for (size_t i = 0; i < n; ++i) {
+        const auto& f = featureNb[i];
+        if (f.empty()) continue;
+        if (feat.boundary[i]) ++feat.boundaryCount;
+        if (f.size() == 2) {
+            const glm::dvec3 d0 = glm::normalize(m.positions[f[0]] - m.positions[i]), d1 = glm::normalize(m.positions[f[1]] - m.positions[i]);
+            if (glm::dot(d0, d1) < -0.866) { // within 30 degrees of straight
+                l.kind[i] = Constraint::Line, l.cDir[i] = glm::normalize(d0 - d1), ++feat.feature;
+                continue;
+            }
+        }
+        l.kind[i] = Constraint::Point, ++feat.corner;
+        if (f.size() == 1) l.cDir[i] = glm::normalize(m.positions[f[0]] - m.positions[i]);
+    }
+    return feat;
+}
+
+// Fills a cycle of 5+ vertices (a hole of the extracted graph). A small one (all diagonals under
+// 2.5 h) is cut into quads (and one triangle when odd) along the shortest diagonal that is not already
+// an edge (which would make it non-manifold). A larger one gets a centre vertex (`centre`, the caller
+// projects it onto the surface) joined to every other boundary vertex: quads around it, one triangle
+// when odd, so the fill follows the surface instead of spanning it.
+void fillPolygon(std::vector<std::uint32_t> poly, std::vector<glm::dvec3>& pos, std::unordered_set<std::uint64_t>& edges, double h,
+                 std::vector<std::array<std::uint32_t, 4>>& out) {
+    double widest = 0;
+    glm::dvec3 centre(0.0);
+    for (size_t i = 0; i < poly.size(); ++i) {
+        centre += pos[poly[i]] / double(poly.size());
+        for (size_t j = i + 1; j < poly.size(); ++j) widest = std::max(widest, glm::length(pos[poly[i]] - pos[poly[j]]));
+    }
+    if (widest > 2.5 * h) {
+        const std::uint32_t c = std::uint32_t(pos.size());
+        pos.push_back(centre);
+        const size_t n = poly.size();
+        if (n % 2) out.push_back({c, poly[n - 1], poly[0], kNoVertex});
+        for (size_t i = 0; i + 2 <= n - (n % 2); i += 2) out.push_back({c, poly[i], poly[i + 1], poly[(i + 2) % n]});
+        return;
+    }
+    while (poly.size() > 4) {
+        const size_t n = poly.size();
+        const size_t span = n % 2 ? 2 : 3; // a triangle (i, i+1, i+2) or a quad (i .. i+3)
+        size_t best = n;
+        double bestLen = 1e300;
+        for (size_t i = 0; i < n; ++i) {
+            const std::uint32_t a = poly[i], b = poly[(i + span) % n];
+            if (a == b || edges.count(edgeKey(a, b))) continue;
+            const double len = glm::length(pos[a] - pos[b]);
+            if (len < bestLen) bestLen = len, best = i;
+        }
+        if (best == n) best = 0; // every diagonal exists already: cut anyway (the caller's checks report it)
+        std::array<std::uint32_t, 4> f{poly[best], poly[(best + 1) % n], poly[(best + 2) % n], kNoVertex};
+        if (span == 3) f[3] = poly[(best + 3) % n];
+        out.push_back(f);
+        edges.insert(edgeKey(poly[best], poly[(best + span) % n]));
+        // Remove the cut-off interior vertices (best + 1 .. best + span - 1).
+        std::vector<std::uint32_t> rest;
+        for (size_t k = 0; k < n; ++k) {
+            const size_t rel = (k + n - best) % n;
+            if (rel == 0 || rel >= span) rest.push_back(poly[k]);
+        }
+        poly.swap(rest);
+    }
+    out.push_back({poly[0], poly[1], poly[2], poly.size() == 4 ? poly[3] : kNoVertex});
+}
+
+} // namespace
+
+Result<QuadMesh> quadRemesh(const TriMesh& input, const QuadRemeshSettings& s, QuadRemeshReport* report, const ProgressFn& progress) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (input.faces.empty()) return makeError("quad remesh: the input has no triangles");
+    for (const auto& p : input.positions)
+        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return makeError("quad remesh: non-finite vertex coordinate");
+    for (const auto& f : input.faces)
+        for (auto v : f)
+            if (v >= input.positions.size()) return makeError("quad remesh: face index " + std::to_string(v) + " out of range");
+    if (s.targetEdgeLength <= 0 && s.targetFaces < 4) return makeError("quad remesh: the face budget must be at least 4");
+    const double area = master::surfaceArea(input);
+    if (!(area > 0)) return makeError("quad remesh: the input has zero area");
+    double h = s.targetEdgeLength > 0 ? s.targetEdgeLength : std::sqrt(area / double(s.targetFaces));
+
+    QuadRemeshReport rep;
+    rep.inputVertices = input.positions.size(), rep.inputTriangles = input.faces.size();
+    // Density: input edges at most about h / 2 (IM15 §6), within a memory bound.
+    TriMesh work;
+    const TriMesh* fine = &input;
+    {
+        double edge = master::meanEdgeLength(input);
+        while (edge > 0.5 * h && fine->faces.size() * 4 <= (size_t(1) << 23)) {
+            work = subdivide(*fine);
+            fine = &work;
+            edge *= 0.5;
+        }
+    }
+    if (progress) progress("quad", 0.02);
+    std::vector<Level> levels(1);
+    const Features feat = buildLevel0(*fine, s.featureAngleDeg, levels[0]);
+    rep.featureVertices = feat.feature, rep.cornerVertices = feat.corner, rep.boundaryVertices = feat.boundaryCount;
+    auto t = std::chrono::steady_clock::now();
+    detail::buildHierarchy(levels);
+    rep.levels = levels.size();
+    rep.hierarchySeconds = seconds(t);
+    if (progress) progress("quad", 0.1);
+    t = std::chrono::steady_clock::now();
+    detail::solveOrientation(levels, s.orientationIterations);
+    rep.orientationSeconds = seconds(t);
+    if (progress) progress("quad", 0.3);
+
+    const master::AabbTree tree(input);
+    QuadMesh out;
+    for (int pass = 0; pass < 2; ++pass) {
+        t = std::chrono::steady_clock::now();
+        detail::solvePosition(levels, h, s.positionIterations);
+        rep.positionSeconds += seconds(t);
+        if (progress) progress("quad", pass == 0 ? 0.5 : 0.8);
+        t = std::chrono::steady_clock::now();
+        detail::ExtractedGraph g = detail::extractGraph(levels[0], h, feat.boundary);
+        // Faces: triangles and quads kept; longer cycles are holes: along the input's boundary (3/4 of
+        // their vertices on it) or too long, they stay open, else they are filled.
+        std::unordered_set<std::uint64_t> edges;
+        for (const auto& f : g.faces)
+            for (size_t k = 0; k < f.size(); ++k) edges.insert(edgeKey(f[k], f[(k + 1) % f.size()]));
+        QuadMesh q;
+        size_t split = 0, open = 0;
+        for (const auto& f : g.faces) {
+            if (f.size() <= 4) {
+                q.faces.push_back({f[0], f[1], f[2], f.size() == 4 ? f[3] : kNoVertex});
+                continue;
+            }
+            size_t onBoundary = 0;
+            for (auto v : f) onBoundary += g.boundary[v];
+            if (f.size() > s.maxHoleEdges || 4 * onBoundary >= 3 * f.size()) {
+                ++open;
+                continue;
+            }
+            fillPolygon(f, g.positions, edges, h, q.faces);
+            ++split;
+        }
+        // Compact and project onto the input surface.
+        std::vector<std::uint32_t> remap(g.positions.size(), kNoVertex);
+        for (auto& f : q.faces)
+            for (auto& v : f) {
+                if (v == kNoVertex) continue;
+                if (remap[v] == kNoVertex) remap[v] = std::uint32_t(q.positions.size()), q.positions.push_back(g.positions[v]);
+                v = remap[v];
+            }
+        if (input.hasColors()) q.colors.resize(q.positions.size());
+        tbb::parallel_for(size_t(0), q.positions.size(), [&](size_t i) {
+            const auto cp = tree.closest(q.positions[i]);
+            q.positions[i] = cp.point;
+            if (input.hasColors()) q.colors[i] = tree.colorAt(cp);
+        });
+        rep.extractionSeconds += seconds(t);
+        rep.passes = pass + 1;
+        rep.polygonsSplit = split, rep.holesLeftOpen = open, rep.removedVertices = g.removedVertices;
+        rep.edgeLength = h;
+        out = std::move(q);
+        if (s.targetEdgeLength > 0 || out.faces.empty()) break;
+        const double ratio = double(out.faces.size()) / double(s.targetFaces);
+        if (std::abs(ratio - 1.0) <= s.budgetTolerance) break;
+        h *= std::sqrt(ratio);
+    }
+    if (out.faces.empty()) return makeError("quad remesh: no faces could be extracted (target edge length " + std::to_string(h) + " mm)");
+    rep.quads = out.quadCount(), rep.triangles = out.faces.size() - rep.quads;
+    rep.seconds = seconds(t0);
+    if (progress) progress("quad", 1.0);
+    if (report) *report = rep;
+    return out;
+}
+
+TriMesh triangulate(const QuadMesh& m) {
+    TriMesh t;
+    t.positions = m.positions;
+    t.colors = m.colors;
+    std::unordered_set<std::uint64_t> edges;
+    for (const auto& f : m.faces) {
+        const int k = f[3] == kNoVertex ? 3 : 4;
+        for (int i = 0; i < k; ++i) edges.insert(edgeKey(f[i], f[(i + 1) % k]));
+    }
+    t.faces.reserve(m.faces.size() * 2);
+    for (const auto& f : m.faces) {
+        if (f[3] == kNoVertex) {
+            t.faces.push_back({f[0], f[1], f[2]});
+            continue;
+        }
+        const double d02 = glm::length(m.positions[f[0]] - m.positions[f[2]]), d13 = glm::length(m.positions[f[1]] - m.positions[f[3]]);
+        bool use02 = d02 <= d13;
+        if (use02 && edges.count(edgeKey(f[0], f[2]))) use02 = false;
+        else if (!use02 && edges.count(edgeKey(f[1], f[3]))) use02 = true;
+        if (use02) {
+            t.faces.push_back({f[0], f[1], f[2]}), t.faces.push_back({f[0], f[2], f[3]});
+            edges.insert(edgeKey(f[0], f[2]));
+        } else {
+            t.faces.push_back({f[1], f[2], f[3]}), t.faces.push_back({f[1], f[3], f[0]});
+            edges.insert(edgeKey(f[1], f[3]));
+        }
+    }
+    return t;
+}
+
+} // namespace vitrine::pipeline::quad
