@@ -27,17 +27,18 @@ struct TexelHit {
     std::int32_t tri = -1;
     float b1 = 0, b2 = 0;
 };
-std::vector<TexelHit> rasterise(const std::vector<glm::vec2>& uv, const std::vector<std::uint32_t>& indices, int res);
+std::vector<TexelHit> rasterise(const std::vector<glm::vec2>& uv, const std::vector<std::uint32_t>& indices,
+                                int res);
 
 // rays.cpp: Embree 3 queries against the master (the only file that includes Embree).
 struct RayHit {
     bool hit = false;
-    float t = 0;               // mm along the unit direction
-    std::uint32_t prim = 0;    // master face
-    float u = 0, v = 0;        // barycentrics of the face's second and third vertex
+    float t = 0;            // mm along the unit direction
+    std::uint32_t prim = 0; // master face
+    float u = 0, v = 0;     // barycentrics of the face's second and third vertex
 };
 class MasterRays {
-public:
+  public:
     static Result<std::unique_ptr<MasterRays>> build(const master::TriMesh& mesh);
     virtual ~MasterRays() = default;
     // Nearest hit in (0, tmax] along dir (unit), origin in mm.
@@ -48,12 +49,13 @@ public:
 // maps.cpp: the level-0 texel values before dilation, in channels kR..kAlphaSq, and the coverage.
 enum Channel { kR = 0, kG, kB, kNx, kNy, kNz, kHeight, kOcclusion, kAlphaSq, kChannels };
 struct Level0 {
-    FloatImage texels;               // size x size x kChannels
+    FloatImage texels;                 // size x size x kChannels
     std::vector<std::uint8_t> covered; // 1 where at least one supersample hit the master
     BakeReport report;
 };
 Level0 bakeLevel0(const master::TriMesh& master, const MasterRays& rays, const asset::Primitive& derived,
-                  const std::vector<glm::vec4>& tangents, const BakeSettings& settings, const ProgressFn& progress);
+                  const std::vector<glm::vec4>& tangents, const BakeSettings& settings,
+                  const ProgressFn& progress);
 
 // dilate.cpp: fills every texel with covered == 0: `rings` passes of 8-neighbour averaging around the
 // covered texels, then push-pull (nearest parent of a 2x2 averaged pyramid) for the rest; `fallback`

@@ -17,7 +17,8 @@ std::vector<TexelState> dilate(FloatImage& img, const std::vector<std::uint8_t>&
     if (filled == 0) {
         for (int y = 0; y < h; ++y)
             for (int x = 0; x < w; ++x)
-                for (int k = 0; k < c; ++k) img.at(x, y)[k] = fallback[size_t(k)];
+                for (int k = 0; k < c; ++k)
+                    img.at(x, y)[k] = fallback[size_t(k)];
         std::fill(state.begin(), state.end(), TexelState::PushPull);
         return state;
     }
@@ -35,19 +36,24 @@ std::vector<TexelState> dilate(FloatImage& img, const std::vector<std::uint8_t>&
                 for (int dy = -1; dy <= 1; ++dy) {
                     for (int dx = -1; dx <= 1; ++dx) {
                         const int X = x + dx, Y = y + dy;
-                        if (X < 0 || Y < 0 || X >= w || Y >= h || state[size_t(Y) * w + X] == TexelState::Empty) continue;
+                        if (X < 0 || Y < 0 || X >= w || Y >= h ||
+                            state[size_t(Y) * w + X] == TexelState::Empty)
+                            continue;
                         const float* v = img.at(X, Y);
-                        for (int k = 0; k < c; ++k) sum[k] += v[k];
+                        for (int k = 0; k < c; ++k)
+                            sum[k] += v[k];
                         ++n;
                     }
                 }
                 if (n == 0) continue;
                 next.push_back(size_t(y) * w + x);
-                for (int k = 0; k < c; ++k) values.push_back(sum[k] / float(n));
+                for (int k = 0; k < c; ++k)
+                    values.push_back(sum[k] / float(n));
             }
         }
         for (size_t i = 0; i < next.size(); ++i) {
-            std::copy_n(values.begin() + std::ptrdiff_t(i * c), c, img.v.begin() + std::ptrdiff_t(next[i] * c));
+            std::copy_n(values.begin() + std::ptrdiff_t(i * c), c,
+                        img.v.begin() + std::ptrdiff_t(next[i] * c));
             state[next[i]] = TexelState::Dilated;
         }
         filled += next.size();
@@ -55,10 +61,14 @@ std::vector<TexelState> dilate(FloatImage& img, const std::vector<std::uint8_t>&
     if (filled == state.size()) return state;
 
     // Push: a pyramid of averages over filled texels (weight 1 when any child is filled).
-    struct Level { FloatImage img; std::vector<std::uint8_t> ok; };
+    struct Level {
+        FloatImage img;
+        std::vector<std::uint8_t> ok;
+    };
     std::vector<Level> pyr;
     Level base{img, std::vector<std::uint8_t>(state.size())};
-    for (size_t i = 0; i < state.size(); ++i) base.ok[i] = state[i] != TexelState::Empty;
+    for (size_t i = 0; i < state.size(); ++i)
+        base.ok[i] = state[i] != TexelState::Empty;
     pyr.push_back(std::move(base));
     while (pyr.back().img.w > 1 || pyr.back().img.h > 1) {
         const Level& src = pyr.back();
@@ -73,11 +83,13 @@ std::vector<TexelState> dilate(FloatImage& img, const std::vector<std::uint8_t>&
                         const int X = 2 * x + dx, Y = 2 * y + dy;
                         if (X >= src.img.w || Y >= src.img.h || !src.ok[size_t(Y) * src.img.w + X]) continue;
                         const float* v = src.img.at(X, Y);
-                        for (int k = 0; k < c; ++k) out[k] += v[k];
+                        for (int k = 0; k < c; ++k)
+                            out[k] += v[k];
                         ++n;
                     }
                 if (n == 0) continue;
-                for (int k = 0; k < c; ++k) out[k] /= float(n);
+                for (int k = 0; k < c; ++k)
+                    out[k] /= float(n);
                 dst.ok[size_t(y) * W + x] = 1;
             }
         }

@@ -26,6 +26,8 @@ float toksvigAlphaSq(float alphaSq, float meanLength) {
     return std::min(1.0f, alphaSq + (1.0f - len) / len);
 }
 
-float toksvigGloss(float gloss, float meanLength) { return glossFromAlphaSq(toksvigAlphaSq(alphaSqFromGloss(gloss), meanLength)); }
+float toksvigGloss(float gloss, float meanLength) {
+    return glossFromAlphaSq(toksvigAlphaSq(alphaSqFromGloss(gloss), meanLength));
+}
 
 } // namespace vitrine::pipeline::bake

@@ -20,8 +20,10 @@ std::vector<glm::dvec3> masterVertexNormals(const master::TriMesh& m) {
     std::vector<glm::dvec3> n(m.positions.size(), glm::dvec3(0.0));
     for (const auto& f : m.faces) {
         // Area-weighted: the unnormalised face normal is twice the area times the unit normal.
-        const glm::dvec3 fn = glm::cross(m.positions[f[1]] - m.positions[f[0]], m.positions[f[2]] - m.positions[f[0]]);
-        for (int k = 0; k < 3; ++k) n[f[k]] += fn;
+        const glm::dvec3 fn =
+            glm::cross(m.positions[f[1]] - m.positions[f[0]], m.positions[f[2]] - m.positions[f[0]]);
+        for (int k = 0; k < 3; ++k)
+            n[f[k]] += fn;
     }
     for (auto& v : n) {
         const double l = glm::length(v);
@@ -41,7 +43,11 @@ float radicalInverse2(std::uint32_t i) {
 }
 
 float hashToUnit(std::uint32_t x) { // a per-texel Cranley-Patterson rotation (integer hash, "lowbias32")
-    x ^= x >> 16; x *= 0x7feb352du; x ^= x >> 15; x *= 0x846ca68bu; x ^= x >> 16;
+    x ^= x >> 16;
+    x *= 0x7feb352du;
+    x ^= x >> 15;
+    x *= 0x846ca68bu;
+    x ^= x >> 16;
     return float(x >> 8) * (1.0f / 16777216.0f);
 }
 
@@ -91,13 +97,17 @@ Level0 bakeLevel0(const master::TriMesh& master, const MasterRays& rays, const a
         // The frame the shader builds (shaders/mesh.frag.glsl, shadingNormal): T Gram-Schmidt against N,
         // B = cross(N, T) * w.
         glm::vec3 t = tv - n * glm::dot(n, tv);
-        t = glm::dot(t, t) > 1e-20f ? glm::normalize(t) : glm::normalize(glm::cross(std::abs(n.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0), n));
+        t = glm::dot(t, t) > 1e-20f ? glm::normalize(t)
+                                    : glm::normalize(glm::cross(
+                                          std::abs(n.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0), n));
         const glm::vec3 b = glm::cross(n, t) * (handed < 0 ? -1.0f : 1.0f);
 
         const RayHit up = rays.intersect(p, n, dmax), down = rays.intersect(p, -n, dmax);
         if (!up.hit && !down.hit) return;
         const bool useUp = up.hit && (!down.hit || up.t <= down.t);
-        if (up.hit && down.hit && std::abs(double(up.t) - down.t) < ambiguity && double(up.t) + down.t > ambiguity) ++amb;
+        if (up.hit && down.hit && std::abs(double(up.t) - down.t) < ambiguity &&
+            double(up.t) + down.t > ambiguity)
+            ++amb;
         const RayHit& h = useUp ? up : down;
         smp.hit = true;
         smp.height = useUp ? h.t : -double(h.t);
@@ -112,28 +122,33 @@ Level0 bakeLevel0(const master::TriMesh& master, const MasterRays& rays, const a
         }
         nm = glm::normalize(nm);
         if (glm::dot(glm::vec3(nm), n) < 0) ++back;
-        smp.nTangent = glm::vec3(glm::dot(glm::vec3(nm), t), glm::dot(glm::vec3(nm), b), glm::dot(glm::vec3(nm), n));
+        smp.nTangent =
+            glm::vec3(glm::dot(glm::vec3(nm), t), glm::dot(glm::vec3(nm), b), glm::dot(glm::vec3(nm), n));
         smp.colour = colours ? glm::vec3(col) : s.material.baseColor;
 
-        // Ambient occlusion (cosine-weighted hemisphere about the master's shading normal; Pharr et al. PBRT 3
-        // §13.6.3 Malley's method), distance-limited to aoDist. A texel's occlusionRays are shared out among its
-        // supersamples: each casts ceil(occlusionRays / ss^2) from its own hit, a Hammersley set (PBRT 3 §7.4.1)
-        // with its own Cranley-Patterson rotation, so every supersample's estimate is unbiased on its own. The origin is lifted off the face along its
-        // geometric normal, oriented like the shading normal; directions below the face count as occluded.
+        // Ambient occlusion (cosine-weighted hemisphere about the master's shading normal; Pharr et al. PBRT
+        // 3 §13.6.3 Malley's method), distance-limited to aoDist. A texel's occlusionRays are shared out
+        // among its supersamples: each casts ceil(occlusionRays / ss^2) from its own hit, a Hammersley set
+        // (PBRT 3 §7.4.1) with its own Cranley-Patterson rotation, so every supersample's estimate is
+        // unbiased on its own. The origin is lifted off the face along its geometric normal, oriented like
+        // the shading normal; directions below the face count as occluded.
         if (s.occlusionRays > 0) {
             glm::dvec3 ng = glm::normalize(glm::cross(master.positions[f[1]] - master.positions[f[0]],
                                                       master.positions[f[2]] - master.positions[f[0]]));
             if (glm::dot(ng, nm) < 0) ng = -ng;
             const glm::vec3 nmf(nm);
-            const glm::vec3 ta = glm::normalize(glm::cross(std::abs(nmf.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0), nmf));
+            const glm::vec3 ta = glm::normalize(
+                glm::cross(std::abs(nmf.x) < 0.9f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0), nmf));
             const glm::vec3 tb = glm::cross(nmf, ta);
             const glm::dvec3 origin = q + ng * (1e-5 * diag);
             const float r1 = hashToUnit(seed), r2 = hashToUnit(seed ^ 0x9e3779b9u);
             for (int k = 0; k < aoPerSample; ++k) {
-                float u1 = (float(k) + 0.5f) / float(aoPerSample) + r1, u2 = radicalInverse2(std::uint32_t(k)) + r2;
+                float u1 = (float(k) + 0.5f) / float(aoPerSample) + r1,
+                      u2 = radicalInverse2(std::uint32_t(k)) + r2;
                 u1 -= std::floor(u1), u2 -= std::floor(u2);
                 const float rad = std::sqrt(u1), phi = 2.0f * std::numbers::pi_v<float> * u2;
-                const glm::vec3 dir = glm::normalize(ta * (rad * std::cos(phi)) + tb * (rad * std::sin(phi)) + nmf * std::sqrt(std::max(0.0f, 1.0f - u1)));
+                const glm::vec3 dir = glm::normalize(ta * (rad * std::cos(phi)) + tb * (rad * std::sin(phi)) +
+                                                     nmf * std::sqrt(std::max(0.0f, 1.0f - u1)));
                 ++smp.aoRays;
                 if (glm::dot(glm::dvec3(dir), ng) <= 0 || rays.occluded(origin, dir, aoDist)) ++smp.aoBlocked;
             }
@@ -154,9 +169,13 @@ Level0 bakeLevel0(const master::TriMesh& master, const MasterRays& rays, const a
                         if (th.tri < 0) continue;
                         ++nIn;
                         Sample smp;
-                        sampleAt(th, std::uint32_t(Y) * std::uint32_t(res) + std::uint32_t(X), smp, nAmb, nBack);
+                        sampleAt(th, std::uint32_t(Y) * std::uint32_t(res) + std::uint32_t(X), smp, nAmb,
+                                 nBack);
                         ++nSamples;
-                        if (!smp.hit) { ++nMiss; continue; }
+                        if (!smp.hit) {
+                            ++nMiss;
+                            continue;
+                        }
                         ++hits;
                         localMax = std::max(localMax, std::abs(smp.height));
                         acc[kR] += smp.colour.r, acc[kG] += smp.colour.g, acc[kB] += smp.colour.b;
@@ -167,7 +186,8 @@ Level0 bakeLevel0(const master::TriMesh& master, const MasterRays& rays, const a
                 }
                 if (hits == 0) continue;
                 float* texel = out.texels.at(x, y);
-                for (int c = 0; c < kAlphaSq; ++c) texel[c] = float(acc[c] / hits);
+                for (int c = 0; c < kAlphaSq; ++c)
+                    texel[c] = float(acc[c] / hits);
                 texel[kOcclusion] = aoRays > 0 ? 1.0f - float(aoBlocked) / float(aoRays) : 1.0f;
                 const glm::vec3 mean(texel[kNx], texel[kNy], texel[kNz]);
                 const float len = glm::length(mean);
@@ -179,13 +199,15 @@ Level0 bakeLevel0(const master::TriMesh& master, const MasterRays& rays, const a
         }
         samples += nSamples, misses += nMiss, ambiguous += nAmb, backFacing += nBack, inTriangle += nIn;
         double prev = maxAbsHeight.load();
-        while (localMax > prev && !maxAbsHeight.compare_exchange_weak(prev, localMax)) {}
+        while (localMax > prev && !maxAbsHeight.compare_exchange_weak(prev, localMax)) {
+        }
         const size_t done = rowsDone += size_t(rows.size());
         if (progress) progress("bake", double(done) / size);
     });
 
     size_t covered = 0;
-    for (auto c : out.covered) covered += c;
+    for (auto c : out.covered)
+        covered += c;
     out.report.size = size;
     out.report.supersample = ss;
     out.report.samples = samples;

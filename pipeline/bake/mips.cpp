@@ -2,9 +2,9 @@
 // meaningful: diffuse in linear light (IEC 61966-2-1 §5.3 decode, average, §5.2 encode), normals as unit
 // vectors averaged and renormalised with Toksvig's variance folded into the gloss of the same level,
 // height and occlusion as plain linear values.
+#include "vitrine/pipeline/bake/mips.h"
 #include "bake_internal.h"
 #include "vitrine/colour.h"
-#include "vitrine/pipeline/bake/mips.h"
 
 #include <cmath>
 
@@ -22,7 +22,8 @@ FloatImage toFloat(const ImageData& im) {
     FloatImage f(im.width, im.height, im.channels);
     for (int y = 0; y < im.height; ++y)
         for (int x = 0; x < im.width; ++x)
-            for (int c = 0; c < im.channels; ++c) f.at(x, y)[c] = im.get(x, y, c);
+            for (int c = 0; c < im.channels; ++c)
+                f.at(x, y)[c] = im.get(x, y, c);
     return f;
 }
 
@@ -30,7 +31,8 @@ ImageData toImage(const FloatImage& f, PixelType type) {
     ImageData im(f.w, f.h, f.c, type);
     for (int y = 0; y < f.h; ++y)
         for (int x = 0; x < f.w; ++x)
-            for (int c = 0; c < f.c; ++c) im.set(x, y, c, f.at(x, y)[c]);
+            for (int c = 0; c < f.c; ++c)
+                im.set(x, y, c, f.at(x, y)[c]);
     return im;
 }
 
@@ -44,8 +46,10 @@ FloatImage boxDownsample(const FloatImage& src) {
             float* out = dst.at(x, y);
             for (int dy = 0; dy < 2; ++dy)
                 for (int dx = 0; dx < 2; ++dx) {
-                    const float* in = src.at(std::min(src.w - 1, 2 * x + dx), std::min(src.h - 1, 2 * y + dy));
-                    for (int c = 0; c < src.c; ++c) out[c] += 0.25f * in[c];
+                    const float* in =
+                        src.at(std::min(src.w - 1, 2 * x + dx), std::min(src.h - 1, 2 * y + dy));
+                    for (int c = 0; c < src.c; ++c)
+                        out[c] += 0.25f * in[c];
                 }
         }
     return dst;
@@ -83,7 +87,9 @@ void normalGlossMipChains(const ImageData& normal0, const ImageData& gloss0, std
                           std::vector<ImageData>& glosses) {
     normals.clear();
     glosses.clear();
-    if (!usable(normal0, 3) || !usable(gloss0, 1) || normal0.width != gloss0.width || normal0.height != gloss0.height) return;
+    if (!usable(normal0, 3) || !usable(gloss0, 1) || normal0.width != gloss0.width ||
+        normal0.height != gloss0.height)
+        return;
     // Unit normals (decoded n*2-1 and renormalised: 8-bit quantisation alone shortens them by up to ~0.7 %,
     // which Toksvig would read as variance) and alpha^2 per texel.
     FloatImage n(normal0.width, normal0.height, 3), a(normal0.width, normal0.height, 1);
@@ -100,7 +106,8 @@ void normalGlossMipChains(const ImageData& normal0, const ImageData& gloss0, std
     glosses.push_back(gloss0);
     while (n.w > 1 || n.h > 1) {
         FloatImage nn = detail::boxDownsample(n), aa = detail::boxDownsample(a);
-        ImageData nImg(nn.w, nn.h, normal0.channels, normal0.type), gImg(nn.w, nn.h, gloss0.channels, gloss0.type);
+        ImageData nImg(nn.w, nn.h, normal0.channels, normal0.type),
+            gImg(nn.w, nn.h, gloss0.channels, gloss0.type);
         for (int y = 0; y < nn.h; ++y)
             for (int x = 0; x < nn.w; ++x) {
                 float* v = nn.at(x, y);
@@ -109,10 +116,13 @@ void normalGlossMipChains(const ImageData& normal0, const ImageData& gloss0, std
                 v[0] = u.x, v[1] = u.y, v[2] = u.z;
                 float& alphaSq = aa.at(x, y)[0];
                 alphaSq = toksvigAlphaSq(alphaSq, l);
-                for (int c = 0; c < 3; ++c) nImg.set(x, y, c, u[c] * 0.5f + 0.5f);
-                for (int c = 3; c < normal0.channels; ++c) nImg.set(x, y, c, 1.0f);
+                for (int c = 0; c < 3; ++c)
+                    nImg.set(x, y, c, u[c] * 0.5f + 0.5f);
+                for (int c = 3; c < normal0.channels; ++c)
+                    nImg.set(x, y, c, 1.0f);
                 gImg.set(x, y, 0, glossFromAlphaSq(alphaSq));
-                for (int c = 1; c < gloss0.channels; ++c) gImg.set(x, y, c, 1.0f);
+                for (int c = 1; c < gloss0.channels; ++c)
+                    gImg.set(x, y, c, 1.0f);
             }
         normals.push_back(std::move(nImg));
         glosses.push_back(std::move(gImg));

@@ -8,7 +8,8 @@
 
 namespace vitrine::pipeline::bake::detail {
 
-std::vector<TexelHit> rasterise(const std::vector<glm::vec2>& uv, const std::vector<std::uint32_t>& indices, int res) {
+std::vector<TexelHit> rasterise(const std::vector<glm::vec2>& uv, const std::vector<std::uint32_t>& indices,
+                                int res) {
     std::vector<TexelHit> out(size_t(res) * res);
     const double s = res;
     for (size_t t = 0; t + 2 < indices.size(); t += 3) {
@@ -28,7 +29,8 @@ std::vector<TexelHit> rasterise(const std::vector<glm::vec2>& uv, const std::vec
                 const double wb = ((p.x - a.x) * (c.y - a.y) - (c.x - a.x) * (p.y - a.y)) / area;
                 const double wc = ((b.x - a.x) * (p.y - a.y) - (p.x - a.x) * (b.y - a.y)) / area;
                 const double wa = 1.0 - wb - wc;
-                if (wa * std::abs(area) < eps || wb * std::abs(area) < eps || wc * std::abs(area) < eps) continue;
+                if (wa * std::abs(area) < eps || wb * std::abs(area) < eps || wc * std::abs(area) < eps)
+                    continue;
                 TexelHit& h = out[size_t(y) * res + x];
                 if (h.tri >= 0) continue;
                 h.tri = std::int32_t(t / 3);

@@ -13,7 +13,7 @@ namespace vitrine::pipeline::bake::detail {
 namespace {
 
 class EmbreeRays final : public MasterRays {
-public:
+  public:
     ~EmbreeRays() override {
         if (m_scene) rtcReleaseScene(m_scene);
         if (m_device) rtcReleaseDevice(m_device);
@@ -21,27 +21,31 @@ public:
 
     Result<void> init(const master::TriMesh& mesh) {
         m_device = rtcNewDevice(nullptr);
-        if (!m_device) return makeError("bake: Embree device creation failed (error " + std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
+        if (!m_device)
+            return makeError("bake: Embree device creation failed (error " +
+                             std::to_string(int(rtcGetDeviceError(nullptr))) + ")");
         m_scene = rtcNewScene(m_device);
         rtcSetSceneFlags(m_scene, RTC_SCENE_FLAG_ROBUST);
         rtcSetSceneBuildQuality(m_scene, RTC_BUILD_QUALITY_HIGH);
         const master::Box box = master::bounds(mesh);
         m_centre = 0.5 * (box.min + box.max);
         RTCGeometry geom = rtcNewGeometry(m_device, RTC_GEOMETRY_TYPE_TRIANGLE);
-        auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                                               3 * sizeof(float), mesh.positions.size()));
-        auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                                                  3 * sizeof(unsigned), mesh.faces.size()));
+        auto* vb = static_cast<float*>(rtcSetNewGeometryBuffer(
+            geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.positions.size()));
+        auto* ib = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+            geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.faces.size()));
         if (!vb || !ib) {
             rtcReleaseGeometry(geom);
-            return makeError("bake: Embree could not allocate the master's buffers (" + std::to_string(mesh.faces.size()) + " triangles)");
+            return makeError("bake: Embree could not allocate the master's buffers (" +
+                             std::to_string(mesh.faces.size()) + " triangles)");
         }
         for (size_t i = 0; i < mesh.positions.size(); ++i) {
             const glm::dvec3 p = mesh.positions[i] - m_centre;
             vb[3 * i] = float(p.x), vb[3 * i + 1] = float(p.y), vb[3 * i + 2] = float(p.z);
         }
         for (size_t f = 0; f < mesh.faces.size(); ++f)
-            for (int k = 0; k < 3; ++k) ib[3 * f + k] = mesh.faces[f][k];
+            for (int k = 0; k < 3; ++k)
+                ib[3 * f + k] = mesh.faces[f][k];
         rtcCommitGeometry(geom);
         rtcAttachGeometry(m_scene, geom);
         rtcReleaseGeometry(geom);
@@ -78,7 +82,7 @@ public:
         return ray.tfar == -std::numeric_limits<float>::infinity();
     }
 
-private:
+  private:
     void setRay(RTCRay& ray, const glm::dvec3& origin, const glm::vec3& dir, float tmax) const {
         const glm::dvec3 o = origin - m_centre;
         ray.org_x = float(o.x), ray.org_y = float(o.y), ray.org_z = float(o.z);

@@ -22,14 +22,16 @@ Result<void> writeMaps(const std::filesystem::path& dir, const std::string& stem
                              {"gloss", &maps.gloss, Ktx2Encoding::Linear},
                              {"occlusion", &maps.occlusion, Ktx2Encoding::Linear}};
     for (const auto& [name, chain, encoding] : entries)
-        if (chain->empty() || chain->front().empty()) return makeError("bake: the " + std::string(name) + " map is empty; nothing written");
+        if (chain->empty() || chain->front().empty())
+            return makeError("bake: the " + std::string(name) + " map is empty; nothing written");
     const std::filesystem::path textures = dir / "textures";
     std::error_code ec;
     std::filesystem::create_directories(textures, ec);
     if (ec) return makeError(textures.string() + ": cannot create the folder: " + ec.message());
     std::vector<std::filesystem::path> written;
     auto undo = [&] {
-        for (const auto& p : written) std::filesystem::remove(p, ec);
+        for (const auto& p : written)
+            std::filesystem::remove(p, ec);
     };
     for (const auto& [name, chain, encoding] : entries) {
         const std::filesystem::path png = textures / (stem + "_" + name + ".png");

@@ -16,7 +16,12 @@ namespace {
 struct Inputs {
     master::TriMesh master = test::bake::bumpyPlane(test::bake::Bumps{}, 20, false);
     asset::Primitive derived = test::bake::flatPlane(test::bake::PlaneUv{}, 4);
-    bake::BakeSettings settings = [] { bake::BakeSettings s; s.size = 16; s.occlusionRays = 0; return s; }();
+    bake::BakeSettings settings = [] {
+        bake::BakeSettings s;
+        s.size = 16;
+        s.occlusionRays = 0;
+        return s;
+    }();
 };
 
 std::string bakeError(const Inputs& in) {
@@ -25,7 +30,9 @@ std::string bakeError(const Inputs& in) {
 }
 } // namespace
 
-TEST(BakeErrors, validInputsBake) { EXPECT_EQ(bakeError(Inputs{}), "(no error)"); }
+TEST(BakeErrors, validInputsBake) {
+    EXPECT_EQ(bakeError(Inputs{}), "(no error)");
+}
 
 TEST(BakeErrors, derivedWithoutUvsIsRejected) {
     Inputs in;
@@ -36,7 +43,8 @@ TEST(BakeErrors, derivedWithoutUvsIsRejected) {
 TEST(BakeErrors, nanPositionsAreRejected) {
     Inputs in;
     in.derived.positions[3].y = std::numeric_limits<float>::quiet_NaN();
-    EXPECT_NE(bakeError(in).find("derived vertex 3 position is not finite"), std::string::npos) << bakeError(in);
+    EXPECT_NE(bakeError(in).find("derived vertex 3 position is not finite"), std::string::npos)
+        << bakeError(in);
     Inputs m;
     m.master.positions[5].x = std::numeric_limits<double>::quiet_NaN();
     EXPECT_NE(bakeError(m).find("master vertex 5"), std::string::npos) << bakeError(m);
@@ -83,15 +91,20 @@ TEST(BakeErrors, writeMapsWritesPngsAndKtx2ChainsOrNothing) {
         ASSERT_TRUE(img.ok()) << path << ": " << img.message();
         EXPECT_EQ(img->width, 16);
     }
-    const std::pair<const char*, const std::vector<ImageData>*> chains[] = {
-        {"diffuse", &maps->diffuse}, {"normal", &maps->normal}, {"height", &maps->height}, {"gloss", &maps->gloss}, {"occlusion", &maps->occlusion}};
+    const std::pair<const char*, const std::vector<ImageData>*> chains[] = {{"diffuse", &maps->diffuse},
+                                                                            {"normal", &maps->normal},
+                                                                            {"height", &maps->height},
+                                                                            {"gloss", &maps->gloss},
+                                                                            {"occlusion", &maps->occlusion}};
     for (const auto& [name, chain] : chains) {
         const auto path = dir / "textures" / (std::string("low_") + name + ".ktx2");
         auto ktx = readKtx2(path);
         ASSERT_TRUE(ktx.ok()) << path << ": " << ktx.message();
-        EXPECT_EQ(ktx->encoding, std::string(name) == "diffuse" ? Ktx2Encoding::Srgb : Ktx2Encoding::Linear) << name;
+        EXPECT_EQ(ktx->encoding, std::string(name) == "diffuse" ? Ktx2Encoding::Srgb : Ktx2Encoding::Linear)
+            << name;
         ASSERT_EQ(ktx->levels.size(), 5u) << name; // 16, 8, 4, 2, 1
-        for (size_t l = 0; l < chain->size(); ++l) EXPECT_EQ(ktx->levels[l].bytes, (*chain)[l].bytes) << name << " level " << l;
+        for (size_t l = 0; l < chain->size(); ++l)
+            EXPECT_EQ(ktx->levels[l].bytes, (*chain)[l].bytes) << name << " level " << l;
     }
     auto& diffuse0 = maps->diffuse[0];
     auto back = readImage(dir / "textures" / "low_diffuse.png");
@@ -115,10 +128,14 @@ master::TriMesh slab(double gap, bool flipUpper) {
     master::TriMesh m;
     for (double z : {gap / 2, -gap / 2}) {
         const auto base = std::uint32_t(m.positions.size());
-        for (auto xy : {glm::dvec2(-10, -10), glm::dvec2(110, -10), glm::dvec2(110, 110), glm::dvec2(-10, 110)}) m.positions.push_back({xy.x, xy.y, z});
+        for (auto xy :
+             {glm::dvec2(-10, -10), glm::dvec2(110, -10), glm::dvec2(110, 110), glm::dvec2(-10, 110)})
+            m.positions.push_back({xy.x, xy.y, z});
         const bool up = (z > 0) != flipUpper;
-        if (up) m.faces.push_back({base, base + 1, base + 2}), m.faces.push_back({base, base + 2, base + 3});
-        else m.faces.push_back({base, base + 2, base + 1}), m.faces.push_back({base, base + 3, base + 2});
+        if (up)
+            m.faces.push_back({base, base + 1, base + 2}), m.faces.push_back({base, base + 2, base + 3});
+        else
+            m.faces.push_back({base, base + 2, base + 1}), m.faces.push_back({base, base + 3, base + 2});
     }
     return m;
 }

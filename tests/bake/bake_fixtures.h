@@ -3,7 +3,8 @@
 //   master  = a height field z = h(x, y) = A sin(2 pi x / lambda) sin(2 pi y / lambda) over [0, L]^2 (mm),
 //             finely tessellated, optionally with a linear vertex-colour gradient;
 //   derived = the same square as a coarse flat grid z = 0 (a coarse sampling of h at multiples of lambda/2
-//             is exactly flat), normals +Z, uv0 mapping the square into [pad, 1 - pad]^2 with +y up the image.
+//             is exactly flat), normals +Z, uv0 mapping the square into [pad, 1 - pad]^2 with +y up the
+//             image.
 // So the baked height at (x, y) must be h(x, y) and the baked normal the analytic normal of h.
 #include "vitrine/asset.h"
 #include "vitrine/pipeline/master/tri_mesh.h"
@@ -21,11 +22,14 @@ struct Bumps {
     }
     glm::dvec3 normal(double x, double y) const {
         const double k = 2 * std::numbers::pi / lambda;
-        const double hx = A * k * std::cos(k * x) * std::sin(k * y), hy = A * k * std::sin(k * x) * std::cos(k * y);
+        const double hx = A * k * std::cos(k * x) * std::sin(k * y),
+                     hy = A * k * std::sin(k * x) * std::cos(k * y);
         return glm::normalize(glm::dvec3(-hx, -hy, 1));
     }
     // Linear colour gradient of the master (when asked for).
-    static glm::dvec3 colour(double x, double y, double L) { return {0.1 + 0.8 * x / L, 0.5, 0.1 + 0.8 * y / L}; }
+    static glm::dvec3 colour(double x, double y, double L) {
+        return {0.1 + 0.8 * x / L, 0.5, 0.1 + 0.8 * y / L};
+    }
 };
 
 inline pipeline::master::TriMesh bumpyPlane(const Bumps& b, int n, bool colours) {
@@ -47,8 +51,12 @@ inline pipeline::master::TriMesh bumpyPlane(const Bumps& b, int n, bool colours)
 
 struct PlaneUv {
     double L = 100, pad = 0.05;
-    glm::vec2 uv(double x, double y) const { return {float(pad + (1 - 2 * pad) * x / L), float(pad + (1 - 2 * pad) * (1 - y / L))}; }
-    glm::dvec2 xy(double u, double v) const { return {(u - pad) / (1 - 2 * pad) * L, (1 - (v - pad) / (1 - 2 * pad)) * L}; }
+    glm::vec2 uv(double x, double y) const {
+        return {float(pad + (1 - 2 * pad) * x / L), float(pad + (1 - 2 * pad) * (1 - y / L))};
+    }
+    glm::dvec2 xy(double u, double v) const {
+        return {(u - pad) / (1 - 2 * pad) * L, (1 - (v - pad) / (1 - 2 * pad)) * L};
+    }
     // Position of texel (X, Y)'s centre on a size x size map.
     glm::dvec2 texelXy(int X, int Y, int size) const { return xy((X + 0.5) / size, (Y + 0.5) / size); }
 };
@@ -65,7 +73,9 @@ inline asset::Primitive flatPlane(const PlaneUv& p, int n) {
     auto id = [n](int i, int j) { return std::uint32_t(j * (n + 1) + i); };
     for (int j = 0; j < n; ++j)
         for (int i = 0; i < n; ++i) {
-            for (auto v : {id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j), id(i + 1, j + 1), id(i, j + 1)}) d.indices.push_back(v);
+            for (auto v :
+                 {id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j), id(i + 1, j + 1), id(i, j + 1)})
+                d.indices.push_back(v);
         }
     return d;
 }

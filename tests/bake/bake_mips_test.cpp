@@ -14,11 +14,13 @@ TEST(BakeMips, blackWhiteCheckerAveragesInLinearLightTo188) {
     ImageData img(8, 8, 4, PixelType::U8);
     for (int y = 0; y < 8; ++y)
         for (int x = 0; x < 8; ++x)
-            for (int c = 0; c < 4; ++c) img.set(x, y, c, c == 3 ? 1.0f : float((x + y) % 2));
+            for (int c = 0; c < 4; ++c)
+                img.set(x, y, c, c == 3 ? 1.0f : float((x + y) % 2));
     const auto chain = diffuseMipChain(img);
     ASSERT_EQ(chain.size(), 4u);
     for (size_t l = 1; l < chain.size(); ++l)
-        for (size_t i = 0; i < chain[l].bytes.size(); ++i) EXPECT_EQ(int(chain[l].bytes[i]), i % 4 == 3 ? 255 : 188) << "level " << l;
+        for (size_t i = 0; i < chain[l].bytes.size(); ++i)
+            EXPECT_EQ(int(chain[l].bytes[i]), i % 4 == 3 ? 255 : 188) << "level " << l;
 }
 
 TEST(BakeMips, everyLevelHasItsSizeDownToOneByOne) {
@@ -49,8 +51,10 @@ TEST(BakeMips, normalsStayUnitAndTheirSpreadLowersGloss) {
     for (int y = 0; y < n; ++y)
         for (int x = 0; x < n; ++x) {
             // Left half: bumpy normals; right half: all +Z.
-            const glm::vec3 v = x < n / 2 ? glm::normalize(glm::vec3(tilt(rng), tilt(rng), 1.0f)) : glm::vec3(0, 0, 1);
-            for (int c = 0; c < 3; ++c) nm.set(x, y, c, v[c] * 0.5f + 0.5f);
+            const glm::vec3 v =
+                x < n / 2 ? glm::normalize(glm::vec3(tilt(rng), tilt(rng), 1.0f)) : glm::vec3(0, 0, 1);
+            for (int c = 0; c < 3; ++c)
+                nm.set(x, y, c, v[c] * 0.5f + 0.5f);
             nm.set(x, y, 3, 1.0f);
             g.set(x, y, 0, 0.8f);
         }
@@ -73,7 +77,8 @@ TEST(BakeMips, normalsStayUnitAndTheirSpreadLowersGloss) {
     for (size_t l = 1; l + 1 < gloss.size(); ++l) {
         double mean = 0;
         for (int y = 0; y < gloss[l].height; ++y)
-            for (int x = 0; x < gloss[l].width / 2; ++x) mean += gloss[l].get(x, y, 0);
+            for (int x = 0; x < gloss[l].width / 2; ++x)
+                mean += gloss[l].get(x, y, 0);
         mean /= gloss[l].height * (gloss[l].width / 2);
         EXPECT_LT(mean, prev) << "level " << l;
         prev = mean;

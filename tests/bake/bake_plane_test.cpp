@@ -83,10 +83,12 @@ TEST(BakePlane, normalMapInDerivedTangentFrameMatchesAnalyticNormalWithinOneDegr
         s.normalBits = bits;
         const Baked b = bakePlane(Bumps{}, false, s);
         const auto derived = test::bake::flatPlane(b.plane, 8);
-        const auto tangents = computeTangents(derived.positions, derived.normals, derived.uv0, derived.indices);
+        const auto tangents =
+            computeTangents(derived.positions, derived.normals, derived.uv0, derived.indices);
         // The plane's frame is constant; rebuild it the way the shader does (T Gram-Schmidt, B = N x T * w).
         const glm::dvec3 N(0, 0, 1);
-        const glm::dvec3 T = glm::normalize(glm::dvec3(tangents[0]) - N * glm::dot(N, glm::dvec3(tangents[0])));
+        const glm::dvec3 T =
+            glm::normalize(glm::dvec3(tangents[0]) - N * glm::dot(N, glm::dvec3(tangents[0])));
         const glm::dvec3 B = glm::cross(N, T) * double(tangents[0].w);
         const ImageData& nm = b.maps.normal[0];
         ASSERT_EQ(nm.type, bits == 16 ? PixelType::U16 : PixelType::U8);
@@ -95,15 +97,18 @@ TEST(BakePlane, normalMapInDerivedTangentFrameMatchesAnalyticNormalWithinOneDegr
         for (int y = 0; y < kSize; ++y)
             for (int x = 0; x < kSize; ++x) {
                 if (!interior(b.plane, x, y, kSize)) continue;
-                const glm::dvec3 t(nm.get(x, y, 0) * 2.0 - 1, nm.get(x, y, 1) * 2.0 - 1, nm.get(x, y, 2) * 2.0 - 1);
+                const glm::dvec3 t(nm.get(x, y, 0) * 2.0 - 1, nm.get(x, y, 1) * 2.0 - 1,
+                                   nm.get(x, y, 2) * 2.0 - 1);
                 const glm::dvec3 obj = glm::normalize(T * t.x + B * t.y + N * t.z);
                 const glm::dvec2 q = b.plane.texelXy(x, y, kSize);
-                const double deg = glm::degrees(std::acos(std::clamp(glm::dot(obj, b.bumps.normal(q.x, q.y)), -1.0, 1.0)));
+                const double deg =
+                    glm::degrees(std::acos(std::clamp(glm::dot(obj, b.bumps.normal(q.x, q.y)), -1.0, 1.0)));
                 worst = std::max(worst, deg);
                 ++n;
                 within += deg < 1.0;
             }
-        std::printf("normals (%d-bit): %.3f %% within 1 deg, worst %.3f deg\n", bits, 100.0 * within / n, worst);
+        std::printf("normals (%d-bit): %.3f %% within 1 deg, worst %.3f deg\n", bits, 100.0 * within / n,
+                    worst);
         EXPECT_GE(double(within) / n, 0.99) << bits << "-bit normals; worst " << worst << " deg";
     }
 }
@@ -117,8 +122,10 @@ TEST(BakePlane, diffuseFromVertexColourGradientWithinOneDeltaE00) {
             if (!interior(b.plane, x, y, kSize)) continue;
             const glm::dvec2 q = b.plane.texelXy(x, y, kSize);
             const glm::dvec3 want = Bumps::colour(q.x, q.y, b.bumps.L);
-            const colour::Vec3 got = colour::srgbDecode(colour::Vec3{d.get(x, y, 0), d.get(x, y, 1), d.get(x, y, 2)});
-            const double de = colour::deltaE2000(colour::linearSrgbToLabD50(got), colour::linearSrgbToLabD50({want.x, want.y, want.z}));
+            const colour::Vec3 got =
+                colour::srgbDecode(colour::Vec3{d.get(x, y, 0), d.get(x, y, 1), d.get(x, y, 2)});
+            const double de = colour::deltaE2000(colour::linearSrgbToLabD50(got),
+                                                 colour::linearSrgbToLabD50({want.x, want.y, want.z}));
             worst = std::max(worst, de);
         }
     std::printf("diffuse: worst dE00 %.3f\n", worst);
@@ -131,7 +138,8 @@ TEST(BakePlane, masterWithoutColoursGivesUniformMaterialColour) {
     const int want = int(std::lround(colour::srgbEncode(0.6) * 255));
     for (int y = 0; y < 64; ++y)
         for (int x = 0; x < 64; ++x)
-            for (int c = 0; c < 3; ++c) ASSERT_EQ(d.bytes[(size_t(y) * 64 + x) * 4 + c], want) << x << "," << y;
+            for (int c = 0; c < 3; ++c)
+                ASSERT_EQ(d.bytes[(size_t(y) * 64 + x) * 4 + c], want) << x << "," << y;
 }
 
 TEST(BakePlane, missesCountedOnlyWhenMaxDistanceTooSmall) {
@@ -152,8 +160,10 @@ TEST(BakePlane, flatMasterKeepsClassGlossBumpyMasterLowersIt) {
     flat.A = 0;
     const Baked f = bakePlane(flat, false, s);
     const int g0 = int(std::lround(0.4 * 255));
-    for (auto v : f.maps.gloss[0].bytes) ASSERT_NEAR(int(v), g0, 1);
-    for (auto v : f.maps.occlusion[0].bytes) ASSERT_GE(int(v), 254) << "nothing occludes a flat plane";
+    for (auto v : f.maps.gloss[0].bytes)
+        ASSERT_NEAR(int(v), g0, 1);
+    for (auto v : f.maps.occlusion[0].bytes)
+        ASSERT_GE(int(v), 254) << "nothing occludes a flat plane";
 
     Bumps fine{20, 0.2, 2}; // bumps of 2 mm period under 0.55 mm texels
     const Baked b = bakePlane(fine, false, s, 200);
@@ -205,7 +215,8 @@ TEST(BakePlane, paddingFillsLevelTwoFootprintsAroundIslands) {
     const auto& st = b.maps.states;
     ASSERT_EQ(st.size(), size_t(kN * kN));
     size_t covered = 0, pushPull = 0;
-    for (auto v : st) covered += v == bake::TexelState::Covered, pushPull += v == bake::TexelState::PushPull;
+    for (auto v : st)
+        covered += v == bake::TexelState::Covered, pushPull += v == bake::TexelState::PushPull;
     EXPECT_GT(covered, size_t(0.8 * kN * kN));
     EXPECT_GT(pushPull, 0u) << "the 5 % border is wider than 8 texels at 256";
     // Every level-2 texel (a 4x4 footprint) that touches the island is made of island and padding only.
@@ -216,7 +227,8 @@ TEST(BakePlane, paddingFillsLevelTwoFootprintsAroundIslands) {
             for (int y = 4 * Y; y < 4 * Y + 4; ++y)
                 for (int x = 4 * X; x < 4 * X + 4; ++x) {
                     any |= st[size_t(y) * kN + x] == bake::TexelState::Covered;
-                    bad |= st[size_t(y) * kN + x] == bake::TexelState::PushPull || st[size_t(y) * kN + x] == bake::TexelState::Empty;
+                    bad |= st[size_t(y) * kN + x] == bake::TexelState::PushPull ||
+                           st[size_t(y) * kN + x] == bake::TexelState::Empty;
                 }
             if (!any) continue;
             ++touched;

@@ -4,10 +4,12 @@
 //
 // Units: lengths in MILLIMETRES (master and derived positions, heights, distances in the report).
 // Conventions (DESIGN.md, "Units and conventions"):
-//   - uv0 in glTF convention, (0,0) = top-left of the image; texel (x, y) covers uv [x/W, (x+1)/W] x [y/H, (y+1)/H];
+//   - uv0 in glTF convention, (0,0) = top-left of the image; texel (x, y) covers uv [x/W, (x+1)/W] x [y/H,
+//   (y+1)/H];
 //   - normal map: tangent space of vitrine::computeTangents (the frame the renderer's shader builds), +Y up
 //     per glTF, linear, encoded n * 0.5 + 0.5;
-//   - height: signed displacement along the derived normal, height_mm = heightOffsetMm + heightScaleMm * value,
+//   - height: signed displacement along the derived normal, height_mm = heightOffsetMm + heightScaleMm *
+//   value,
 //     value linear in [0,1] (16-bit);
 //   - diffuse: sRGB-encoded (exact IEC 61966-2-1 curve), the only sRGB map; gloss and occlusion linear 8-bit;
 //   - gloss g, perceptual roughness r = 1 - g, GGX alpha = r^2 (vitrine/material_math.h).
@@ -34,27 +36,30 @@ struct MaterialClass {
 };
 
 struct BakeSettings {
-    int size = 1024;              // level-0 width = height, texels; 1..16384
-    int supersample = 2;          // rays per texel side (baked at size*supersample, then box-filtered); 1..4
-    double maxDistanceRel = 0.02; // Δmax: the search distance along ±normal, fraction of the master's bbox diagonal
-    double ambiguityRel = 0.05;   // front and back hits whose distances differ by less than this * Δmax are ambiguous
-    int dilatePx = 8;             // rings of neighbour fill around each island (level-0 texels); the rest push-pull
+    int size = 1024;     // level-0 width = height, texels; 1..16384
+    int supersample = 2; // rays per texel side (baked at size*supersample, then box-filtered); 1..4
+    double maxDistanceRel =
+        0.02; // Δmax: the search distance along ±normal, fraction of the master's bbox diagonal
+    double ambiguityRel =
+        0.05;         // front and back hits whose distances differ by less than this * Δmax are ambiguous
+    int dilatePx = 8; // rings of neighbour fill around each island (level-0 texels); the rest push-pull
     MaterialClass material;
-    int normalBits = 8;           // 8 or 16
-    int occlusionRays = 32;       // cosine-weighted hemisphere rays per level-0 texel, shared by its supersamples; 0: occlusion = 1
+    int normalBits = 8; // 8 or 16
+    int occlusionRays =
+        32; // cosine-weighted hemisphere rays per level-0 texel, shared by its supersamples; 0: occlusion = 1
     double occlusionDistanceRel = 0.05; // occlusion rays' length, fraction of the master's bbox diagonal
 };
 
 struct BakeReport {
     int size = 0, supersample = 0;
-    std::size_t samples = 0;      // supersamples inside a derived UV triangle (rays cast along ±normal)
-    std::size_t misses = 0;       // of those, no master hit within Δmax either way (filled like padding)
-    std::size_t ambiguous = 0;    // hits in both directions at near-equal distances (the nearer one is used)
-    std::size_t backFacing = 0;   // the chosen hit's master normal faces away from the derived normal
-    double maxDistanceMm = 0;     // Δmax in mm
-    double maxAbsHeightMm = 0;    // largest |signed distance| found, mm
-    double coveredFraction = 0;   // level-0 texels with at least one supersample hitting the master
-    double seconds = 0;           // wall time of bakeMaps
+    std::size_t samples = 0;    // supersamples inside a derived UV triangle (rays cast along ±normal)
+    std::size_t misses = 0;     // of those, no master hit within Δmax either way (filled like padding)
+    std::size_t ambiguous = 0;  // hits in both directions at near-equal distances (the nearer one is used)
+    std::size_t backFacing = 0; // the chosen hit's master normal faces away from the derived normal
+    double maxDistanceMm = 0;   // Δmax in mm
+    double maxAbsHeightMm = 0;  // largest |signed distance| found, mm
+    double coveredFraction = 0; // level-0 texels with at least one supersample hitting the master
+    double seconds = 0;         // wall time of bakeMaps
 };
 
 // Level-0 texel states, for checking the padding: what put a value into each texel.
@@ -68,7 +73,7 @@ struct BakedMaps {
     std::vector<ImageData> gloss;     // R8, linear
     std::vector<ImageData> occlusion; // R8, linear
     double heightScaleMm = 0, heightOffsetMm = 0;
-    std::vector<TexelState> states;   // level 0, row-major, size*size
+    std::vector<TexelState> states; // level 0, row-major, size*size
     BakeReport report;
 };
 
@@ -80,8 +85,8 @@ Result<BakedMaps> bakeMaps(const master::TriMesh& master, const asset::Primitive
                            const BakeSettings& settings, const ProgressFn& progress = {});
 
 // Writes dir/textures/<stem>_{diffuse,normal,height,gloss,occlusion}.png (level 0) and .ktx2 (the whole mip
-// chain; diffuse R8G8B8A8_SRGB, the others linear UNORM). Each file appears atomically; on a failure the files
-// already written by this call are removed and the error names the file.
+// chain; diffuse R8G8B8A8_SRGB, the others linear UNORM). Each file appears atomically; on a failure the
+// files already written by this call are removed and the error names the file.
 Result<void> writeMaps(const std::filesystem::path& dir, const std::string& stem, const BakedMaps& maps);
 
 } // namespace vitrine::pipeline::bake

@@ -1,9 +1,9 @@
 #pragma once
 // Mip chains of the baked maps (docs/bake.md, "Mips"), level 0 first, down to 1x1. Level i is
-// max(1, w0 >> i) x max(1, h0 >> i); each texel of level i+1 is the box average of its 2x2 children in level i
-// (for an odd size the last row or column is dropped, as the KTX2 level sizes require).
-// Every function accepts any non-empty U8/U16 image of the stated channel count and returns an empty chain
-// for anything else.
+// max(1, w0 >> i) x max(1, h0 >> i); each texel of level i+1 is the box average of its 2x2 children in level
+// i (for an odd size the last row or column is dropped, as the KTX2 level sizes require). Every function
+// accepts any non-empty U8/U16 image of the stated channel count and returns an empty chain for anything
+// else.
 #include "vitrine/image.h"
 
 #include <vector>
@@ -28,8 +28,8 @@ std::vector<ImageData> diffuseMipChain(const ImageData& level0);
 std::vector<ImageData> linearMipChain(const ImageData& level0);
 
 // Normal map (RGB(A) n * 0.5 + 0.5) and gloss map (R) of the same size: each level's normal is the average of
-// its children's unit normals, renormalised; the length L lost in that average is folded into the gloss of the
-// same level by toksvigAlphaSq over the mean of the children's alpha^2 (law of total variance).
+// its children's unit normals, renormalised; the length L lost in that average is folded into the gloss of
+// the same level by toksvigAlphaSq over the mean of the children's alpha^2 (law of total variance).
 void normalGlossMipChains(const ImageData& normal0, const ImageData& gloss0, std::vector<ImageData>& normals,
                           std::vector<ImageData>& glosses);
 
