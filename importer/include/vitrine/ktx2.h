@@ -7,6 +7,11 @@
 // Formats (vkFormat in the header, and a matching Basic Data Format Descriptor):
 //   R8G8B8A8_SRGB   diffuse (the only sRGB one: DESIGN.md, "Images")
 //   R8G8B8A8_UNORM, R8G8_UNORM, R8_UNORM, R16_UNORM, R16G16_UNORM, R16G16B16A16_UNORM   linear maps
+// Layout written (KTX 2.0 §3): header, level index (level 0 first), one Basic DFD block (KDF 1.3 §5:
+// RGBSDA, BT.709 primaries, sRGB or linear transfer, one sample per channel, sRGB alpha LINEAR),
+// key/values "KTXorientation" = "rd" and "KTXwriter" = "vitrine", then the levels smallest first, each
+// at a multiple of lcm(texel bytes, 4) (§3.12). 16-bit samples little-endian; rows tightly packed, top
+// row first. Checked against the independent npm `ktx-parse` reader (tests/importer/ktx2_test.cpp).
 // Errors name the file and the problem; the file appears atomically (temporary name, then rename).
 #include "vitrine/image.h"
 #include "vitrine/result.h"
