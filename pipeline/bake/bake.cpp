@@ -74,6 +74,12 @@ Result<void> validate(const master::TriMesh& m, const asset::Primitive& d, const
             return makeError("bake: derived vertex " + std::to_string(i) +
                              " normal is not a finite non-zero vector");
     }
+    if (!d.tangents.empty() && d.tangents.size() != n)
+        return makeError("bake: the derived model has " + std::to_string(d.tangents.size()) +
+                         " tangents for " + std::to_string(n) + " vertices");
+    for (size_t i = 0; i < d.tangents.size(); ++i)
+        if (!finite(glm::vec3(d.tangents[i])) || !std::isfinite(d.tangents[i].w))
+            return makeError("bake: derived vertex " + std::to_string(i) + " tangent is not finite");
     for (size_t i = 0; i < d.indices.size(); ++i)
         if (d.indices[i] >= n)
             return makeError("bake: derived index " + std::to_string(i) + " = " +
@@ -93,8 +99,17 @@ Result<BakedMaps> bakeMaps(const master::TriMesh& master, const asset::Primitive
         derived.normals = asset::computeVertexNormals(derived.positions, derived.indices);
     for (auto& nrm : derived.normals)
         nrm = glm::normalize(nrm);
-    const std::vector<glm::vec4> tangents =
-        computeTangents(derived.positions, derived.normals, derived.uv0, derived.indices);
+    // The frames the renderer will use: the primitive's own tangents when it carries them, else MikkTSpace
+    // per corner (what generateTangentsSplitting gives the renderer; equal to the per-vertex frames wherever
+    // a vertex's corners agree, and right at unsplit mirror seams too).
+    std::vector<glm::vec4> tangents;
+    if (derived.tangents.size() == derived.positions.size()) {
+        tangents.reserve(derived.indices.size());
+        for (auto i : derived.indices)
+            tangents.push_back(derived.tangents[i]);
+    } else {
+        tangents = computeTangentsPerCorner(derived.positions, derived.normals, derived.uv0, derived.indices);
+    }
 
     auto rays = detail::MasterRays::build(master);
     if (!rays) return rays.error();

@@ -53,6 +53,7 @@ struct Level0 {
     std::vector<std::uint8_t> covered; // 1 where at least one supersample hit the master
     BakeReport report;
 };
+// tangents: one per triangle corner (indices order), xyz + handedness w.
 Level0 bakeLevel0(const master::TriMesh& master, const MasterRays& rays, const asset::Primitive& derived,
                   const std::vector<glm::vec4>& tangents, const BakeSettings& settings,
                   const ProgressFn& progress);

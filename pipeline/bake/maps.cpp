@@ -90,8 +90,8 @@ Level0 bakeLevel0(const master::TriMesh& master, const MasterRays& rays, const a
         for (int k = 0; k < 3; ++k) {
             p += double(w[k]) * glm::dvec3(d.positions[tri[k]]);
             n += w[k] * d.normals[tri[k]];
-            tv += w[k] * glm::vec3(tangents[tri[k]]);
-            handed += w[k] * tangents[tri[k]].w;
+            tv += w[k] * glm::vec3(tangents[size_t(th.tri) * 3 + size_t(k)]);
+            handed += w[k] * tangents[size_t(th.tri) * 3 + size_t(k)].w;
         }
         n = glm::normalize(n);
         // The frame the shader builds (shaders/mesh.frag.glsl, shadingNormal): T Gram-Schmidt against N,

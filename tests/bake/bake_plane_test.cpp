@@ -25,10 +25,12 @@ struct Baked {
     bake::BakedMaps maps;
 };
 
-Baked bakePlane(const Bumps& b, bool colours, bake::BakeSettings s, int masterN = 200) {
+Baked bakePlane(const Bumps& b, bool colours, bake::BakeSettings s, int masterN = 200,
+                const std::vector<glm::vec4>& tangents = {}) {
     Baked out{b, PlaneUv{b.L, 0.05}, {}};
     const auto master = test::bake::bumpyPlane(b, masterN, colours);
-    const auto derived = test::bake::flatPlane(out.plane, 8);
+    auto derived = test::bake::flatPlane(out.plane, 8);
+    derived.tangents = tangents;
     auto r = bake::bakeMaps(master, derived, s);
     EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.message());
     if (r.ok()) out.maps = std::move(*r);
@@ -78,20 +80,29 @@ TEST(BakePlane, heightMatchesAnalyticDisplacementWithin10Microns) {
 }
 
 TEST(BakePlane, normalMapInDerivedTangentFrameMatchesAnalyticNormalWithinOneDegree) {
-    for (int bits : {8, 16}) {
+    const auto plane = test::bake::flatPlane(PlaneUv{}, 8);
+    const auto mikk = computeTangents(plane.positions, plane.normals, plane.uv0, plane.indices);
+    // glTF: T along +U (+x here), B = cross(N, T) * w up the image (+y here, as v runs down the image).
+    EXPECT_NEAR(glm::distance(glm::vec3(mikk[0]), glm::vec3(1, 0, 0)), 0.0f, 1e-5f);
+    EXPECT_EQ(mikk[0].w, 1.0f);
+    // The same maps must decode with whatever frame the primitive carries: here a supplied, rotated and
+    // mirrored one instead of MikkTSpace's.
+    const std::vector<glm::vec4> supplied(plane.positions.size(), glm::vec4(0.6f, 0.8f, 0.0f, -1.0f));
+    struct Case {
+        int bits;
+        std::vector<glm::vec4> tangents;
+    };
+    for (const Case& c : {Case{8, {}}, Case{16, {}}, Case{8, supplied}}) {
         auto s = settings();
-        s.normalBits = bits;
-        const Baked b = bakePlane(Bumps{}, false, s);
-        const auto derived = test::bake::flatPlane(b.plane, 8);
-        const auto tangents =
-            computeTangents(derived.positions, derived.normals, derived.uv0, derived.indices);
+        s.normalBits = c.bits;
+        const Baked b = bakePlane(Bumps{}, false, s, 200, c.tangents);
+        const glm::vec4 frame = c.tangents.empty() ? mikk[0] : c.tangents[0];
         // The plane's frame is constant; rebuild it the way the shader does (T Gram-Schmidt, B = N x T * w).
         const glm::dvec3 N(0, 0, 1);
-        const glm::dvec3 T =
-            glm::normalize(glm::dvec3(tangents[0]) - N * glm::dot(N, glm::dvec3(tangents[0])));
-        const glm::dvec3 B = glm::cross(N, T) * double(tangents[0].w);
+        const glm::dvec3 T = glm::normalize(glm::dvec3(frame) - N * glm::dot(N, glm::dvec3(frame)));
+        const glm::dvec3 B = glm::cross(N, T) * double(frame.w);
         const ImageData& nm = b.maps.normal[0];
-        ASSERT_EQ(nm.type, bits == 16 ? PixelType::U16 : PixelType::U8);
+        ASSERT_EQ(nm.type, c.bits == 16 ? PixelType::U16 : PixelType::U8);
         int n = 0, within = 0;
         double worst = 0;
         for (int y = 0; y < kSize; ++y)
@@ -107,9 +118,9 @@ TEST(BakePlane, normalMapInDerivedTangentFrameMatchesAnalyticNormalWithinOneDegr
                 ++n;
                 within += deg < 1.0;
             }
-        std::printf("normals (%d-bit): %.3f %% within 1 deg, worst %.3f deg\n", bits, 100.0 * within / n,
-                    worst);
-        EXPECT_GE(double(within) / n, 0.99) << bits << "-bit normals; worst " << worst << " deg";
+        std::printf("normals (%d-bit, %s frame): %.3f %% within 1 deg, worst %.3f deg\n", c.bits,
+                    c.tangents.empty() ? "MikkTSpace" : "supplied", 100.0 * within / n, worst);
+        EXPECT_GE(double(within) / n, 0.99) << c.bits << "-bit normals; worst " << worst << " deg";
     }
 }
 

@@ -80,7 +80,9 @@ struct BakedMaps {
 // Bakes the master's detail onto the derived model. Preconditions (each violation is an error, nothing is
 // computed): master has triangles with valid indices and finite positions; derived has triangles, uv0 and
 // (optionally) normals for every vertex, all finite, valid indices; settings in the ranges above.
-// Empty derived normals are replaced by area-weighted smooth normals.
+// Empty derived normals are replaced by area-weighted smooth normals. The normal map's tangent frames are the
+// derived model's own tangents when it has one per vertex (what the renderer then uses), else MikkTSpace per
+// corner (vitrine::computeTangentsPerCorner, what the renderer computes for a primitive without tangents).
 Result<BakedMaps> bakeMaps(const master::TriMesh& master, const asset::Primitive& derived,
                            const BakeSettings& settings, const ProgressFn& progress = {});
 
