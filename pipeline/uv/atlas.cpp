@@ -72,7 +72,7 @@ Result<Atlas> buildAtlas(const master::TriMesh& mesh, const AtlasSettings& setti
         std::vector<std::vector<std::uint32_t>> byChart(part.charts);
         for (size_t f = 0; f < mesh.faces.size(); ++f) byChart[part.chartOfFace[f]].push_back(std::uint32_t(f));
         for (auto& c : byChart)
-            if (!c.empty()) work.push_back(std::move(c));
+            for (auto& piece : detail::connectedPieces(info, c)) work.push_back(std::move(piece)); // smoothing may cut one
     }
     std::vector<Chart> charts;
     size_t doneFaces = 0;
@@ -124,8 +124,12 @@ Result<Atlas> buildAtlas(const master::TriMesh& mesh, const AtlasSettings& setti
         for (int n = 8; n <= 13; ++n) {
             const int sz = 1 << n;
             if (An > double(sz) * sz && n < 13) continue; // even a full atlas would miss the rule
-            detail::Packed p = detail::packToSize(charts, sz, settings.paddingPx);
+            // The horizon packer first; the bitmap refinement (slower) only where it could close the gap
+            // (it has never gained more than 25 % fill on the test meshes).
+            detail::Packed p = detail::packToSize(charts, sz, settings.paddingPx, false);
             if (p.scale <= 0) continue;
+            if (An > double(sz) * sz * p.fillRate * 1.3 && n < 13) continue;
+            p = detail::packToSize(charts, sz, settings.paddingPx, true);
             packed = std::move(p), size = sz;
             rep.sizeRuleMet = An <= double(sz) * sz * packed.fillRate;
             if (rep.sizeRuleMet) break;

@@ -167,6 +167,34 @@ template <typename Allowed> int mergeSmall(const MeshInfo& info, std::vector<int
     return n;
 }
 
+// Boundary smoothing: a face with at least two of its three neighbours in one other chart moves
+// there. Greedy growth leaves one-edge "spikes" along chart borders; they cost packing space and
+// seam length and carry no shape information.
+void smoothBorders(const MeshInfo& info, std::vector<int>& chart, int passes) {
+    for (int pass = 0; pass < passes; ++pass) {
+        bool changed = false;
+        for (size_t f = 0; f < chart.size(); ++f) {
+            const auto& nb = info.neighbour[f];
+            for (int k = 0; k < 3; ++k) {
+                const int g = nb[k], h = nb[(k + 1) % 3];
+                if (g < 0 || h < 0) continue;
+                if (chart[g] == chart[h] && chart[g] != chart[f]) {
+                    chart[f] = chart[g], changed = true;
+                    break;
+                }
+            }
+        }
+        if (!changed) break;
+    }
+}
+
+// Renumbers chart ids to 0..n-1 (some may have vanished); returns n.
+int renumber(std::vector<int>& chart) {
+    std::map<int, int> id;
+    for (auto& c : chart) c = id.emplace(c, int(id.size())).first->second;
+    return int(id.size());
+}
+
 } // namespace
 
 Partitioning partitionCharts(const MeshInfo& info, const AtlasSettings& settings) {
@@ -194,7 +222,8 @@ Partitioning partitionCharts(const MeshInfo& info, const AtlasSettings& settings
         for (size_t f = 0; f < nf; ++f) label[f] = dominantAxis(info.normal[f]);
         auto sharpEdge = [&](std::uint32_t f, int k) { return info.dihedral[f][k] > feature; };
         int n = floodLabels(info, label, p.chartOfFace, sharpEdge);
-        p.charts = mergeSmall(info, p.chartOfFace, n, minArea, [&](std::uint32_t f, int k) { return !sharpEdge(f, k); });
+        n = mergeSmall(info, p.chartOfFace, n, minArea, [&](std::uint32_t f, int k) { return !sharpEdge(f, k); });
+        p.charts = n;
         return p;
     }
     const double cone = settings.organicConeDeg * M_PI / 180.0;
@@ -205,6 +234,8 @@ Partitioning partitionCharts(const MeshInfo& info, const AtlasSettings& settings
         growCharts(info, std::cos(cone), seeds, p.chartOfFace);
         n = 1 + *std::max_element(p.chartOfFace.begin(), p.chartOfFace.end());
     }
+    smoothBorders(info, p.chartOfFace, 8);
+    n = renumber(p.chartOfFace);
     p.charts = mergeSmall(info, p.chartOfFace, n, minArea, [](std::uint32_t, int) { return true; });
     return p;
 }

@@ -10,7 +10,7 @@
 //   chart drops onto the horizon; the position with the lowest resulting top, then the least wasted
 //   area under the chart, wins.
 //   Scale: one scale s (texels per mm) for every chart (even texel density); the largest s that fits is
-//   found by secant steps and bisection (ratio 1.005).
+//   found by secant steps and bisection (ratio 1.01), then refined by the bitmap packer (pack_bitmap.cpp).
 #include "uv_detail.h"
 
 #include <algorithm>
@@ -20,15 +20,6 @@
 namespace vitrine::pipeline::uv::detail {
 
 namespace {
-
-glm::dvec2 rotate90(const glm::dvec2& p, int r) {
-    switch (r & 3) {
-    case 1: return {-p.y, p.x};
-    case 2: return {-p.x, -p.y};
-    case 3: return {p.y, -p.x};
-    default: return p;
-    }
-}
 
 std::vector<glm::dvec2> convexHull(std::vector<glm::dvec2> pts) {
     std::sort(pts.begin(), pts.end(), [](auto& a, auto& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
@@ -178,10 +169,18 @@ void orientToMinimalBox(Chart& chart) {
     for (auto& p : chart.uv) p -= lo;
 }
 
-Packed packToSize(const std::vector<Chart>& charts, int size, int paddingPx) {
+PackGrid packGrid(int size, int paddingPx) {
+    PackGrid g;
+    g.ct = std::max(1, size / 1024);
+    g.grid = size / g.ct;
+    const int padCells = (paddingPx + g.ct - 1) / g.ct;
+    g.d = (padCells + 1) / 2; // each chart dilated by d: two charts are >= 2d >= padCells cells apart
+    return g;
+}
+
+Packed packToSize(const std::vector<Chart>& charts, int size, int paddingPx, bool refine) {
     Packed result;
-    const int ct = std::max(1, size / 1024), grid = size / ct;
-    const int d = (paddingPx + ct - 1) / ct > 0 ? ((paddingPx + ct - 1) / ct + 1) / 2 : 0;
+    const PackGrid g = packGrid(size, paddingPx);
     double area = 0;
     std::vector<double> height(charts.size(), 0);
     for (size_t i = 0; i < charts.size(); ++i) {
@@ -193,33 +192,47 @@ Packed packToSize(const std::vector<Chart>& charts, int size, int paddingPx) {
     for (size_t i = 0; i < order.size(); ++i) order[i] = i;
     std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return height[a] > height[b]; });
 
+    // 1. Horizon packer: the largest scale it fits (secant steps, then bisection to 1 %).
     double s = std::sqrt(0.6 * double(size) * size / area), lo = 0, hi = 0;
-    std::vector<Placement> place, bestPlace;
+    std::vector<Placement> place, horizon;
     for (int iter = 0; iter < 40; ++iter) {
-        const int used = packStrip(charts, order, s, grid, ct, d, place);
-        if (used <= grid) {
-            lo = s, bestPlace = place;
+        const int used = packStrip(charts, order, s, g.grid, g.ct, g.d, place);
+        if (used <= g.grid) {
+            lo = s, horizon = place;
         } else {
             hi = s;
         }
         if (lo > 0 && hi > 0) {
-            if (hi / lo < 1.005) break;
+            if (hi / lo < 1.01) break;
             s = std::sqrt(lo * hi);
         } else if (lo > 0) {
-            s *= std::clamp(std::sqrt(double(grid) / std::max(used, 1)), 1.01, 2.0);
+            s *= std::clamp(std::sqrt(double(g.grid) / std::max(used, 1)), 1.01, 2.0);
         } else {
-            s *= used == std::numeric_limits<int>::max() ? 0.5 : std::clamp(std::sqrt(double(grid) / used), 0.5, 0.99);
+            s *= used == std::numeric_limits<int>::max() ? 0.5 : std::clamp(std::sqrt(double(g.grid) / used), 0.5, 0.99);
         }
     }
     if (lo <= 0) return result; // nothing fits (too many charts for this size and padding)
-    result.scale = lo;
-    result.fillRate = lo * lo * area / (double(size) * size);
-    result.uv.resize(charts.size());
-    for (size_t i = 0; i < charts.size(); ++i) {
-        const Placement& p = bestPlace[i];
-        const glm::dvec2 origin(double(p.x) * ct, double(p.y) * ct);
-        for (const auto& q : charts[i].uv) result.uv[i].push_back((origin + rotate90(q, p.rotation) * lo + p.offset) / double(size));
+    std::vector<ChartPlacement> best(charts.size());
+    for (size_t i = 0; i < charts.size(); ++i)
+        best[i] = {horizon[i].rotation, glm::dvec2(double(horizon[i].x) * g.ct, double(horizon[i].y) * g.ct) + horizon[i].offset};
+    double bestScale = lo;
+    // 2. Bitmap packer (pack_bitmap.cpp), which nests charts: bisection between the horizon's scale and
+    //    20 % above it, four steps (1.2^(1/16): 1.1 % resolution). Its success is not strictly monotonic
+    //    in the scale, so this finds a good fitting scale, not necessarily the largest.
+    std::vector<ChartPlacement> trial;
+    for (double a = lo, b = lo * 1.2; refine && b / a > 1.012;) {
+        const double t = std::sqrt(a * b);
+        if (packBitmap(charts, order, t, g, trial)) {
+            a = bestScale = t, best = trial;
+        } else {
+            b = t;
+        }
     }
+    result.scale = bestScale;
+    result.fillRate = bestScale * bestScale * area / (double(size) * size);
+    result.uv.resize(charts.size());
+    for (size_t i = 0; i < charts.size(); ++i)
+        for (const auto& q : charts[i].uv) result.uv[i].push_back((rotate90(q, best[i].rotation) * bestScale + best[i].offset) / double(size));
     return result;
 }
 

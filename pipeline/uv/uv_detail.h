@@ -78,14 +78,36 @@ void measureDistortion(const TriMesh& mesh, const std::vector<Chart>& charts, At
 // pack.cpp: places the flattened charts (uv in mm, area = 3D area) into a size x size atlas with
 // paddingPx empty texels between charts; on success rewrites every chart's uv to atlas uv in [0,1]
 // (top-left origin) and returns the fill rate. packToSize finds the largest common scale (texels/mm)
-// that fits.
+// that fits: with the horizon packer, then (refine) with the bitmap packer.
 struct Packed {
     double scale = 0;    // texels per mm
     double fillRate = 0; // analytic covered area / size^2
     std::vector<std::vector<glm::dvec2>> uv; // per chart, per local vertex, in [0,1]
 };
 void orientToMinimalBox(Chart& chart); // rotates uv to its minimal-area bounding box, min corner at 0
-Packed packToSize(const std::vector<Chart>& charts, int size, int paddingPx);
+Packed packToSize(const std::vector<Chart>& charts, int size, int paddingPx, bool refine = true);
+
+inline glm::dvec2 rotate90(const glm::dvec2& p, int r) {
+    switch (r & 3) {
+    case 1: return {-p.y, p.x};
+    case 2: return {-p.x, -p.y};
+    case 3: return {p.y, -p.x};
+    default: return p;
+    }
+}
+// Where a chart went: atlas texel = rotate90(uv, rotation) * scale + offset.
+struct ChartPlacement {
+    int rotation = 0;
+    glm::dvec2 offset{0};
+};
+// Cell grid of the packers: cells of ct texels, grid cells per side, d cells of dilation per chart.
+struct PackGrid {
+    int ct = 1, grid = 0, d = 0;
+};
+PackGrid packGrid(int size, int paddingPx);
+// pack_bitmap.cpp: the bitmap packer; false when some chart does not fit.
+bool packBitmap(const std::vector<Chart>& charts, const std::vector<size_t>& order, double scale, const PackGrid& g,
+                std::vector<ChartPlacement>& out);
 
 // harden.cpp: the output primitive (atlas.h, step 5).
 void buildPrimitive(const TriMesh& mesh, const std::vector<Chart>& charts, Atlas& atlas);

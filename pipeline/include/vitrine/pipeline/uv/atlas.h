@@ -40,7 +40,7 @@ struct AtlasSettings {
     int size = 0;                    // > 0: texture side in texels (a power of two in [16, 16384]), overrides the rule
     int paddingPx = 4;               // empty texels between charts at the final size, in [0, 64]
     double featureAngleDeg = 40.0;   // dihedral angle above which an edge is sharp (a geometric chart border)
-    double organicConeDeg = 55.0;    // organic: max angle between a face normal and its chart's mean normal
+    double organicConeDeg = 65.0;    // organic: max angle between a face normal and its chart's mean normal
     int lloydIterations = 4;         // organic: variational (Lloyd) re-seeding rounds
     double minChartAreaFraction = 0.002; // charts smaller than this fraction of the area merge into a neighbour
     double maxChartStretch = 1.5;    // per-chart normalised L2 stretch above which a chart is split and redone
