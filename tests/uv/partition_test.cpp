@@ -1,0 +1,83 @@
+// Partition modes, the stretch bound's split-and-redo, and progress reporting (pipeline/uv, atlas.h).
+#include "uv_checks.h"
+#include "uv_meshes.h"
+
+#include <gtest/gtest.h>
+
+namespace vitrine::test {
+namespace {
+
+using pipeline::uv::AtlasSettings;
+using pipeline::uv::buildAtlas;
+using pipeline::uv::Partition;
+
+void expectBasics(const TriMesh& m, const pipeline::uv::Atlas& a, const char* name) {
+    const AtlasCheck c = checkAtlas(m, a);
+    EXPECT_EQ(c.outside, 0u) << name;
+    EXPECT_EQ(c.flipped, 0u) << name;
+    EXPECT_EQ(c.overlaps, 0u) << name;
+    EXPECT_GE(c.minGap, a.report.paddingPx) << name;
+    EXPECT_EQ(c.nonDiskCharts, 0u) << name;
+}
+
+TEST(UvPartition, forcedModesGiveValidAtlases) {
+    const TriMesh sphere = uvSphere(50, 3), cube = subdividedCube(100, 6);
+    AtlasSettings geo;
+    geo.partition = Partition::Geometric;
+    auto a = buildAtlas(sphere, geo);
+    ASSERT_TRUE(a) << a.message();
+    EXPECT_EQ(a->report.partition, Partition::Geometric);
+    EXPECT_EQ(a->report.charts, 6u); // one per dominant axis on a sphere
+    expectBasics(sphere, *a, "sphere geometric");
+    AtlasSettings org;
+    org.partition = Partition::Organic;
+    auto b = buildAtlas(cube, org);
+    ASSERT_TRUE(b) << b.message();
+    EXPECT_EQ(b->report.partition, Partition::Organic);
+    EXPECT_GE(b->report.charts, 6u); // a 65-degree cone cannot span two cube sides
+    expectBasics(cube, *b, "cube organic");
+}
+
+TEST(UvPartition, autoReadsDihedralStatistics) {
+    auto cube = buildAtlas(subdividedCube(100, 6), {});
+    auto sphere = buildAtlas(uvSphere(50, 3), {});
+    ASSERT_TRUE(cube && sphere);
+    EXPECT_GT(cube->report.sharpEdgeFraction, 0.05);
+    EXPECT_GT(cube->report.flatEdgeFraction, 0.9);
+    EXPECT_EQ(sphere->report.sharpEdgeFraction, 0.0);
+    EXPECT_LT(sphere->report.flatEdgeFraction, 0.01);
+}
+
+// A stretch bound tighter than the wide-cone charts reach makes them split and redo: every resulting
+// chart meets it, so the atlas's (area-weighted) L2 does too.
+TEST(UvPartition, chartsOverTheStretchBoundAreSplit) {
+    const TriMesh m = uvSphere(50, 4);
+    AtlasSettings loose;
+    loose.organicConeDeg = 85;
+    auto a = buildAtlas(m, loose);
+    ASSERT_TRUE(a) << a.message();
+    AtlasSettings tight = loose;
+    tight.maxChartStretch = 1.01;
+    auto b = buildAtlas(m, tight);
+    ASSERT_TRUE(b) << b.message();
+    EXPECT_GT(a->report.stretchL2, 1.01);
+    EXPECT_GT(b->report.splitsStretch, 0u);
+    EXPECT_GT(b->report.charts, a->report.charts);
+    EXPECT_LE(b->report.stretchL2, 1.01);
+    expectBasics(m, *b, "sphere tight stretch");
+}
+
+TEST(UvPartition, progressRisesToOne) {
+    std::vector<double> seen;
+    auto a = buildAtlas(uvSphere(50, 3), {}, [&](std::string_view stage, double f) {
+        EXPECT_EQ(stage, "uv");
+        seen.push_back(f);
+    });
+    ASSERT_TRUE(a) << a.message();
+    ASSERT_FALSE(seen.empty());
+    EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+    EXPECT_DOUBLE_EQ(seen.back(), 1.0);
+}
+
+} // namespace
+} // namespace vitrine::test
