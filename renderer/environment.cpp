@@ -73,50 +73,97 @@ ImageData halve(const ImageData& src) {
 
 } // namespace
 
-std::vector<ImageData> prefilterGgx(const ImageData& map) {
+namespace {
+
+// Filtered importance sampling of the GGX lobe around N = V = R (Karis 2013; Křivánek & Colbert 2008):
+// 64 Hammersley samples, each read from the pyramid level whose texels match its solid angle.
+glm::vec3 ggxRadiance(const std::vector<ImageData>& pyramid, const glm::vec3& N, float a2, float texelSolidAngle0) {
+    constexpr int kSamples = 64;
+    const int levels = int(pyramid.size());
+    const glm::vec3 up = std::abs(N.y) < 0.999f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
+    const glm::vec3 T = glm::normalize(glm::cross(up, N)), B = glm::cross(N, T);
+    glm::vec3 sum(0.0f);
+    float weight = 0.0f;
+    for (int i = 0; i < kSamples; ++i) {
+        const float u1 = (i + 0.5f) / kSamples, u2 = radicalInverse(uint32_t(i));
+        const float cosT = std::sqrt((1.0f - u1) / (1.0f + (a2 - 1.0f) * u1)), sinT = std::sqrt(1.0f - cosT * cosT);
+        const float ph = 2.0f * kPi * u2;
+        const glm::vec3 H = T * (sinT * std::cos(ph)) + B * (sinT * std::sin(ph)) + N * cosT;
+        const glm::vec3 L = 2.0f * glm::dot(N, H) * H - N;
+        const float NoL = glm::dot(N, L);
+        if (NoL <= 0.0f) continue;
+        // pdf(L) = D(NoH) / 4 with N = V; read the pyramid level whose texels match 1/(M pdf).
+        const float d = cosT * cosT * (a2 - 1.0f) + 1.0f, D = a2 / (kPi * d * d);
+        const float sampleSolidAngle = 1.0f / (float(kSamples) * D * 0.25f);
+        const float lod = std::clamp(0.5f * std::log2(sampleSolidAngle / texelSolidAngle0) + 1.0f, 0.0f, float(levels - 1));
+        const int l0 = int(lod);
+        const int l1 = std::min(l0 + 1, levels - 1);
+        sum += glm::mix(sampleLatLong(pyramid[size_t(l0)], L), sampleLatLong(pyramid[size_t(l1)], L), lod - float(l0)) * NoL;
+        weight += NoL;
+    }
+    return weight > 0 ? sum / weight : glm::vec3(0.0f);
+}
+
+// The pyramid level of the lat-long map whose texels best match a solid angle (bilinear between two).
+glm::vec3 resample(const std::vector<ImageData>& pyramid, const glm::vec3& d, float solidAngle, float texelSolidAngle0) {
+    const int levels = int(pyramid.size());
+    const float lod = std::clamp(0.5f * std::log2(solidAngle / texelSolidAngle0), 0.0f, float(levels - 1));
+    const int l0 = int(lod), l1 = std::min(l0 + 1, levels - 1);
+    return glm::mix(sampleLatLong(pyramid[size_t(l0)], d), sampleLatLong(pyramid[size_t(l1)], d), lod - float(l0));
+}
+
+} // namespace
+
+glm::vec3 cubeDirection(int face, float s, float t) {
+    const float sc = 2.0f * s - 1.0f, tc = 2.0f * t - 1.0f;
+    glm::vec3 d;
+    switch (face) {
+    case 0: d = {1.0f, -tc, -sc}; break;
+    case 1: d = {-1.0f, -tc, sc}; break;
+    case 2: d = {sc, 1.0f, tc}; break;
+    case 3: d = {sc, -1.0f, -tc}; break;
+    case 4: d = {sc, -tc, 1.0f}; break;
+    default: d = {-sc, -tc, -1.0f}; break;
+    }
+    return glm::normalize(d);
+}
+
+int cubeFaceSize(const ImageData& equirect) {
+    int n = 128;
+    while (n < 256 && n < equirect.width / 4) n *= 2;
+    return n;
+}
+
+constexpr int kSmallestFace = 8;
+
+std::vector<std::array<ImageData, 6>> prefilterGgxCube(const ImageData& map, int faceSize) {
     std::vector<ImageData> pyramid{map};
     while (pyramid.back().width > 1 || pyramid.back().height > 1) pyramid.push_back(halve(pyramid.back()));
-    const int levels = int(pyramid.size());
-    std::vector<ImageData> out{map};
-    constexpr int kSamples = 64;
     const float texelSolidAngle0 = 4.0f * kPi / (float(map.width) * float(map.height));
-    for (int k = 1; k < levels; ++k) {
+    // Down to 8x8 faces: 1x1 faces would show the cube's six faces on the roughest surfaces.
+    int levels = 1;
+    while ((faceSize >> levels) >= kSmallestFace) ++levels;
+    std::vector<std::array<ImageData, 6>> out;
+    for (int k = 0; k < levels; ++k) {
+        const int n = std::max(1, faceSize >> k);
         const float r = float(k) / float(levels - 1), alpha = std::max(r * r, 1e-3f), a2 = alpha * alpha;
-        ImageData level(pyramid[size_t(k)].width, pyramid[size_t(k)].height, 4, PixelType::F32);
-        float* dst = reinterpret_cast<float*>(level.bytes.data());
-        for (int y = 0; y < level.height; ++y) {
-            const float theta = (y + 0.5f) / float(level.height) * kPi;
-            for (int x = 0; x < level.width; ++x) {
-                const float phi = ((x + 0.5f) / float(level.width) - 0.5f) * 2.0f * kPi;
-                const glm::vec3 N(std::sin(theta) * std::sin(phi), std::cos(theta), -std::sin(theta) * std::cos(phi));
-                const glm::vec3 up = std::abs(N.y) < 0.999f ? glm::vec3(0, 1, 0) : glm::vec3(1, 0, 0);
-                const glm::vec3 T = glm::normalize(glm::cross(up, N)), B = glm::cross(N, T);
-                glm::vec3 sum(0.0f);
-                float weight = 0.0f;
-                for (int i = 0; i < kSamples; ++i) {
-                    const float u1 = (i + 0.5f) / kSamples, u2 = radicalInverse(uint32_t(i));
-                    const float cosT = std::sqrt((1.0f - u1) / (1.0f + (a2 - 1.0f) * u1)), sinT = std::sqrt(1.0f - cosT * cosT);
-                    const float ph = 2.0f * kPi * u2;
-                    const glm::vec3 H = T * (sinT * std::cos(ph)) + B * (sinT * std::sin(ph)) + N * cosT;
-                    const glm::vec3 L = 2.0f * glm::dot(N, H) * H - N;
-                    const float NoL = glm::dot(N, L);
-                    if (NoL <= 0.0f) continue;
-                    // pdf(L) = D(NoH) / 4 with N = V; read the pyramid level whose texels match 1/(M pdf).
-                    const float d = cosT * cosT * (a2 - 1.0f) + 1.0f, D = a2 / (kPi * d * d);
-                    const float sampleSolidAngle = 1.0f / (float(kSamples) * D * 0.25f);
-                    const float lod = std::clamp(0.5f * std::log2(sampleSolidAngle / texelSolidAngle0) + 1.0f, 0.0f, float(levels - 1));
-                    const int l0 = int(lod);
-                    const int l1 = std::min(l0 + 1, levels - 1);
-                    const glm::vec3 c = glm::mix(sampleLatLong(pyramid[size_t(l0)], L), sampleLatLong(pyramid[size_t(l1)], L), lod - float(l0));
-                    sum += c * NoL;
-                    weight += NoL;
+        const float texelSolidAngle = 4.0f * kPi / (6.0f * float(n) * float(n));
+        std::array<ImageData, 6> faces;
+        for (int f = 0; f < 6; ++f) {
+            ImageData level(n, n, 4, PixelType::F32);
+            float* dst = reinterpret_cast<float*>(level.bytes.data());
+            for (int y = 0; y < n; ++y)
+                for (int x = 0; x < n; ++x) {
+                    const glm::vec3 N = cubeDirection(f, (x + 0.5f) / float(n), (y + 0.5f) / float(n));
+                    // Level 0 (roughness 0) is the map itself, resampled without aliasing.
+                    const glm::vec3 v = k == 0 ? resample(pyramid, N, texelSolidAngle, texelSolidAngle0)
+                                               : ggxRadiance(pyramid, N, a2, texelSolidAngle0);
+                    float* p = dst + (size_t(y) * n + x) * 4;
+                    p[0] = v.x, p[1] = v.y, p[2] = v.z, p[3] = 1.0f;
                 }
-                const glm::vec3 v = weight > 0 ? sum / weight : glm::vec3(0.0f);
-                float* p = dst + (size_t(y) * level.width + x) * 4;
-                p[0] = v.x, p[1] = v.y, p[2] = v.z, p[3] = 1.0f;
-            }
+            faces[size_t(f)] = std::move(level);
         }
-        out.push_back(std::move(level));
+        out.push_back(std::move(faces));
     }
     return out;
 }
@@ -248,7 +295,7 @@ Result<EnvironmentData> loadEnvironment(const EnvironmentSpec& spec, bool useDef
         }
     env.mode = gpu::kEnvMap;
     env.sh = irradianceSh(rgba);
-    env.prefiltered = prefilterGgx(rgba);
+    env.cube = prefilterGgxCube(rgba, cubeFaceSize(rgba));
     env.map = std::move(rgba);
     return env;
 }

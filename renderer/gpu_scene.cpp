@@ -2,6 +2,8 @@
 // uniforms and descriptor sets, the environment and the DFG table.
 #include "scene_renderer_impl.h"
 
+#include "cube_map.h"
+
 #include "vitrine/colour.h"
 #include "vitrine/renderer/vk_check.h"
 #include "vitrine/tangents.h"
@@ -213,17 +215,18 @@ void SceneRenderer::Impl::upload(const asset::Scene& scene) {
     for (const auto& s : scene.samplers) samplers.push_back(createSampler(ctx, s, uploadSettings.maxAnisotropy));
     samplers.push_back(createSampler(ctx, asset::Sampler{}, uploadSettings.maxAnisotropy));
 
-    // Environment map (with mips for the roughness-dependent lookup) and the DFG table.
+    // Environment: the lat-long map (level 0, for the background), its GGX-prefiltered cube (specular,
+    // environment.h) and, below, the DFG table. Without a map, 1x1 black stand-ins.
     if (environment.mode == gpu::kEnvMap) {
-        // The GGX-prefiltered chain as half floats (environment.h).
-        const auto& chain = environment.prefiltered;
-        envMap = vk::createImage(ctx, uint32_t(chain[0].width), uint32_t(chain[0].height), VK_FORMAT_R16G16B16A16_SFLOAT,
-                                 VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, uint32_t(chain.size()));
-        std::vector<std::vector<uint8_t>> levels;
-        for (const auto& level : chain) levels.push_back(toRgba(level, false).second);
-        vk::uploadImageLevels(ctx, envMap, levels);
+        envMap = vk::createImage(ctx, uint32_t(environment.map.width), uint32_t(environment.map.height), VK_FORMAT_R16G16B16A16_SFLOAT,
+                                 VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
+        vk::uploadImageLevels(ctx, envMap, {toRgba(environment.map, false).second});
+        envCube = uploadCubeMap(ctx, environment.cube);
     } else {
         envMap = solidTexture(ctx, 0, 0, 0, 255);
+        ImageData black(1, 1, 4, PixelType::F32);
+        black.set(0, 0, 3, 1.0f);
+        envCube = uploadCubeMap(ctx, {{black, black, black, black, black, black}});
     }
     {
         constexpr int kDfgSize = 64;
@@ -377,14 +380,15 @@ void SceneRenderer::Impl::createLayouts(size_t materialCount) {
     frameLayout = makeLayout({{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, vf, nullptr},
                               {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
                               {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
-                              {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}});
+                              {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+                              {4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}});
     materialLayout = makeLayout({{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
                                  {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, uint32_t(gpu::kTextureSlots), VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}});
     tonemapLayout = makeLayout({{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}});
 
     const uint32_t sets = uint32_t(materialCount) + 1;
     VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, sets},
-                                     {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, uint32_t(materialCount) * gpu::kTextureSlots + 3}};
+                                     {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, uint32_t(materialCount) * gpu::kTextureSlots + 4}};
     VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
     pci.maxSets = sets;
     pci.poolSizeCount = 2;
@@ -403,8 +407,9 @@ void SceneRenderer::Impl::createLayouts(size_t materialCount) {
     VkDescriptorImageInfo env{envSampler, envMap.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     VkDescriptorImageInfo dfg{clampSampler, dfgLut.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
     VkDescriptorImageInfo shadowInfo{shadowSampler, shadowMap.view, VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL};
-    VkWriteDescriptorSet w[4]{};
-    for (int i = 0; i < 4; ++i) {
+    VkDescriptorImageInfo cube{clampSampler, envCube.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    VkWriteDescriptorSet w[5]{};
+    for (int i = 0; i < 5; ++i) {
         w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
         w[i].dstSet = frameSet;
         w[i].dstBinding = uint32_t(i);
@@ -415,7 +420,8 @@ void SceneRenderer::Impl::createLayouts(size_t materialCount) {
     w[1].pImageInfo = &env;
     w[2].pImageInfo = &dfg;
     w[3].pImageInfo = &shadowInfo;
-    vkUpdateDescriptorSets(d, 4, w, 0, nullptr);
+    w[4].pImageInfo = &cube;
+    vkUpdateDescriptorSets(d, 5, w, 0, nullptr);
 }
 
 } // namespace vitrine::render

@@ -187,7 +187,7 @@ gpu::FrameUniforms SceneRenderer::Impl::frameUniformsFor(const RenderSettings& s
     u.cameraPosition = glm::vec4(cam.position, cam.orthographic ? 1.0f : 0.0f);
     u.cameraForward = glm::vec4(cam.forward, 0.0f);
     u.env = glm::vec4(float(environment.mode), environment.intensity, environment.rotation,
-                      environment.mode == gpu::kEnvMap ? float(envMap.mipLevels) : 1.0f);
+                      environment.mode == gpu::kEnvMap ? float(envCube.mipLevels) : 1.0f);
     u.envColor = glm::vec4(environment.uniformRadiance, 1.0f);
     for (int k = 0; k < 9; ++k) u.sh[k] = glm::vec4(environment.sh[size_t(k)], 0.0f);
     u.outputParams = glm::vec4(exposureScale(settings), 0.0f, 0.0f, 0.0f);

@@ -54,7 +54,7 @@ struct SceneRenderer::Impl {
     std::vector<GpuMaterial> materials;
     std::map<std::pair<int, bool>, vk::Image> textures; // (image index, sRGB) -> uploaded image
     std::vector<vk::UniqueSampler> samplers;            // one per asset sampler, then the default
-    vk::Image white, flatNormal, envMap, dfgLut, shadowMap;
+    vk::Image white, flatNormal, envMap, envCube, dfgLut, shadowMap; // envMap: lat-long background; envCube: GGX-prefiltered
     vk::UniqueSampler clampSampler, envSampler, shadowSampler;
     std::vector<Draw> draws;
     std::vector<gpu::GpuLight> sceneLights;

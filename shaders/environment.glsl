@@ -2,8 +2,9 @@
 //  [1] Ramamoorthi & Hanrahan 2001, "An Efficient Representation for Irradiance Environment Maps", Eq. 12
 //      (the 9 SH coefficients, already convolved with the clamped cosine and divided by pi on the CPU).
 //  [2] Karis 2013, "Real Shading in Unreal Engine 4" (split sum: prefiltered radiance x DFG(NoV, r)).
-// The specular radiance of a map is read from its GGX-prefiltered mip chain (renderer/environment.h,
-// prefilterGgx): level k holds the radiance convolved with the lobe of roughness k / (levels - 1).
+// The specular radiance of a map is read from its GGX-prefiltered cube map (renderer/environment.h,
+// prefilterGgxCube): level k holds the radiance convolved with the lobe of roughness k / (levels - 1).
+// The background reads the lat-long map itself.
 #ifndef ENVIRONMENT_GLSL
 #define ENVIRONMENT_GLSL
 

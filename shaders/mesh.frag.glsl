@@ -26,6 +26,7 @@ layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 layout(set = 0, binding = 1) uniform sampler2D envMap;
 layout(set = 0, binding = 2) uniform sampler2D dfgLut; // (NoV, perceptual roughness) -> (A, B)
 layout(set = 0, binding = 3) uniform sampler2DShadow shadowMap;
+layout(set = 0, binding = 4) uniform samplerCube envCube; // GGX-prefiltered (environment.glsl)
 layout(set = 1, binding = 0) uniform Material { MaterialUniforms material; };
 layout(set = 1, binding = 1) uniform sampler2D textures[kTextureSlots];
 
@@ -190,7 +191,7 @@ void main() {
             diffuseRadiance = shIrradiance(frame.sh, rotateY(s.N, frame.env.z));
             backRadiance = transmitFraction > 0.0 ? shIrradiance(frame.sh, rotateY(-s.N, frame.env.z)) : vec3(0.0);
             float lod = s.perceptualRoughness * (frame.env.w - 1.0);
-            specularRadiance = textureLod(envMap, equirectUv(rotateY(R, frame.env.z)), lod).rgb;
+            specularRadiance = textureLod(envCube, rotateY(R, frame.env.z), lod).rgb;
         }
         // [MS1]: single scattering F_ss E_ss plus the multiple-scattering lobe F_ms E_ms, lit by the
         // cosine-weighted (diffuse) radiance; the diffuse lobe gets what both leave.

@@ -424,3 +424,79 @@ TEST_F(MaterialFeatures, diffuseTransmissionThroughAThinSlabMatchesBeerLambert) 
     r.lights[0].direction = glm::vec3(0, 0, -1);
     EXPECT_NEAR(render(s, r).get(16, 16, 1), 0.4 * 0.9, 0.004);
 }
+
+TEST_F(MaterialFeatures, prefilteredCubeKeepsTheMapsOrientation) {
+    // A map whose -X half is red and +X half blue (u < 0.5 looks towards -X: environment.glsl), with green
+    // in the upper hemisphere. A mirror sphere seen from +Z reflects +X on its right and +Y on its top, so
+    // the cube's faces (Vulkan 1.3 §16.5.4) must put the same colours there as the lat-long background.
+    ImageData map(64, 32, 3, PixelType::F32);
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 64; ++x) {
+            map.set(x, y, 0, x < 32 ? 0.8f : 0.0f);
+            map.set(x, y, 1, y < 16 ? 0.8f : 0.0f);
+            map.set(x, y, 2, x < 32 ? 0.0f : 0.8f);
+        }
+    const auto path = test::scratchDir("cube_orientation") / "map.exr";
+    ASSERT_TRUE(writeImage(path, map).ok());
+    asset::Scene s;
+    test::addObject(s, test::uvSphere(40.0f, glm::vec3(0)), test::pbr(glm::vec3(1.0f), 1.0f, 0.0f));
+    test::addOrthoCamera(s, 50.0f);
+    RenderSettings r = fileCamera(100, 100);
+    r.format = OutputFormat::Exr;
+    r.environment.kind = EnvironmentSpec::Kind::Map;
+    r.environment.file = path;
+    const ImageData img = render(s, r);
+    ASSERT_FALSE(img.empty());
+    // Sphere pixels at 45 degrees from the centre: N = (+-0.5, +-0.5, 0.707) reflects R = 2 (N.V) N - V.
+    auto at = [&](int dx, int dy) { return glm::vec3(img.get(50 + dx, 50 + dy, 0), img.get(50 + dx, 50 + dy, 1), img.get(50 + dx, 50 + dy, 2)); };
+    const glm::vec3 rightTop = at(20, -20), leftBottom = at(-20, 20), leftTop = at(-20, -20), rightBottom = at(20, 20);
+    std::printf("right-top %.2f %.2f %.2f, left-bottom %.2f %.2f %.2f\n", rightTop.x, rightTop.y, rightTop.z, leftBottom.x,
+                leftBottom.y, leftBottom.z);
+    EXPECT_GT(rightTop.z, 0.5f);
+    EXPECT_GT(rightTop.y, 0.5f);
+    EXPECT_LT(rightTop.x, 0.1f);
+    EXPECT_GT(leftBottom.x, 0.5f);
+    EXPECT_LT(leftBottom.y, 0.1f);
+    EXPECT_LT(leftBottom.z, 0.1f);
+    EXPECT_GT(leftTop.x, 0.5f);
+    EXPECT_GT(leftTop.y, 0.5f);
+    EXPECT_GT(rightBottom.z, 0.5f);
+    EXPECT_LT(rightBottom.y, 0.1f);
+}
+
+namespace {
+
+// Largest second difference |2 c(x) - c(x-1) - c(x+1)| (1/255 units, green) along column x, rows [y0, y1).
+int columnCrease(const ImageData& img, int x, int y0, int y1) {
+    int worst = 0;
+    for (int y = y0; y < y1; ++y) {
+        auto g = [&](int xx) { return int(img.bytes[(size_t(y) * img.width + xx) * img.channels + 1]); };
+        worst = std::max(worst, std::abs(2 * g(x) - g(x - 1) - g(x + 1)));
+    }
+    return worst;
+}
+
+} // namespace
+
+TEST_F(MaterialFeatures, environmentReflectionHasNoSeamBehindTheCamera) {
+    // A map that varies with elevation only: a metal sphere (roughness 0.2) seen from +Z must reflect it
+    // without a crease down its centre column, where the reflected directions cross +Z, the lat-long
+    // map's wrap-around (the former lat-long prefiltered chain showed a bright streak there).
+    ImageData map(64, 32, 3, PixelType::F32);
+    for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 64; ++x)
+            for (int c = 0; c < 3; ++c) map.set(x, y, c, 0.1f + 0.8f * float(31 - y) / 31.0f);
+    const auto path = test::scratchDir("cube_seam") / "map.exr";
+    ASSERT_TRUE(writeImage(path, map).ok());
+    asset::Scene s;
+    test::addObject(s, test::uvSphere(40.0f, glm::vec3(0), 64, 128), test::pbr(glm::vec3(0.9f), 1.0f, 0.2f));
+    test::addOrthoCamera(s, 50.0f);
+    RenderSettings r = fileCamera(101, 101);
+    r.environment.kind = EnvironmentSpec::Kind::Map;
+    r.environment.file = path;
+    const ImageData img = render(s, r);
+    ASSERT_FALSE(img.empty());
+    const int crease = columnCrease(img, 50, 20, 81);
+    std::printf("second difference across the centre column: %d/255\n", crease);
+    EXPECT_LE(crease, 2);
+}

@@ -13,7 +13,7 @@ struct EnvironmentData {
     int mode = 0;                   // gpu::kEnvNone / kEnvUniform / kEnvMap
     glm::vec3 uniformRadiance{0.0f};
     ImageData map;                  // RGBA F32, equirectangular (mode == kEnvMap)
-    std::vector<ImageData> prefiltered; // prefilterGgx(map): the mip chain the shader reads
+    std::vector<std::array<ImageData, 6>> cube; // prefilterGgxCube(map): [level][face], what the shader reads
     std::array<glm::vec3, 9> sh{};  // irradiance / pi (so that diffuse radiance = albedo * sum)
     float intensity = 1.0f;
     float rotation = 0.0f;          // radians about +Y
@@ -23,12 +23,20 @@ struct EnvironmentData {
 // Errors: unreadable map, a map that is not 2:1, NaN/negative radiance.
 Result<EnvironmentData> loadEnvironment(const EnvironmentSpec& spec, bool useDefault);
 
-// GGX-prefiltered radiance (Karis 2013 split sum, with N = V = R): level k of the returned chain (level 0
-// is the map itself, each level half the size of the one before, down to 1x1) is the map convolved with
-// the GGX lobe of perceptual roughness k / (levels - 1), so that the shader's textureLod at
-// roughness * (levels - 1) reads the prefiltered radiance. Filtered importance sampling (Křivánek &
-// Colbert 2008): each of the 64 Hammersley samples reads a box-filtered pyramid level matched to its pdf.
-std::vector<ImageData> prefilterGgx(const ImageData& equirect);
+// GGX-prefiltered radiance in a cube map (Karis 2013 split sum, with N = V = R): level k of the returned
+// chain (level 0 is faceSize x faceSize, each level half the one before, down to 8x8: coarser faces would
+// show the cube's six faces on the roughest surfaces) holds, for each of
+// the six faces in Vulkan order (+X, -X, +Y, -Y, +Z, -Z; Vulkan 1.3 §16.5.4 "Cube Map Face Selection"),
+// the map convolved with the GGX lobe of perceptual roughness k / (levels - 1), so that the shader's
+// textureLod at roughness * (levels - 1) reads the prefiltered radiance. Level 0 is the map resampled
+// from its box-filtered pyramid; the others use filtered importance sampling (Křivánek & Colbert 2008):
+// each of 64 Hammersley samples reads the pyramid level matched to its pdf. RGBA F32.
+// Precondition: `equirect` is RGBA F32, 2:1; faceSize a power of two.
+std::vector<std::array<ImageData, 6>> prefilterGgxCube(const ImageData& equirect, int faceSize);
+// The face size used for a map: a power of two near width / 4, from 128 (five roughness levels) to 256.
+int cubeFaceSize(const ImageData& equirect);
+// The unit direction through (s, t) in [0,1]^2 of cube face `face` (Vulkan 1.3 §16.5.4, inverted).
+glm::vec3 cubeDirection(int face, float s, float t);
 
 // The built-in neutral studio (EnvironmentSpec::Kind::Studio), 256 x 128, exactly achromatic (R = G = B):
 // grey walls (radiance 0.35 at the horizon, darker above), a floor of 0.12, a large soft key box above
