@@ -105,10 +105,28 @@ Level0 bakeLevel0(const master::TriMesh& master, const MasterRays& rays, const a
         const RayHit up = rays.intersect(p, n, dmax), down = rays.intersect(p, -n, dmax);
         if (!up.hit && !down.hit) return;
         const bool useUp = up.hit && (!down.hit || up.t <= down.t);
-        if (up.hit && down.hit && std::abs(double(up.t) - down.t) < ambiguity &&
-            double(up.t) + down.t > ambiguity)
-            ++amb;
         const RayHit& h = useUp ? up : down;
+        const glm::vec3 hdir = useUp ? n : -n;
+        // Ambiguous (docs/bake.md, "Rays"): (a) front and back hits at near-equal distances, two distinct
+        // points; (b) a thin shell: just beyond the chosen hit, within the same small distance, a second
+        // surface facing the other way (the ray enters and leaves a sheet thinner than the tolerance).
+        bool isAmbiguous = up.hit && down.hit &&
+                           std::abs(double(up.t) - down.t)<ambiguity&& double(up.t) + down.t> ambiguity;
+        if (!isAmbiguous && ambiguity > 0) {
+            const float skip = float(1e-4 * dmax);
+            const RayHit next =
+                rays.intersect(p + glm::dvec3(hdir) * double(h.t + skip), hdir, float(ambiguity));
+            if (next.hit) {
+                auto facing = [&](std::uint32_t prim) {
+                    const auto& g = master.faces[prim];
+                    const glm::dvec3 ng = glm::cross(master.positions[g[1]] - master.positions[g[0]],
+                                                     master.positions[g[2]] - master.positions[g[0]]);
+                    return glm::dot(ng, glm::dvec3(hdir)) > 0;
+                };
+                isAmbiguous = facing(h.prim) != facing(next.prim);
+            }
+        }
+        if (isAmbiguous) ++amb;
         smp.hit = true;
         smp.height = useUp ? h.t : -double(h.t);
         const auto& f = master.faces[h.prim];

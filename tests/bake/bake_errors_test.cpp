@@ -159,3 +159,24 @@ TEST(BakeReport, equidistantFrontAndBackHitsAreAmbiguousAndFlippedMasterIsBackFa
     EXPECT_EQ(f->report.backFacing, f->report.samples);
     EXPECT_NEAR(f->heightOffsetMm, 0.5, 1e-4);
 }
+
+TEST(BakeReport, thinShellAboveTheSurfaceIsAmbiguous) {
+    // A 0.05 mm plate at z = 0.5 .. 0.55 (bottom facing down, top facing up): the upward ray enters it and
+    // leaves it within ambiguityRel * Δmax (0.05 * 3.4 mm).
+    Inputs in;
+    in.master = slab(0.05, false);
+    for (auto& p : in.master.positions)
+        p.z += 0.525;
+    auto r = bake::bakeMaps(in.master, in.derived, in.settings);
+    ASSERT_TRUE(r.ok()) << r.message();
+    EXPECT_EQ(r->report.misses, 0u);
+    EXPECT_EQ(r->report.ambiguous, r->report.samples);
+    EXPECT_NEAR(r->heightOffsetMm, 0.5, 1e-4);
+    // The same plate 1 mm thick is not thin: nothing ambiguous.
+    in.master = slab(1.0, false);
+    for (auto& p : in.master.positions)
+        p.z += 1.0;
+    auto t = bake::bakeMaps(in.master, in.derived, in.settings);
+    ASSERT_TRUE(t.ok()) << t.message();
+    EXPECT_EQ(t->report.ambiguous, 0u);
+}

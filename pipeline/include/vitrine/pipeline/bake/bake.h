@@ -36,25 +36,23 @@ struct MaterialClass {
 };
 
 struct BakeSettings {
-    int size = 1024;     // level-0 width = height, texels; 1..16384
-    int supersample = 2; // rays per texel side (baked at size*supersample, then box-filtered); 1..4
-    double maxDistanceRel =
-        0.02; // Δmax: the search distance along ±normal, fraction of the master's bbox diagonal
-    double ambiguityRel =
-        0.05;         // front and back hits whose distances differ by less than this * Δmax are ambiguous
-    int dilatePx = 8; // rings of neighbour fill around each island (level-0 texels); the rest push-pull
+    int size = 1024;              // level-0 width = height, texels; 1..16384
+    int supersample = 2;          // samples per texel side (baked at size * supersample, box-filtered); 1..4
+    double maxDistanceRel = 0.02; // Δmax: search distance along ±normal, fraction of the master's diagonal
+    double ambiguityRel = 0.05;   // ambiguity tolerance, fraction of Δmax (BakeReport::ambiguous)
+    int dilatePx = 8; // rings of neighbour fill around each island (level-0 texels), then push-pull
     MaterialClass material;
-    int normalBits = 8; // 8 or 16
-    int occlusionRays =
-        32; // cosine-weighted hemisphere rays per level-0 texel, shared by its supersamples; 0: occlusion = 1
-    double occlusionDistanceRel = 0.05; // occlusion rays' length, fraction of the master's bbox diagonal
+    int normalBits = 8;     // 8 or 16
+    int occlusionRays = 32; // hemisphere rays per level-0 texel, shared by its supersamples; 0: none
+    double occlusionDistanceRel = 0.05; // occlusion rays' length, fraction of the master's diagonal
 };
 
 struct BakeReport {
     int size = 0, supersample = 0;
     std::size_t samples = 0;    // supersamples inside a derived UV triangle (rays cast along ±normal)
     std::size_t misses = 0;     // of those, no master hit within Δmax either way (filled like padding)
-    std::size_t ambiguous = 0;  // hits in both directions at near-equal distances (the nearer one is used)
+    std::size_t ambiguous = 0;  // near-equal front and back hits, or a thin shell (a second, opposite-facing
+                                // surface within ambiguityRel * Δmax beyond the hit); the nearer hit is used
     std::size_t backFacing = 0; // the chosen hit's master normal faces away from the derived normal
     double maxDistanceMm = 0;   // Δmax in mm
     double maxAbsHeightMm = 0;  // largest |signed distance| found, mm
