@@ -18,6 +18,7 @@ through the same render path as `vitrine render`: for the same camera and settin
 holds the bytes of `vitrine render --format png8`.
 
   --lod master|mid|low    level to open (package folder, or master.glb with derived/ beside it)
+  --channel NAME          shaded (default), basecolor, normal, height, gloss or wireframe
   --kiosk                 fullscreen, no panel, turntable after 20 s idle, home after 90 s; touch and
                           Esc cannot quit; Ctrl+Alt+Q (keyboard) quits
   --fullscreen            fullscreen on the primary monitor
@@ -28,7 +29,8 @@ holds the bytes of `vitrine render --format png8`.
   --auto-lod-ms MS        switch to a lighter level when frames take longer than MS (default 50; 0 off)
   --auto-lod-frames K     ... for K frames in a row (default 30)
   --test-script STEPS     with --frames, comma-separated: resize, minimise (the window), drag (a 100 px
-                          left drag), wheel (two notches at the centre); see viewer.h
+                          left drag), wheel (two notches at the centre), dblclick (frame the
+                          centre's surface point); see viewer.h
   --kiosk-idle S[,H]      kiosk: turntable after S s idle (default 20), home after H s (default 4.5 S)
   --units mm|cm|m|in      units of a PLY/OBJ/STL model (default mm)
   --size WxH              window size (default 1280x960)
@@ -47,7 +49,7 @@ input or no display/device.
 
 int run(std::span<const std::string> args) {
     static const OptionSpec spec[] = {
-        {"--lod"},        {"--kiosk", false}, {"--fullscreen", false}, {"--no-vsync", false}, {"--no-ui", false},
+        {"--lod"},        {"--channel"},      {"--kiosk", false}, {"--fullscreen", false}, {"--no-vsync", false}, {"--no-ui", false},
         {"--frames"},     {"--screenshot"},   {"--auto-lod-ms"},       {"--auto-lod-frames"}, {"--test-script"}, {"--kiosk-idle"},
         {"--units"},      {"--size"},         {"--camera"},            {"--light", true, true}, {"--env"},
         {"--env-intensity"}, {"--env-rotation"}, {"--tonemap"},        {"--exposure"},        {"--camera-exposure"},
@@ -73,6 +75,13 @@ int run(std::span<const std::string> args) {
         auto lod = render::parseLod(*l);
         if (!lod) return fail("--lod: expected master, mid or low, got '" + *l + "'");
         o.lod = *lod;
+    }
+    if (auto c = a.get("--channel")) {
+        static const char* names[] = {"shaded", "basecolor", "normal", "height", "gloss", "wireframe"};
+        o.channel = -1;
+        for (int i = 0; i < 6; ++i)
+            if (*c == names[i]) o.channel = i;
+        if (o.channel < 0) return fail("--channel: expected shaded, basecolor, normal, height, gloss or wireframe, got '" + *c + "'");
     }
     o.kiosk = a.has("--kiosk");
     o.fullscreen = a.has("--fullscreen");
@@ -104,8 +113,8 @@ int run(std::span<const std::string> args) {
     if (auto t = a.get("--test-script")) {
         if (o.frames == 0) return fail("--test-script needs --frames N");
         for (const auto& step : split(*t, ','))
-            if (step != "resize" && step != "minimise" && step != "drag" && step != "wheel")
-                return fail("--test-script: unknown step '" + step + "' (resize, minimise, drag, wheel)");
+            if (step != "resize" && step != "minimise" && step != "drag" && step != "wheel" && step != "dblclick")
+                return fail("--test-script: unknown step '" + step + "' (resize, minimise, drag, wheel, dblclick)");
         o.testScript = *t;
     }
     if (auto k = a.get("--kiosk-idle")) {

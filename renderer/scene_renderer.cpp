@@ -23,6 +23,7 @@ struct PipelineDesc {
     bool depthTest = false, depthWrite = false, blend = false;
     bool depthBias = false; // shadow maps: slope-scaled bias against acne
     bool positionOnly = false; // the depth-only vertex shader reads only the position
+    bool wireframe = false;    // VK_POLYGON_MODE_LINE (the viewer's wireframe view; needs fillModeNonSolid)
 };
 
 vk::UniquePipeline createPipeline(vk::Context& ctx, const PipelineDesc& d) {
@@ -57,7 +58,7 @@ vk::UniquePipeline createPipeline(vk::Context& ctx, const PipelineDesc& d) {
     vp.viewportCount = 1;
     vp.scissorCount = 1;
     VkPipelineRasterizationStateCreateInfo rs{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
-    rs.polygonMode = VK_POLYGON_MODE_FILL;
+    rs.polygonMode = d.wireframe ? VK_POLYGON_MODE_LINE : VK_POLYGON_MODE_FILL;
     rs.cullMode = VK_CULL_MODE_NONE; // dynamic (Vulkan 1.3 core) for mesh pipelines
     rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE; // glTF 2.0 §3.7.2.1
     rs.lineWidth = 1.0f;
@@ -166,6 +167,13 @@ void SceneRenderer::Impl::createPipelines() {
     sky = createPipeline(ctx, {fullscreen, skyFrag, sceneLayout, hdrFormat, kDepthFormat, samples});
     opaque = createPipeline(ctx, {meshVert, meshFrag, sceneLayout, hdrFormat, kDepthFormat, samples, true, true, true, false});
     blended = createPipeline(ctx, {meshVert, meshFrag, sceneLayout, hdrFormat, kDepthFormat, samples, true, true, false, true});
+    VkPhysicalDeviceFeatures features{};
+    vkGetPhysicalDeviceFeatures(ctx.physicalDevice(), &features);
+    if (features.fillModeNonSolid) { // context.cpp enables it where the device has it
+        PipelineDesc w{meshVert, meshFrag, sceneLayout, hdrFormat, kDepthFormat, samples, true, true, true, false};
+        w.wireframe = true;
+        wire = createPipeline(ctx, w);
+    }
     auto shadowVert = vk::createShaderModule(ctx, shaders::spirv("shadow.vert"));
     shadow = createPipeline(ctx, {shadowVert, VK_NULL_HANDLE, sceneLayout, VK_FORMAT_UNDEFINED, kDepthFormat,
                                   VK_SAMPLE_COUNT_1_BIT, true, true, true, false, true, true});
@@ -210,7 +218,7 @@ gpu::FrameUniforms SceneRenderer::Impl::frameUniformsFor(const RenderSettings& s
     }
     const size_t n = std::min(lights.size(), size_t(gpu::kMaxLights));
     for (size_t i = 0; i < n; ++i) u.lights[i] = lights[i];
-    u.counts = glm::ivec4(int(n), -1, 0, 0);
+    u.counts = glm::ivec4(int(n), -1, channelView == ChannelView::Wireframe ? gpu::kViewShaded : int(channelView), 0);
     setupShadowCaster(u, lights, n, framing); // shadow_caster.h: which light casts, and its projection
     return u;
 }
@@ -288,7 +296,8 @@ void SceneRenderer::Impl::recordScene(VkCommandBuffer cmd, VkImageView colorView
     vkCmdDraw(cmd, 3, 1, 0, 0);
 
     for (int pass = 0; pass < 2; ++pass) { // opaque and masked first, then blended
-        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pass == 0 ? opaque : blended);
+        const bool lines = channelView == ChannelView::Wireframe && wire;
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, lines ? wire : pass == 0 ? opaque : blended);
         for (const Draw& draw : draws) {
             const GpuMaterial& mat = materials[size_t(draw.primitive->material)];
             if (mat.blend != (pass == 1)) continue;
@@ -380,6 +389,12 @@ VkExtent2D FrameResources::extent() const { return m_impl->extent; }
 
 const SceneFraming& SceneRenderer::framing() const { return m_impl->framing; }
 
+bool SceneRenderer::setChannelView(ChannelView view) {
+    if (view == ChannelView::Wireframe && !m_impl->wire) return false;
+    m_impl->channelView = view;
+    return true;
+}
+
 void SceneRenderer::setEnvironmentTransform(float intensity, float rotationDeg) {
     if (std::isfinite(intensity) && intensity >= 0.0f) m_impl->environment.intensity = intensity;
     if (std::isfinite(rotationDeg)) m_impl->environment.rotation = rotationDeg * 3.14159265358979f / 180.0f;
@@ -469,6 +484,11 @@ Result<void> SceneRenderer::recordFrame(VkCommandBuffer cmd, FrameResources& fra
     try {
         r.tonemapPipeline(target.format);
         r.recordUniforms(cmd, r.frameUniformsFor(settings, *cam));
+        auto stamp = [&](uint32_t k) { // FrameStats::timestamps (bench/frame)
+            if (stats && stats->timestamps)
+                vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, stats->timestamps, stats->firstQuery + k);
+        };
+        stamp(0);
         using namespace vk;
         imageBarrier(cmd, f.hdr.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                      VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
@@ -483,13 +503,16 @@ Result<void> SceneRenderer::recordFrame(VkCommandBuffer cmd, FrameResources& fra
                          VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_NONE,
                          VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
         r.recordShadows(cmd);
+        stamp(1);
         r.recordScene(cmd, f.msaa.image ? f.msaa.view.get() : f.hdr.view.get(), f.hdr.view, f.depth.view, extent, stats);
+        stamp(2);
         imageBarrier(cmd, f.hdr.image, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
                      VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,
                      VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
         imageBarrier(cmd, target.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, target.srcStage,
                      VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
         r.recordOutput(cmd, f.hdrSet, target.view, target.format, extent, settings);
+        stamp(3);
         if (target.finalLayout != VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL ||
             target.dstStage != VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT)
             imageBarrier(cmd, target.image, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, target.finalLayout,

@@ -71,6 +71,8 @@ struct SceneRenderer::Impl {
     // Pipelines (scene_renderer.cpp).
     vk::UniquePipelineLayout sceneLayout, tonemapPipelineLayout;
     vk::UniquePipeline sky, opaque, blended, shadow;
+    vk::UniquePipeline wire; // opaque in VK_POLYGON_MODE_LINE; null without fillModeNonSolid
+    ChannelView channelView = ChannelView::Shaded;
     std::map<VkFormat, vk::UniquePipeline> tonemap;
     VkFormat hdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
     VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_4_BIT; // MSAA of the scene pass (4x, or 1x where unsupported)

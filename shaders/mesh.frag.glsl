@@ -135,6 +135,15 @@ void main() {
     }
     Surface s;
     s.N = shadingNormal(gl_FrontFacing);
+    if (frame.counts.z != kViewShaded) { // the viewer's channel views (shared_types.h); uniform control flow
+        vec3 c = vec3(1.0 - m.perceptualRoughness);
+        if (frame.counts.z == kViewBaseColor) c = m.baseColor;
+        else if (frame.counts.z == kViewNormal) c = s.N * 0.5 + 0.5;
+        else if (frame.counts.z == kViewHeight)
+            c = vec3(material.uvTransform[2 * kSlotHeight + 1].w > 0.5 ? sampleSlot(kSlotHeight, vec4(0.0)).r : 0.0);
+        outColor = vec4(c, m.alpha);
+        return;
+    }
     s.V = frame.cameraPosition.w > 0.5 ? -frame.cameraForward.xyz : normalize(frame.cameraPosition.xyz - worldPos);
     s.NoV = max(dot(s.N, s.V), 1e-4);
     // [DT]: the reflected diffuse lobe keeps 1 - t; the transmitted part is t * colour * attenuation.

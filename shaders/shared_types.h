@@ -31,6 +31,14 @@ VITRINE_CONST kToneNeutral = 1;    // Khronos PBR Neutral
 VITRINE_CONST kToneAces = 2;       // ACES (Hill's RRT+ODT fit)
 VITRINE_CONST kToneLinear = 3;     // 2^EV * L, no clamp, no encoding (EXR output)
 
+// Channel views of the viewer's panel (FrameUniforms::counts.z): the material's inputs instead of the
+// shaded colour, written as linear values through the usual output pass. kViewShaded everywhere else.
+VITRINE_CONST kViewShaded = 0;
+VITRINE_CONST kViewBaseColor = 1; // base colour (spec-gloss: diffuse), linear
+VITRINE_CONST kViewNormal = 2;    // shading normal (world) * 0.5 + 0.5
+VITRINE_CONST kViewHeight = 3;    // the height map's raw value (R), 0 without one
+VITRINE_CONST kViewGloss = 4;     // glossiness 1 - perceptual roughness
+
 VITRINE_CONST kTextureSlots = 8;
 VITRINE_CONST kSlotBaseColor = 0;  // base colour or spec-gloss diffuse (sRGB)
 VITRINE_CONST kSlotMetalRough = 1; // metallic-roughness (linear) or specular-glossiness (sRGB rgb, linear a)
@@ -57,7 +65,7 @@ struct FrameUniforms {
     vec4 envColor;        // uniform environment radiance (rgb)
     vec4 sh[9];           // diffuse irradiance / pi as 9 SH coefficients (Ramamoorthi & Hanrahan 2001)
     vec4 outputParams;    // x exposure scale 2^EV, y tone mapping mode
-    ivec4 counts;         // x light count, y index of the shadow-casting light (-1: none)
+    ivec4 counts;         // x light count, y index of the shadow-casting light (-1: none), z channel view (kView*)
     mat4 shadowViewProj;  // world (m) -> the shadow map's clip space
     vec4 shadowParams;    // x texel size (m; perspective: at 1 m from the light), y filter radius (texels),
                           // z normal offset (texels), w 1/size

@@ -209,6 +209,8 @@ void UiPanel::build(PanelState& s, const glm::mat3& camToWorld) {
                 ImGui::RadioButton(label, &s.lod, l);
             }
             if (s.deviationAvailable) ImGui::Checkbox("deviation colours", &s.deviation);
+            const char* channels[] = {"shaded", "base colour", "normal", "height", "gloss", "wireframe"};
+            ImGui::Combo("channel", &s.channel, channels, 6);
         }
         if (ImGui::CollapsingHeader("Screenshot")) {
             ImGui::InputInt("width", &s.shotWidth);

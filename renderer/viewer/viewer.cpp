@@ -185,6 +185,7 @@ Result<void> Viewer::init() {
     m_panel.exposureStops = m_settings.exposureStops;
     m_panel.toneMapping = int(m_settings.toneMapping);
     m_panel.lod = int(m_lod);
+    m_panel.channel = m_o.channel;
     for (int l = 0; l < kLodCount; ++l) m_panel.lodAvailable[size_t(l)] = m_lods.has(Lod(l));
 
     if (auto r = loadLevel(m_lod, false); !r) return r;
@@ -232,6 +233,7 @@ Result<void> Viewer::loadLevel(Lod lod, bool deviation) {
     m_renderer = std::move(*renderer);
     m_customLightLoaded = m_panel.customLight;
     m_renderer->setEnvironmentTransform(m_panel.envIntensity, m_panel.envRotationDeg);
+    if (!m_renderer->setChannelView(ChannelView(m_panel.channel))) m_panel.channel = 0;
     m_picker = std::make_unique<ScenePicker>(*scene);
     m_triangles = m_picker->triangleCount();
     m_panel.lodTriangles[size_t(lod)] = deviation ? m_panel.lodTriangles[size_t(lod)] : m_triangles;
@@ -385,6 +387,10 @@ void Viewer::applyPanel() {
     }
     if (p.envIntensity != m_applied.envIntensity || p.envRotationDeg != m_applied.envRotationDeg)
         m_renderer->setEnvironmentTransform(p.envIntensity, p.envRotationDeg);
+    if (p.channel != m_applied.channel && !m_renderer->setChannelView(ChannelView(p.channel))) {
+        p.message = "wireframe needs the fillModeNonSolid device feature";
+        p.channel = m_applied.channel;
+    }
     if (p.shotRequested) {
         p.shotRequested = false;
         RenderSettings s = frameSettings();
@@ -436,6 +442,11 @@ void Viewer::scriptStep() {
             m_gestures.mouseButton(MouseButton::Left, false, c + glm::vec2(100.0f, 0.0f), t + 0.45);
         }
         if (m_o.testScript.find("wheel") != std::string::npos) m_gestures.wheel(2.0f, c, t + 0.5);
+        if (m_o.testScript.find("dblclick") != std::string::npos)
+            for (double dt : {0.6, 0.7}) {
+                m_gestures.mouseButton(MouseButton::Left, true, c, t + dt);
+                m_gestures.mouseButton(MouseButton::Left, false, c, t + dt + 0.05);
+            }
     }
     const int quarter = std::max(1, m_o.frames / 4), half = std::max(2, m_o.frames / 2);
     if (m_o.testScript.find("resize") != std::string::npos) {
@@ -613,7 +624,11 @@ Result<ViewerReport> Viewer::run() {
         const VkExtent2D se = m_swapchain->extent();
         if (m_needRecreate || fb.width != se.width || fb.height != se.height)
             if (auto r = recreateSwapchain(); !r) return r.error();
-        const double now = m_window->time();
+        // Scripted runs advance the animation clock by kScriptDt per frame, so that eased moves end
+        // the same way on a 60 Hz GPU and on lavapipe.
+        constexpr double kScriptDt = 0.1;
+        const bool scripted = m_o.frames > 0 && !m_o.testScript.empty();
+        const double now = scripted ? last + kScriptDt : m_window->time();
         const double dt = now - last;
         last = now;
         applyGestures(now, dt);

@@ -239,3 +239,72 @@ TEST(ViewerWindow, kioskTurntableStartsWhenIdleAndShowsTheRenderedOrbit) {
     ASSERT_EQ(r.code, 0) << r.output;
     expectSameImage(dir / "view.png", dir / "render.png");
 }
+
+namespace {
+// Fraction of pixels whose three channels are all within 1 of `v`.
+double fractionAt(const ImageData& img, int v) {
+    size_t n = 0;
+    for (size_t i = 0; i + 2 < img.bytes.size(); i += 3)
+        if (std::abs(int(img.bytes[i]) - v) <= 1 && std::abs(int(img.bytes[i + 1]) - v) <= 1 && std::abs(int(img.bytes[i + 2]) - v) <= 1) ++n;
+    return double(n) / (double(img.width) * img.height);
+}
+} // namespace
+
+TEST(ViewerWindow, channelViewsShowTheMaterialInputs) {
+    REQUIRE_X();
+    const fs::path dir = test::scratchDir("viewer_channels");
+    const fs::path bunny = test::sourceDir() / "tests/node_modules/stl-models/objects/bunny.bin.stl";
+    auto shot = [&](const fs::path& model, const std::string& channel) {
+        const fs::path f = dir / (model.stem().string() + "_" + channel + ".png");
+        const CliRun v = view(q(model) + " --size 240x180 --no-ui --frames 2 --channel " + channel + " --screenshot " + q(f));
+        EXPECT_EQ(v.code, 0) << v.output;
+        auto img = readImage(f);
+        EXPECT_TRUE(img) << (img ? "" : img.message());
+        return img ? *img : ImageData(1, 1, 3, PixelType::U8);
+    };
+    // A bare scan is plaster grey: base colour 0.6 (sRGB 203) and roughness 0.6, i.e. gloss 0.4 (sRGB
+    // 170), flat over the whole silhouette; the background is the default uniform sky 0.25 (sRGB 137).
+    const ImageData base = shot(bunny, "basecolor");
+    const ImageData gloss = shot(bunny, "gloss");
+    const ImageData shaded = shot(bunny, "shaded");
+    const double object = 1.0 - fractionAt(base, 137);
+    std::printf("bunny covers %.1f %% of the frame; base colour 203: %.1f %%, gloss 170: %.1f %%, shaded 203: %.1f %%\n", object * 100,
+                fractionAt(base, 203) * 100, fractionAt(gloss, 170) * 100, fractionAt(shaded, 203) * 100);
+    EXPECT_GT(object, 0.15);
+    EXPECT_GT(fractionAt(base, 203), 0.9 * object);
+    EXPECT_GT(fractionAt(gloss, 170), 0.9 * object);
+    EXPECT_LT(fractionAt(shaded, 203), 0.2 * object) << "the shaded view is lit, not flat";
+    // Height: the scan has no height map, so the view is 0 (black) over the object.
+    const ImageData height = shot(bunny, "height");
+    EXPECT_GT(fractionAt(height, 0), 0.9 * object);
+    // Normals: a wide spread of colours over the object, none of it the flat base colour.
+    const ImageData normal = shot(bunny, "normal");
+    EXPECT_LT(fractionAt(normal, 203), 0.05);
+    // Wireframe of the 12-triangle box: mostly background between the edges.
+    const ImageData boxShaded = shot(kBox, "shaded");
+    const ImageData boxWire = shot(kBox, "wireframe");
+    EXPECT_LT(fractionAt(boxShaded, 137), 0.7);
+    EXPECT_GT(fractionAt(boxWire, 137), 0.9);
+    EXPECT_LT(fractionAt(boxWire, 137), 0.995) << "some edges are drawn";
+}
+
+TEST(ViewerWindow, doubleClickFramesTheSurfacePointUnderTheCursor) {
+    REQUIRE_X();
+    const CliRun home = view(q(kBox) + " --size 240x180 --no-ui --frames 2");
+    ASSERT_EQ(home.code, 0) << home.output;
+    const Orbit h = orbitIn(home.output);
+    // A double click at the centre of the home view (orbit 0,15 about the 1 m box's centre) hits the
+    // front face z = +500 mm at y = 500 tan 15 deg = 134 mm; the framing eases there (0.2 s time
+    // constant; the script's clock runs 0.1 s per frame, 16 frames = 8 time constants) and halves the
+    // distance (OrbitSettings::frameZoom).
+    const CliRun v = view(q(kBox) + " --size 240x180 --no-ui --frames 16 --test-script dblclick");
+    ASSERT_EQ(v.code, 0) << v.output;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(v.output, m, std::regex(R"(target (-?[0-9.]+),(-?[0-9.]+),(-?[0-9.]+) mm)"))) << v.output;
+    const double x = std::stod(m[1]), y = std::stod(m[2]), z = std::stod(m[3]);
+    const double mmPerPx = 2.0 * h.dist * std::tan(17.5 * M_PI / 180.0) / 180.0; // half a pixel of ray offset is allowed
+    EXPECT_NEAR(z, 500.0, 0.5) << "on the front face";
+    EXPECT_NEAR(x, 0.0, mmPerPx);
+    EXPECT_NEAR(y, 500.0 * std::tan(15.0 * M_PI / 180.0), mmPerPx);
+    EXPECT_NEAR(orbitIn(v.output).dist, 0.5 * h.dist, 0.005 * h.dist);
+}

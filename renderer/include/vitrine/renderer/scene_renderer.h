@@ -14,9 +14,18 @@
 
 namespace vitrine::render {
 
+// What the mesh pass writes (the viewer's channel views; shared_types.h kView*): the shaded colour, or
+// one material input as a linear value through the usual output pass, or lit triangle edges only.
+enum class ChannelView { Shaded = 0, BaseColor = 1, Normal = 2, Height = 3, Gloss = 4, Wireframe = 5 };
+
 struct FrameStats {
     size_t drawCalls = 0;
     size_t triangles = 0;
+    // Optional GPU timing (bench/frame): when set, recordFrame writes four timestamps into queries
+    // firstQuery .. firstQuery + 3 (frame start, after the shadow pass, after the scene pass, after the
+    // output pass); the caller resets them beforehand and reads them after the submission.
+    VkQueryPool timestamps = VK_NULL_HANDLE;
+    uint32_t firstQuery = 0;
 };
 
 // The colour image a frame's output pass writes: renderToImage's readback image or a swapchain image.
@@ -78,6 +87,9 @@ public:
     // The environment's intensity and rotation (degrees about +Y) for the next recorded frames (the
     // viewer's panel); the map itself is fixed at create(). Non-finite or negative intensity: ignored.
     void setEnvironmentTransform(float intensity, float rotationDeg);
+    // For the next recorded frames (renderToImage too). Returns false, leaving the view as it was, for
+    // Wireframe on a device without fillModeNonSolid.
+    bool setChannelView(ChannelView view);
 
     const SceneFraming& framing() const;
 

@@ -35,6 +35,7 @@ struct PanelState {
     int lod = 0;
     std::array<bool, kLodCount> lodAvailable{};
     std::array<size_t, kLodCount> lodTriangles{}; // 0 until that level was loaded
+    int channel = 0;                              // ChannelView: shaded, base colour, normal, height, gloss, wireframe
     bool deviation = false;                       // show the level's *_deviation.glb
     bool deviationAvailable = false;
     // Screenshot through the headless path.

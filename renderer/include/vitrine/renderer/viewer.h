@@ -37,6 +37,7 @@ struct ViewerOptions {
     // distance is framed); Default is orbit 0,15 (the file's glTF cameras are not used by the viewer).
     RenderSettings settings;
     Lod lod = Lod::Master;
+    int channel = 0;                  // ChannelView (scene_renderer.h) to start with
     bool kiosk = false;
     bool fullscreen = false;
     bool vsync = true;
@@ -46,7 +47,9 @@ struct ViewerOptions {
     // Scripted actions for tests, comma-separated: "resize" (shrink at frames/4, grow back at
     // frames/2), "minimise" (iconify at frames/4 + 1 for 3 frames, then restore), "drag" (at frame 1,
     // synthetic mouse events: a left drag of 100 px to the right that rests 0.4 s before the
-    // release, so no fling) and "wheel" (at frame 1, two wheel notches at the window's centre).
+    // release, so no fling), "wheel" (at frame 1, two wheel notches at the window's centre) and
+    // "dblclick" (at frame 1, a double click at the centre: frames the surface point there). With a
+    // script the animation clock advances 0.1 s per frame, whatever the real frame time.
     std::string testScript;
     double autoLodMs = 50.0;          // 0 turns the automatic LoD switch off
     int autoLodFrames = 30;
