@@ -23,7 +23,8 @@ a "derived" section in DIR/report.json (kept otherwise as it was) or, without on
   --lod NAME:N,...      levels and triangle budgets (default mid,low: the master report's
                         recommendations, else 10 % and 1 % of the master's triangles); N may be
                         omitted for mid and low ("mid,low:5000")
-  --method decimate|quad  quad: quad-dominant remeshing, not implemented yet (exit 2)
+  --method decimate|quad  quad: quad-dominant remeshing (Instant Field-Aligned Meshes, Jakob et al.
+                        2015); N counts faces; also writes DIR/derived/NAME.obj with the quads
   --feature-angle DEG   dihedral angle of sharp edges (default 60)
   --samples N           deviation samples per surface (default 200000)
   --range MM            deviation colour map range (default 2 sigma of each level)
@@ -46,7 +47,7 @@ int run(std::span<const std::string> args) {
     pipeline::derive::DeriveSettings s;
     if (auto m = parsed->get("--method")) {
         if (*m == "decimate") s.method = pipeline::derive::Method::Decimate;
-        else if (*m == "quad") return fail("--method quad: quad-dominant remeshing (Instant Field-Aligned Meshes) is not implemented yet");
+        else if (*m == "quad") s.method = pipeline::derive::Method::Quad;
         else return fail("--method must be decimate or quad, not '" + *m + "'");
     }
     if (auto l = parsed->get("--lod")) {
@@ -75,6 +76,7 @@ int run(std::span<const std::string> args) {
         if (!v) return fail(v.message());
         if (!(*v > 0 && *v < 180)) return fail("--feature-angle must be in (0, 180) degrees");
         s.decimate.featureAngleDeg = *v;
+        s.quad.featureAngleDeg = *v;
     }
     if (auto n = parsed->get("--samples")) {
         auto v = parseInt(*n, "--samples");

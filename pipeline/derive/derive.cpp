@@ -3,10 +3,12 @@
 
 #include "vitrine/atomic_file.h"
 #include "vitrine/gltf_writer.h"
+#include "vitrine/obj_writer.h"
 
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cmath>
 #include <optional>
 
 namespace vitrine::pipeline::derive {
@@ -43,8 +45,6 @@ std::optional<size_t> recommendation(const json& report, const std::string& lod)
 Result<DeriveResult> deriveModels(const std::filesystem::path& masterPath, const std::filesystem::path& dir, const DeriveSettings& s,
                                   const ProgressFn& progress) {
     const auto t0 = std::chrono::steady_clock::now();
-    if (s.method == Method::Quad)
-        return makeError("--method quad: quad-dominant remeshing (Instant Field-Aligned Meshes) is not implemented yet");
     if (s.lods.empty()) return makeError("derive: no level of detail requested");
     auto scene = readScene(masterPath, s.read);
     if (!scene) return scene.error();
@@ -72,11 +72,24 @@ Result<DeriveResult> deriveModels(const std::filesystem::path& masterPath, const
         }
         lod.spec.triangles = std::min(lod.spec.triangles, r.masterTriangles);
         if (progress) progress("derive " + lod.spec.name, 0.0);
-        DecimateSettings ds = s.decimate;
-        ds.targetTriangles = lod.spec.triangles;
-        auto dec = decimate(*mesh, ds, &lod.decimate);
-        if (!dec) return makeError(masterPath.string() + ": " + dec.message());
-        lod.mesh = std::move(*dec);
+        if (s.method == Method::Quad) {
+            // An explicit budget counts faces; a default one counts triangles of the glTF (two per quad).
+            lod.targetFaces = lod.budgetSource == "explicit" ? lod.spec.triangles : std::max<size_t>(4, lod.spec.triangles / 2);
+            quad::QuadRemeshSettings qs = s.quad;
+            qs.targetFaces = lod.targetFaces;
+            auto q = quad::quadRemesh(*mesh, qs, &lod.quad);
+            if (!q) return makeError(masterPath.string() + ": " + q.message());
+            lod.quads = std::move(*q);
+            lod.mesh = quad::triangulate(lod.quads);
+            const double miss = std::abs(double(lod.quads.faces.size()) / double(lod.targetFaces) - 1.0);
+            lod.decimate.reachedBudget = miss <= 0.2;
+        } else {
+            DecimateSettings ds = s.decimate;
+            ds.targetTriangles = lod.spec.triangles;
+            auto dec = decimate(*mesh, ds, &lod.decimate);
+            if (!dec) return makeError(masterPath.string() + ": " + dec.message());
+            lod.mesh = std::move(*dec);
+        }
         if (progress) progress("derive " + lod.spec.name, 0.5);
         auto dev = measureDeviation(*mesh, lod.mesh, s.deviation);
         if (!dev) return makeError(masterPath.string() + ": " + dev.message());
@@ -101,9 +114,12 @@ std::string derivedReportJson(const DeriveResult& r, const DeriveSettings& s) {
                      {"min_triangle_quality", s.decimate.minTriangleQuality}, {"tip_angle_defect_rad", s.decimate.tipAngleDefect},
                      {"deviation_samples_per_surface", s.deviation.samplesPerSurface}, {"deviation_seed", s.deviation.seed}};
     json lods = json::array();
+    if (s.method == Method::Quad)
+        j["settings"]["quad"] = {{"feature_angle_deg", s.quad.featureAngleDeg}, {"orientation_iterations", s.quad.orientationIterations},
+                                 {"position_iterations", s.quad.positionIterations}, {"max_hole_edges", s.quad.maxHoleEdges}};
     for (const LodResult& l : r.lods) {
         const DecimateReport& d = l.decimate;
-        lods.push_back({{"name", l.spec.name},
+        json lod = {{"name", l.spec.name},
                         {"file", "derived/" + l.spec.name + ".glb"},
                         {"deviation_file", "derived/" + l.spec.name + "_deviation.glb"},
                         {"target_triangles", l.spec.triangles},
@@ -111,11 +127,22 @@ std::string derivedReportJson(const DeriveResult& r, const DeriveSettings& s) {
                         {"triangles", l.mesh.faces.size()},
                         {"vertices", l.mesh.positions.size()},
                         {"reached_budget", d.reachedBudget},
-                        {"decimate", {{"collapses", d.collapses}, {"refused_link", d.refusedLink}, {"refused_flip", d.refusedFlip},
-                                      {"boundary_edges", d.boundaryEdges}, {"feature_edges", d.featureEdges}, {"seam_edges", d.seamEdges},
-                                      {"locked_vertices", d.lockedVertices}, {"seconds", d.seconds}}},
                         {"deviation", json::parse(deviationJson(l.deviation))},
-                        {"deviation_colour_range_mm", l.colourRangeMm}});
+                        {"deviation_colour_range_mm", l.colourRangeMm}};
+        if (s.method == Method::Quad) {
+            const quad::QuadRemeshReport& q = l.quad;
+            lod["obj_file"] = "derived/" + l.spec.name + ".obj";
+            lod["quad"] = {{"target_faces", l.targetFaces}, {"faces", l.quads.faces.size()}, {"quads", q.quads}, {"triangles", q.triangles},
+                           {"quad_fraction", l.quads.quadFraction()}, {"edge_length_mm", q.edgeLength}, {"hierarchy_levels", q.levels},
+                           {"feature_vertices", q.featureVertices}, {"corner_vertices", q.cornerVertices},
+                           {"boundary_vertices", q.boundaryVertices}, {"holes_filled", q.polygonsSplit}, {"holes_left_open", q.holesLeftOpen},
+                           {"removed_vertices", q.removedVertices}, {"passes", q.passes}, {"seconds", q.seconds}};
+        } else {
+            lod["decimate"] = {{"collapses", d.collapses}, {"refused_link", d.refusedLink}, {"refused_flip", d.refusedFlip},
+                               {"boundary_edges", d.boundaryEdges}, {"feature_edges", d.featureEdges}, {"seam_edges", d.seamEdges},
+                               {"locked_vertices", d.lockedVertices}, {"seconds", d.seconds}};
+        }
+        lods.push_back(std::move(lod));
     }
     j["lods"] = lods;
     j["seconds"] = r.seconds;
@@ -141,6 +168,18 @@ Result<std::filesystem::path> writeDerivedPackage(const std::filesystem::path& d
         if (auto w = write(out / (l.spec.name + ".glb"), l.mesh, l.spec.name); !w) return w.error();
         const master::TriMesh coloured = deviationColourMesh(l.mesh, l.deviation, l.colourRangeMm);
         if (auto w = write(out / (l.spec.name + "_deviation.glb"), coloured, l.spec.name + "_deviation"); !w) return w.error();
+        if (!l.quads.faces.empty()) {
+            std::vector<std::uint32_t> sizes, indices;
+            for (const auto& f : l.quads.faces) {
+                const std::uint32_t n = f[3] == quad::kNoVertex ? 3 : 4;
+                sizes.push_back(n);
+                indices.insert(indices.end(), f.begin(), f.begin() + n);
+            }
+            ObjWriteOptions o;
+            o.comment = "vitrine derive --method quad: level " + l.spec.name + ", units mm, " + std::to_string(l.quad.quads) + " quads, " +
+                        std::to_string(l.quad.triangles) + " triangles";
+            if (auto w = writeObj(out / (l.spec.name + ".obj"), l.quads.positions, l.quads.colors, sizes, indices, o); !w) return w.error();
+        }
     }
     const json derived = json::parse(derivedReportJson(r, s));
     const auto merged = dir / "report.json";
@@ -150,7 +189,9 @@ Result<std::filesystem::path> writeDerivedPackage(const std::filesystem::path& d
         (*existing)["derived"] = derived;
         if (existing->contains("outputs") && (*existing)["outputs"].is_array())
             for (const LodResult& l : r.lods) {
-                for (const std::string& f : {"derived/" + l.spec.name + ".glb", "derived/" + l.spec.name + "_deviation.glb"}) {
+                std::vector<std::string> files{"derived/" + l.spec.name + ".glb", "derived/" + l.spec.name + "_deviation.glb"};
+                if (!l.quads.faces.empty()) files.push_back("derived/" + l.spec.name + ".obj");
+                for (const std::string& f : files) {
                     bool present = false;
                     for (const auto& o : (*existing)["outputs"]) present |= o.is_string() && o.get<std::string>() == f;
                     if (!present) (*existing)["outputs"].push_back(f);

@@ -20,9 +20,6 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <cstdio>
-#include <atomic>
-#include <cstdlib>
 
 namespace vitrine::pipeline::quad::detail {
 namespace {
@@ -71,7 +68,6 @@ ExtractedGraph extractGraph(const Level& l, double h, const std::vector<std::uin
                 const glm::dvec3 qj = matchedDirection(l.q[i], l.q[j], l.n[j]);
                 const glm::dvec3 tj = glm::cross(l.n[j], qj);
                 const auto [c0, c1] = compatPosition(l.p[i], l.n[i], l.q[i], l.o[i], l.p[j], l.n[j], qj, l.o[j], h);
-                if (getenv("QDBG")) { static std::atomic<int> hist[10]; int b = std::min(9, int(glm::length(c0 - c1) / h * 10)); if (++hist[b] % 1 == 0 && i == 0) {} if (i == n - 1 || (iv % 2000 == 0 && k == l.adjStart[i])) { for (int z = 0; z < 10; ++z) std::fprintf(stderr, "%d ", hist[z].load()); std::fprintf(stderr, "\n"); } }
                 if (glm::length(c0 - c1) > 0.5 * h) continue; // the two lattices disagree here (a singularity)
                 const long dx = std::lround(glm::dot(c0 - l.o[i], l.q[i]) / h) - std::lround(glm::dot(c1 - l.o[j], qj) / h);
                 const long dy = std::lround(glm::dot(c0 - l.o[i], ti) / h) - std::lround(glm::dot(c1 - l.o[j], tj) / h);
@@ -121,33 +117,6 @@ ExtractedGraph extractGraph(const Level& l, double h, const std::vector<std::uin
         g.positions[c] /= weight[c];
         const double len = glm::length(g.normals[c]);
         g.normals[c] = len > 0 ? g.normals[c] / len : glm::dvec3(0, 0, 1);
-    }
-    if (getenv("QDBG")) { // DEBUG
-        size_t bad = 0; double worst = 0; std::vector<size_t> cnt(m, 0);
-        for (std::uint32_t i = 0; i < n; ++i) { double d = glm::length(l.o[i] - g.positions[cluster[i]]); cnt[cluster[i]]++; if (d > 0.5 * h) ++bad; worst = std::max(worst, d); }
-        size_t big = *std::max_element(cnt.begin(), cnt.end());
-        size_t lab[3] = {0,0,0}; for (auto x : label) lab[x]++;
-        std::fprintf(stderr, "clusters %zu, members far from centre %zu, worst %.3f h, biggest %zu; labels %zu %zu %zu\n", m, bad, worst / h, big, lab[0], lab[1], lab[2]);
-        size_t far = 0; for (std::uint32_t i = 0; i < n; ++i) if (glm::length(l.o[i] - l.p[i]) > 0.75 * h) ++far;
-        std::fprintf(stderr, "o farther than 0.75h from p: %zu of %zu\n", far, n);
-        size_t h0[6] = {0,0,0,0,0,0};
-        for (std::uint32_t i = 0; i < n; ++i) for (std::uint32_t k = l.adjStart[i]; k < l.adjStart[i + 1]; ++k) if (label[k] == 0) h0[std::min(5, int(glm::length(l.o[i] - l.o[l.adj[k]]) / h * 4))]++;
-        double ares = 0, pres = 0; size_t ne = 0, sing = 0;
-        for (std::uint32_t i = 0; i < n; ++i) for (std::uint32_t k = l.adjStart[i]; k < l.adjStart[i + 1]; ++k) { const std::uint32_t j = l.adj[k];
-            const glm::dvec3 qj = matchedDirection(l.q[i], l.q[j], l.n[j]); ares += std::acos(std::min(1.0, glm::dot(qj, l.q[i]))) * 57.3;
-            const glm::dvec3 d = l.o[j] - l.o[i]; const glm::dvec3 t = glm::cross(l.n[i], l.q[i]);
-            double a = glm::dot(d, l.q[i]) / h, b = glm::dot(d, t) / h; pres += std::abs(a - std::round(a)) + std::abs(b - std::round(b)); ++ne; }
-        auto rotIdx = [&](std::uint32_t a, std::uint32_t b) { // k: q_b turned k quarters best matches q_a (about n_b)
-            const glm::dvec3 t1 = glm::cross(l.n[b], l.q[b]); const double d[4] = {glm::dot(l.q[a], l.q[b]), glm::dot(l.q[a], t1), -glm::dot(l.q[a], l.q[b]), -glm::dot(l.q[a], t1)};
-            int kk = 0; for (int z = 1; z < 4; ++z) if (d[z] > d[kk]) kk = z; return kk; };
-        for (std::uint32_t i = 0; i < n; ++i) for (std::uint32_t k = l.adjStart[i]; k < l.adjStart[i + 1]; ++k) { const std::uint32_t j = l.adj[k]; if (j <= i) continue;
-            for (std::uint32_t k2 = l.adjStart[j]; k2 < l.adjStart[j + 1]; ++k2) { const std::uint32_t m2 = l.adj[k2]; if (m2 <= j) continue;
-                bool adj = false; for (std::uint32_t k3 = l.adjStart[i]; k3 < l.adjStart[i + 1]; ++k3) adj |= l.adj[k3] == m2; if (!adj) continue;
-                // transport i->j->m2->i
-                int tot = (rotIdx(j, i) + rotIdx(m2, j) + rotIdx(i, m2)) % 4; if (tot) { ++sing; if (sing < 6) std::fprintf(stderr, "singularity at %.1f %.1f %.1f\n", l.p[i].x, l.p[i].y, l.p[i].z);} } }
-        std::fprintf(stderr, "singular triangles %zu\n", sing);
-        std::fprintf(stderr, "mean orientation residual %.2f deg, position residual %.3f h\n", ares / ne, pres / ne);
-        std::fprintf(stderr, "collapse |oi-oj|/h quarters: %zu %zu %zu %zu %zu %zu\n", h0[0], h0[1], h0[2], h0[3], h0[4], h0[5]);
     }
     // 3. Output edges between clusters.
     std::vector<std::uint64_t> keys;

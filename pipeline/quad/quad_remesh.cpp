@@ -34,8 +34,7 @@ double seconds(std::chrono::steady_clock::time_point t0) {
 
 std::uint64_t edgeKey(std::uint32_t a, std::uint32_t b) { return (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b); }
 
-// 1-to-4 midpoint subdivision (the same surface, denser): the position field needs input edges
-// shorter than the lattice spacing, or edges would skip lattice points (IM15 §6 assumes it too).
+// 1-to-4 midpoint subdivision (the same surface, denser).
 TriMesh subdivide(const TriMesh& m) {
     TriMesh out;
     out.positions = m.positions;
@@ -52,6 +51,61 @@ TriMesh subdivide(const TriMesh& m) {
         out.faces.push_back({a, ab, ca}), out.faces.push_back({b, bc, ab}), out.faces.push_back({c, ca, bc}), out.faces.push_back({ab, bc, ca});
     }
     return out;
+}
+
+// Splits every edge longer than maxEdge at its midpoint (red-green refinement: a face with one,
+// two or three split edges becomes two, three or four triangles; the midpoint is shared by both faces
+// of the edge, so the mesh stays conforming), until none is longer or the face count would pass
+// maxFaces. The surface is unchanged, only denser where it was coarse: the position field needs input
+// edges shorter than the lattice spacing, or edges would skip lattice points (IM15 §6 assumes it too).
+TriMesh refine(const TriMesh& input, double maxEdge, size_t maxFaces) {
+    TriMesh m = input;
+    m.colors.clear();
+    for (int round = 0; round < 12; ++round) {
+        std::unordered_map<std::uint64_t, std::uint32_t> mid;
+        for (const auto& f : m.faces)
+            for (int k = 0; k < 3; ++k) {
+                const std::uint32_t a = f[k], b = f[(k + 1) % 3];
+                if (glm::length(m.positions[a] - m.positions[b]) > maxEdge) mid.try_emplace(edgeKey(a, b), kNoVertex);
+            }
+        if (mid.empty() || m.faces.size() + 3 * mid.size() > maxFaces) break;
+        for (auto& [key, v] : mid) {
+            v = std::uint32_t(m.positions.size());
+            m.positions.push_back(0.5 * (m.positions[key >> 32] + m.positions[key & 0xffffffffu]));
+        }
+        std::vector<std::array<std::uint32_t, 3>> out;
+        out.reserve(m.faces.size() + 3 * mid.size());
+        for (const auto& f : m.faces) {
+            std::uint32_t c[3];
+            int marked = 0, first = -1;
+            for (int k = 0; k < 3; ++k) {
+                auto it = mid.find(edgeKey(f[k], f[(k + 1) % 3]));
+                c[k] = it == mid.end() ? kNoVertex : it->second;
+                if (c[k] != kNoVertex) ++marked, first = first < 0 ? k : first;
+            }
+            if (marked == 0) {
+                out.push_back(f);
+            } else if (marked == 3) {
+                out.push_back({f[0], c[0], c[2]}), out.push_back({f[1], c[1], c[0]}), out.push_back({f[2], c[2], c[1]});
+                out.push_back({c[0], c[1], c[2]});
+            } else if (marked == 1) {
+                const int k = first; // edge (f[k], f[k+1]) split
+                out.push_back({f[k], c[k], f[(k + 2) % 3]}), out.push_back({c[k], f[(k + 1) % 3], f[(k + 2) % 3]});
+            } else {
+                int k = 0; // the unsplit edge is (f[k+2], f[k]); edges k and k+1 are split
+                while (c[k] == kNoVertex || c[(k + 1) % 3] == kNoVertex) ++k;
+                const std::uint32_t a = f[k], b = f[(k + 1) % 3], d = f[(k + 2) % 3], mab = c[k], mbd = c[(k + 1) % 3];
+                out.push_back({mab, b, mbd});
+                // The quad (a, mab, mbd, d) along its shorter diagonal.
+                if (glm::length(m.positions[a] - m.positions[mbd]) <= glm::length(m.positions[mab] - m.positions[d]))
+                    out.push_back({a, mab, mbd}), out.push_back({a, mbd, d});
+                else
+                    out.push_back({a, mab, d}), out.push_back({mab, mbd, d});
+            }
+        }
+        m.faces = std::move(out);
+    }
+    return m;
 }
 
 struct Features {
@@ -180,6 +234,49 @@ void fillPolygon(std::vector<std::uint32_t> poly, std::vector<glm::dvec3>& pos, 
     out.push_back({poly[0], poly[1], poly[2], poly.size() == 4 ? poly[3] : kNoVertex});
 }
 
+// A vertex whose faces form more than one fan (two cones touching at a point, which the split of a
+// self-touching cycle can leave) gets one copy per extra fan, so every vertex is manifold. Faces are
+// quads or triangles over `count` vertices; returns the number of copies made.
+size_t splitPinchedVertices(std::vector<std::array<std::uint32_t, 4>>& faces, std::vector<glm::dvec3>& pos) {
+    const size_t n = pos.size();
+    std::vector<std::uint32_t> start(n + 1, 0);
+    for (const auto& f : faces)
+        for (int k = 0; k < (f[3] == kNoVertex ? 3 : 4); ++k) ++start[f[k] + 1];
+    for (size_t v = 0; v < n; ++v) start[v + 1] += start[v];
+    std::vector<std::uint32_t> corner(start[n]), fill(start.begin(), start.end() - 1); // face * 4 + k
+    for (std::uint32_t fi = 0; fi < faces.size(); ++fi)
+        for (int k = 0; k < (faces[fi][3] == kNoVertex ? 3 : 4); ++k) corner[fill[faces[fi][k]]++] = fi * 4 + std::uint32_t(k);
+    size_t copies = 0;
+    std::vector<std::uint32_t> comp;
+    for (size_t v = 0; v < n; ++v) {
+        const std::uint32_t b = start[v], e = start[v + 1];
+        if (e - b < 2) continue;
+        // Union the corners at v whose faces share an edge at v (the same neighbour before or after v).
+        comp.resize(e - b);
+        for (std::uint32_t i = 0; i < e - b; ++i) comp[i] = i;
+        auto find = [&](std::uint32_t x) { while (comp[x] != x) x = comp[x] = comp[comp[x]]; return x; };
+        auto around = [&](std::uint32_t c, int dir) {
+            const auto& f = faces[c / 4];
+            const int m = f[3] == kNoVertex ? 3 : 4;
+            return f[(int(c % 4) + m + dir) % m];
+        };
+        for (std::uint32_t i = 0; i < e - b; ++i)
+            for (std::uint32_t j = i + 1; j < e - b; ++j)
+                if (around(corner[b + i], 1) == around(corner[b + j], -1) || around(corner[b + i], -1) == around(corner[b + j], 1))
+                    comp[find(i)] = find(j);
+        std::unordered_map<std::uint32_t, std::uint32_t> copyOf; // component root -> vertex
+        const std::uint32_t keep = find(0);
+        for (std::uint32_t i = 0; i < e - b; ++i) {
+            const std::uint32_t r = find(i);
+            if (r == keep) continue;
+            auto [it, fresh] = copyOf.try_emplace(r, std::uint32_t(pos.size()));
+            if (fresh) pos.push_back(pos[v]), ++copies;
+            faces[corner[b + i] / 4][corner[b + i] % 4] = it->second;
+        }
+    }
+    return copies;
+}
+
 } // namespace
 
 Result<QuadMesh> quadRemesh(const TriMesh& input, const QuadRemeshSettings& s, QuadRemeshReport* report, const ProgressFn& progress) {
@@ -197,17 +294,14 @@ Result<QuadMesh> quadRemesh(const TriMesh& input, const QuadRemeshSettings& s, Q
 
     QuadRemeshReport rep;
     rep.inputVertices = input.positions.size(), rep.inputTriangles = input.faces.size();
-    // Density: input edges at most about h / 2 (IM15 §6), within a memory bound.
-    TriMesh work;
-    const TriMesh* fine = &input;
-    {
-        double edge = master::meanEdgeLength(input);
-        while (edge > 0.5 * h && fine->faces.size() * 4 <= (size_t(1) << 23)) {
-            work = subdivide(*fine);
-            fine = &work;
-            edge *= 0.5;
-        }
-    }
+    // Density (IM15 §6): uniform 1-to-4 subdivision while the mean edge is longer than h / 2, then the
+    // few edges still longer than h (e.g. a flat hole fill of the scan) are split, within a memory bound.
+    TriMesh work = input;
+    work.colors.clear();
+    for (double edge = master::meanEdgeLength(input); edge > 0.5 * h && work.faces.size() * 4 <= (size_t(1) << 23); edge *= 0.5)
+        work = subdivide(work);
+    work = refine(work, h, size_t(1) << 23);
+    const TriMesh* fine = &work;
     if (progress) progress("quad", 0.02);
     std::vector<Level> levels(1);
     const Features feat = buildLevel0(*fine, s.featureAngleDeg, levels[0]);
@@ -252,6 +346,7 @@ Result<QuadMesh> quadRemesh(const TriMesh& input, const QuadRemeshSettings& s, Q
             fillPolygon(f, g.positions, edges, h, q.faces);
             ++split;
         }
+        const size_t pinched = splitPinchedVertices(q.faces, g.positions);
         // Compact and project onto the input surface.
         std::vector<std::uint32_t> remap(g.positions.size(), kNoVertex);
         for (auto& f : q.faces)
@@ -268,7 +363,7 @@ Result<QuadMesh> quadRemesh(const TriMesh& input, const QuadRemeshSettings& s, Q
         });
         rep.extractionSeconds += seconds(t);
         rep.passes = pass + 1;
-        rep.polygonsSplit = split, rep.holesLeftOpen = open, rep.removedVertices = g.removedVertices;
+        rep.pinchedVertices = pinched, rep.polygonsSplit = split, rep.holesLeftOpen = open, rep.removedVertices = g.removedVertices;
         rep.edgeLength = h;
         out = std::move(q);
         if (s.targetEdgeLength > 0 || out.faces.empty()) break;
@@ -299,8 +394,14 @@ TriMesh triangulate(const QuadMesh& m) {
             t.faces.push_back({f[0], f[1], f[2]});
             continue;
         }
-        const double d02 = glm::length(m.positions[f[0]] - m.positions[f[2]]), d13 = glm::length(m.positions[f[1]] - m.positions[f[3]]);
-        bool use02 = d02 <= d13;
+        // Adaptive: a diagonal whose two triangles both face the quad's normal (the cross product of
+        // its diagonals) beats one that folds the quad; then the shorter one; never one that is
+        // already an edge elsewhere.
+        const glm::dvec3 *p0 = &m.positions[f[0]], *p1 = &m.positions[f[1]], *p2 = &m.positions[f[2]], *p3 = &m.positions[f[3]];
+        const glm::dvec3 nq = glm::cross(*p2 - *p0, *p3 - *p1);
+        auto faces = [&](const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) { return glm::dot(glm::cross(b - a, c - a), nq) > 0; };
+        const bool ok02 = faces(*p0, *p1, *p2) && faces(*p0, *p2, *p3), ok13 = faces(*p1, *p2, *p3) && faces(*p1, *p3, *p0);
+        bool use02 = ok02 != ok13 ? ok02 : glm::length(*p0 - *p2) <= glm::length(*p1 - *p3);
         if (use02 && edges.count(edgeKey(f[0], f[2]))) use02 = false;
         else if (!use02 && edges.count(edgeKey(f[1], f[3]))) use02 = true;
         if (use02) {

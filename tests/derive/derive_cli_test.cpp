@@ -71,13 +71,14 @@ TEST(DeriveCli, defaultsToTenAndOnePercentWithOwnReport) {
     EXPECT_NE(slurp(dir / "out/derived/report.json").find("\"budget_source\": \"fraction\""), std::string::npos);
 }
 
-TEST(DeriveCli, rejectsQuadMethodAndBadLods) {
+// (--method quad is implemented and tested in tests/quad/quad_cli_test.cpp.)
+TEST(DeriveCli, rejectsBadMethodAndBadLods) {
     const auto dir = scratchDir("derive_cli_bad");
     const auto master = writeSphere(dir, "sphere.ply");
     int rc = -1;
-    std::string out = run("derive " + master.string() + " --out " + dir.string() + " --method quad", &rc);
+    std::string out = run("derive " + master.string() + " --out " + dir.string() + " --method quads", &rc);
     EXPECT_EQ(rc, 2);
-    EXPECT_NE(out.find("not implemented yet"), std::string::npos) << out;
+    EXPECT_NE(out.find("--method must be decimate or quad"), std::string::npos) << out;
     for (const char* lod : {"mid:abc", "top", "mid:2", "mid:100,mid:50"}) {
         out = run("derive " + master.string() + " --out " + dir.string() + " --lod " + lod, &rc);
         EXPECT_EQ(rc, 2) << lod << ": " << out;

@@ -10,11 +10,18 @@
 // Budgets: explicit (LodSpec::triangles > 0), else the master's report.json recommendations
 // (master.classification.recommendations.{mid,low}_triangles, looked for in DIR/report.json, then next
 // to the master file), else 10 % (mid) and 1 % (low) of the master's triangles; never more than the
-// master has. Quad-dominant remeshing (Method::Quad) is not implemented: an error says so.
+// master has.
+// Method::Quad (pipeline/quad/quad_remesh.h) remeshes instead of decimating: an explicit budget
+// (--lod mid:N) is the number of faces (quads + triangles); a default budget, a triangle count, is
+// halved so that the triangulated glTF has about that many triangles. Each level is then also written
+// as DIR/derived/NAME.obj with its quads kept (for modellers; mm), and NAME.glb holds the quads split
+// along their shorter diagonal. The report adds quad and triangle counts and the quad fraction; the
+// deviation is measured on the triangulated mesh, like the decimated levels.
 #include "vitrine/mesh_readers.h"
 #include "vitrine/pipeline/derive/decimate.h"
 #include "vitrine/pipeline/derive/deviation.h"
 #include "vitrine/pipeline/progress.h"
+#include "vitrine/pipeline/quad/quad_remesh.h"
 
 #include <filesystem>
 #include <string>
@@ -34,6 +41,7 @@ struct DeriveSettings {
     std::vector<LodSpec> lods{{"mid", 0}, {"low", 0}};
     Method method = Method::Decimate;
     DecimateSettings decimate; // targetTriangles is set per LoD
+    quad::QuadRemeshSettings quad; // Method::Quad; targetFaces is set per LoD
     DeviationSettings deviation;
     double colourRangeMm = 0;  // deviation colour map range; <= 0: sigmaClamp * sigma of each LoD
     double sigmaClamp = 2.0;
@@ -43,7 +51,10 @@ struct LodResult {
     LodSpec spec;             // triangles = the budget actually used
     std::string budgetSource; // "explicit", "recommendation", "fraction"
     master::TriMesh mesh;
-    DecimateReport decimate;
+    DecimateReport decimate;  // Method::Decimate (reachedBudget is also set by Method::Quad)
+    quad::QuadMesh quads;     // Method::Quad: the quad-dominant mesh (mesh is its triangulation)
+    quad::QuadRemeshReport quad;
+    size_t targetFaces = 0;   // Method::Quad: the face budget
     DeviationReport deviation;
     double colourRangeMm = 0;
 };

@@ -19,7 +19,8 @@
 //      neighbours by angle about its normal (so each output edge has exactly two sides, consistently
 //      oriented with the input's normals). Faces of 3 and 4 vertices are kept; longer cycles are holes
 //      and are triangulated by shortest diagonals when the input is closed there, else left open
-//      (the input's boundary). Output vertices are projected onto the input surface (closest point).
+//      (the input's boundary). A vertex where two fans touch (left by a cycle that visited it twice) is
+//      duplicated, so every vertex is manifold. Output vertices are projected onto the input surface.
 //   5. The target edge length h comes from the face budget (area ~ N * h^2); when the face count
 //      misses the budget by more than budgetTolerance, h is rescaled once and steps 3-4 rerun.
 // Units: millimetres in and out. Bad input (no faces, an index out of range, non-finite coordinates,
@@ -68,15 +69,17 @@ struct QuadRemeshReport {
     size_t polygonsSplit = 0;        // faces of 5+ vertices triangulated (holes filled)
     size_t holesLeftOpen = 0;        // long cycles along the input's boundary, left open
     size_t removedVertices = 0;      // dangling / valence-2 vertices removed during extraction
+    size_t pinchedVertices = 0;      // vertices where two fans touched, duplicated (one copy per extra fan)
     double seconds = 0, hierarchySeconds = 0, orientationSeconds = 0, positionSeconds = 0, extractionSeconds = 0;
 };
 
 Result<QuadMesh> quadRemesh(const master::TriMesh& input, const QuadRemeshSettings& settings, QuadRemeshReport* report = nullptr,
                             const ProgressFn& progress = {});
 
-// Triangulates a quad-dominant mesh for glTF: each quad is split along its shorter diagonal unless
-// that diagonal is already an edge of the mesh (which would make a non-manifold edge), then along the
-// other. Triangles are copied. Colours follow the vertices.
+// Triangulates a quad-dominant mesh for glTF, adaptively: each quad is split along the diagonal whose
+// two triangles both face the quad's normal (the cross product of its diagonals), the shorter one when
+// both or neither do, but never along a diagonal that is already an edge of the mesh (which would make
+// a non-manifold edge). Triangles are copied. Colours follow the vertices.
 master::TriMesh triangulate(const QuadMesh& mesh);
 
 } // namespace vitrine::pipeline::quad

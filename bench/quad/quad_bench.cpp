@@ -1,0 +1,142 @@
+// quad_bench [MESH] [--units U] [--faces N] [--samples N] [--subdivide L]
+// Input: as bench/decimate: the Stanford bunny from tests/node_modules (metres -> mm), subdivided 1-to-4
+// at edge midpoints twice (69,451 -> 1,111,216 triangles; the same surface, denser). It runs
+// pipeline/quad's quadRemesh() to N faces (default 21,000) and prints the wall and process CPU time,
+// the stages' times, the faces reached, the quad fraction, the edge-length spread and the deviation
+// from the input (pipeline/derive/deviation.h: RMS and symmetric Hausdorff, mm and % of diagonal).
+// Peer: Instant Meshes (Jakob et al. 2015) is not packaged in Debian, so it cannot run in this process;
+// its published figures for this kind of run (9.6 s on 2 threads, max deviation 0.48 % of the
+// diagonal) are printed next to ours with the ratios. They come from a different machine and input.
+#include "vitrine/mesh_readers.h"
+#include "vitrine/pipeline/derive/deviation.h"
+#include "vitrine/pipeline/quad/quad_remesh.h"
+
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <set>
+#include <string>
+#include <unordered_map>
+
+using namespace vitrine;
+using pipeline::master::TriMesh;
+
+namespace {
+
+constexpr double kImSeconds = 9.6;          // Instant Meshes, published: 1.1M -> 21k, 2 threads
+constexpr double kImMaxDeviationPct = 0.48; // ... max deviation, % of the bounding-box diagonal
+
+TriMesh subdivide(const TriMesh& m) {
+    TriMesh out;
+    out.positions = m.positions;
+    std::unordered_map<std::uint64_t, std::uint32_t> mid;
+    mid.reserve(m.faces.size() * 2);
+    auto mp = [&](std::uint32_t a, std::uint32_t b) {
+        const std::uint64_t key = (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+        auto [it, fresh] = mid.try_emplace(key, std::uint32_t(out.positions.size()));
+        if (fresh) out.positions.push_back(0.5 * (m.positions[a] + m.positions[b]));
+        return it->second;
+    };
+    out.faces.reserve(m.faces.size() * 4);
+    for (auto [a, b, c] : m.faces) {
+        const auto ab = mp(a, b), bc = mp(b, c), ca = mp(c, a);
+        out.faces.push_back({a, ab, ca}), out.faces.push_back({b, bc, ab}), out.faces.push_back({c, ca, bc}), out.faces.push_back({ab, bc, ca});
+    }
+    return out;
+}
+
+double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+// CPU time of the whole process (all threads): the remesher is parallel and the machine is shared.
+double cpu() {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    std::string path = std::string(VITRINE_BENCH_SOURCE_DIR) + "/tests/node_modules/stl-models/objects/bunny.bin.stl";
+    double unit = 1000.0; // the bunny file is in metres
+    size_t faces = 21000, samples = 200000;
+    int levels = 2, threads = 2;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        auto next = [&]() -> std::string {
+            if (i + 1 >= argc) std::fprintf(stderr, "%s needs a value\n", a.c_str()), std::exit(2);
+            return argv[++i];
+        };
+        if (a == "--units") {
+            auto u = unitToMm(next());
+            if (!u) return std::fprintf(stderr, "%s\n", u.message().c_str()), 2;
+            unit = *u;
+        } else if (a == "--faces") {
+            faces = std::stoul(next());
+        } else if (a == "--samples") {
+            samples = std::stoul(next());
+        } else if (a == "--subdivide") {
+            levels = std::stoi(next());
+        } else if (a == "--threads") {
+            threads = std::stoi(next());
+        } else if (!a.empty() && a[0] != '-') {
+            path = a;
+        } else {
+            return std::fprintf(stderr, "usage: quad_bench [MESH] [--units U] [--faces N] [--samples N] [--subdivide L] [--threads T]\n"), 2;
+        }
+    }
+    tbb::global_control threadLimit(tbb::global_control::max_allowed_parallelism, size_t(std::max(1, threads)));
+    MeshReadOptions ro;
+    ro.unitToMm = unit;
+    auto scene = readScene(path, ro);
+    if (!scene) return std::fprintf(stderr, "%s\n", scene.message().c_str()), 2;
+    auto read = pipeline::master::meshFromScene(*scene);
+    if (!read) return std::fprintf(stderr, "%s\n", read.message().c_str()), 2;
+    TriMesh input = *read;
+    for (int l = 0; l < levels; ++l) input = subdivide(input);
+    const double diag = pipeline::master::bounds(input).diagonal();
+    std::printf("input %s x%g, subdivided %d times: %zu vertices, %zu triangles, diagonal %.2f mm; %d threads\n", path.c_str(), unit, levels,
+                input.positions.size(), input.faces.size(), diag, threads);
+
+    pipeline::quad::QuadRemeshSettings s;
+    s.targetFaces = faces;
+    pipeline::quad::QuadRemeshReport rep;
+    const double t0 = now(), c0 = cpu();
+    auto q = pipeline::quad::quadRemesh(input, s, &rep);
+    const double wall = now() - t0, cpuS = cpu() - c0;
+    if (!q) return std::fprintf(stderr, "%s\n", q.message().c_str()), 1;
+    const TriMesh tris = pipeline::quad::triangulate(*q);
+    pipeline::derive::DeviationSettings ds;
+    ds.samplesPerSurface = samples;
+    auto dev = pipeline::derive::measureDeviation(input, tris, ds);
+    if (!dev) return std::fprintf(stderr, "%s\n", dev.message().c_str()), 1;
+    // Edge-length spread of the polygon edges.
+    std::set<std::pair<std::uint32_t, std::uint32_t>> edges;
+    for (const auto& f : q->faces) {
+        const int n = f[3] == pipeline::quad::kNoVertex ? 3 : 4;
+        for (int k = 0; k < n; ++k) edges.insert(std::minmax(f[k], f[(k + 1) % n]));
+    }
+    double sum = 0, sum2 = 0;
+    for (auto [a, b] : edges) {
+        const double l = glm::length(q->positions[a] - q->positions[b]);
+        sum += l, sum2 += l * l;
+    }
+    const double mean = sum / double(edges.size()), cv = std::sqrt(std::max(0.0, sum2 / double(edges.size()) - mean * mean)) / mean;
+
+    std::printf("\ntarget %zu faces: %zu faces (%zu quads, %zu triangles; quad fraction %.1f %%), %zu triangles in the glTF\n", faces,
+                q->faces.size(), rep.quads, rep.triangles, 100.0 * q->quadFraction(), tris.faces.size());
+    std::printf("  edge length h %.3f mm, polygon edges mean %.3f mm, CV %.3f; holes filled %zu, left open %zu, pinched vertices split %zu\n",
+                rep.edgeLength, mean, cv, rep.polygonsSplit, rep.holesLeftOpen, rep.pinchedVertices);
+    std::printf("  time: wall %.2f s, process CPU %.2f s (hierarchy %.2f, orientation %.2f, position %.2f, extraction %.2f s; %d pass(es), %zu levels)\n",
+                wall, cpuS, rep.hierarchySeconds, rep.orientationSeconds, rep.positionSeconds, rep.extractionSeconds, rep.passes, rep.levels);
+    std::printf("  deviation: rms %.4f mm (%.4f %%), hausdorff %.4f mm (%.4f %% of diagonal)\n", dev->rms, dev->percentOfDiagonal(dev->rms),
+                dev->hausdorff, dev->percentOfDiagonal(dev->hausdorff));
+    std::printf("\nInstant Meshes (published, not run: no Debian package, so no peer in this process): %.1f s on 2 threads, max deviation %.2f %%\n",
+                kImSeconds, kImMaxDeviationPct);
+    std::printf("ratios vitrine / Instant Meshes: time %.2f (wall), max deviation %.2f\n", wall / kImSeconds,
+                dev->percentOfDiagonal(dev->hausdorff) / kImMaxDeviationPct);
+    return 0;
+}

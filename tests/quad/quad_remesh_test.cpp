@@ -1,0 +1,159 @@
+// Quad-dominant remeshing (pipeline/quad/quad_remesh.h) on generated shapes and the bunny: quad
+// fraction, edge-length regularity, manifoldness, watertightness, orientation, deviation and budget.
+#include "quad_fixtures.h"
+#include "vitrine/pipeline/master/repair.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+namespace vitrine::test {
+namespace {
+
+using pipeline::quad::quadRemesh;
+using pipeline::quad::QuadRemeshReport;
+using pipeline::quad::QuadRemeshSettings;
+using pipeline::quad::triangulate;
+
+struct Figures {
+    QuadMesh quads;
+    TriMesh tris;
+    QuadRemeshReport report;
+    Topology topo;
+    double cv = 0, meanEdge = 0, hausdorffPercent = 0;
+    size_t flipped = 0;
+};
+
+Figures remesh(const TriMesh& input, size_t faces, const char* name) {
+    Figures f;
+    QuadRemeshSettings s;
+    s.targetFaces = faces;
+    auto r = quadRemesh(input, s, &f.report);
+    EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.message());
+    if (!r) return f;
+    f.quads = std::move(*r);
+    f.tris = triangulate(f.quads);
+    f.topo = topology(f.tris);
+    f.cv = edgeLengthCv(f.quads, &f.meanEdge);
+    pipeline::derive::DeviationSettings ds;
+    ds.samplesPerSurface = 50000;
+    auto dev = pipeline::derive::measureDeviation(input, f.tris, ds);
+    EXPECT_TRUE(dev.ok());
+    if (dev) f.hausdorffPercent = dev->percentOfDiagonal(dev->hausdorff);
+    f.flipped = flippedFaces(input, f.tris);
+    std::printf("%s: %zu faces (target %zu), %.1f %% quads, h %.3f mm, mean edge %.3f mm, CV %.3f, hausdorff %.3f %% of diagonal, "
+                "boundary edges %zu, non-manifold edges %zu vertices %zu, flipped %zu, euler %ld, holes split %zu open %zu, %.2f s\n",
+                name, f.quads.faces.size(), faces, 100 * f.quads.quadFraction(), f.report.edgeLength, f.meanEdge, f.cv, f.hausdorffPercent,
+                f.topo.boundaryEdges, f.topo.nonManifoldEdges, f.topo.nonManifoldVertices, f.flipped, euler(f.quads), f.report.polygonsSplit,
+                f.report.holesLeftOpen, f.report.seconds);
+    return f;
+}
+
+void expectClosedManifold(const Figures& f) {
+    EXPECT_EQ(f.topo.boundaryEdges, 0u);
+    EXPECT_EQ(f.topo.nonManifoldEdges, 0u);
+    EXPECT_EQ(f.topo.nonManifoldVertices, 0u);
+    EXPECT_EQ(f.topo.duplicateFaces, 0u);
+    EXPECT_EQ(f.topo.degenerateFaces, 0u);
+}
+
+TEST(QuadRemesh, sphereIsQuadDominantWatertightAndClose) {
+    const TriMesh sphere = icosphere(50.0, 5); // 20480 triangles
+    const Figures f = remesh(sphere, 2000, "sphere");
+    EXPECT_GE(f.quads.quadFraction(), 0.90);
+    EXPECT_NEAR(double(f.quads.faces.size()), 2000.0, 400.0);
+    EXPECT_LT(f.cv, 0.25);
+    expectClosedManifold(f);
+    EXPECT_EQ(euler(f.quads), 2);
+    EXPECT_EQ(f.flipped, 0u);
+    EXPECT_LT(f.hausdorffPercent, 0.48);
+}
+
+TEST(QuadRemesh, cubeQuadsFollowTheEdges) {
+    const TriMesh cube = gridCube(100.0, 20); // 4800 triangles
+    const Figures f = remesh(cube, 600, "cube");
+    EXPECT_GE(f.quads.quadFraction(), 0.90);
+    EXPECT_NEAR(double(f.quads.faces.size()), 600.0, 120.0);
+    expectClosedManifold(f);
+    EXPECT_EQ(euler(f.quads), 2);
+    EXPECT_EQ(f.flipped, 0u);
+    // Polygon edges parallel to an axis (the cube's edge directions) within 5 degrees.
+    size_t aligned = 0;
+    const auto edges = polygonEdges(f.quads);
+    for (auto [a, b] : edges) {
+        const glm::dvec3 d = glm::normalize(f.quads.positions[b] - f.quads.positions[a]);
+        aligned += std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)}) > std::cos(5.0 * M_PI / 180);
+    }
+    const double alignedFraction = double(aligned) / double(edges.size());
+    std::printf("cube: %.1f %% of edges within 5 deg of an axis\n", 100 * alignedFraction);
+    EXPECT_GE(alignedFraction, 0.95);
+    EXPECT_LT(f.hausdorffPercent, 0.48);
+}
+
+TEST(QuadRemesh, torusKeepsItsGenus) {
+    const TriMesh t = torus(40.0, 15.0, 160, 64); // 20480 triangles
+    const Figures f = remesh(t, 1500, "torus");
+    EXPECT_GE(f.quads.quadFraction(), 0.90);
+    EXPECT_NEAR(double(f.quads.faces.size()), 1500.0, 300.0);
+    EXPECT_LT(f.cv, 0.25);
+    expectClosedManifold(f);
+    EXPECT_EQ(euler(f.quads), 0);
+    EXPECT_LT(double(f.flipped), 0.001 * double(f.tris.faces.size())); // measured: 1 of 3,300, at a singularity
+    EXPECT_LT(f.hausdorffPercent, 0.48);
+}
+
+// The scanned bunny (tests/derive's copy of assets/bunny/bunny.stl, metres -> mm; 69,451 triangles,
+// open: five holes in its base) to the density of the benchmark, 21k faces (Instant Meshes' published
+// run on this model reached a maximum deviation of 0.48 % of the diagonal). The holes stay holes.
+TEST(QuadRemesh, bunnyIsQuadDominantAndClose) {
+    TriMesh bunny = loadBunny();
+    ASSERT_FALSE(bunny.faces.empty());
+    for (auto& p : bunny.positions) p *= 1000.0; // the file is in metres
+    const size_t inputHoles = pipeline::master::boundaryLoops(bunny).size();
+    const Figures f = remesh(bunny, 21000, "bunny");
+    EXPECT_GE(f.quads.quadFraction(), 0.90);
+    EXPECT_NEAR(double(f.quads.faces.size()), 21000.0, 4200.0);
+    EXPECT_LT(f.cv, 0.2);
+    EXPECT_EQ(f.topo.nonManifoldEdges, 0u);
+    EXPECT_EQ(f.topo.nonManifoldVertices, 0u);
+    EXPECT_EQ(f.topo.duplicateFaces, 0u);
+    EXPECT_EQ(pipeline::master::boundaryLoops(f.tris).size(), inputHoles);
+    EXPECT_LT(double(f.flipped), 0.001 * double(f.tris.faces.size()));
+    EXPECT_LT(f.hausdorffPercent, 0.48);
+}
+
+// An open height field: the boundary is kept (aligned with the field and lattice lines on it), not
+// closed, and its length stays within 2 % of the input's.
+TEST(QuadRemesh, openSurfaceKeepsItsBoundary) {
+    const TriMesh grid = wavyGrid(100.0, 60.0, 100, 4.0); // 20000 triangles
+    const Topology in = topology(grid);
+    const Figures f = remesh(grid, 600, "open grid");
+    EXPECT_GE(f.quads.quadFraction(), 0.90);
+    EXPECT_NEAR(double(f.quads.faces.size()), 600.0, 120.0);
+    EXPECT_EQ(f.topo.nonManifoldEdges, 0u);
+    EXPECT_EQ(f.topo.nonManifoldVertices, 0u);
+    EXPECT_GT(f.topo.boundaryEdges, 0u);
+    EXPECT_NEAR(f.topo.boundaryLength, in.boundaryLength, 0.02 * in.boundaryLength);
+    EXPECT_EQ(euler(f.quads), 1); // a disc
+    EXPECT_EQ(f.flipped, 0u);
+    EXPECT_LT(f.hausdorffPercent, 0.48);
+}
+
+TEST(QuadRemesh, rejectsBadInput) {
+    QuadRemeshSettings s;
+    s.targetFaces = 100;
+    EXPECT_FALSE(quadRemesh(TriMesh{}, s).ok());
+    TriMesh m = icosphere(10.0, 1);
+    m.faces[3][1] = 999;
+    auto r = quadRemesh(m, s);
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.message().find("out of range"), std::string::npos);
+    m = icosphere(10.0, 1);
+    m.positions[2].y = std::nan("");
+    EXPECT_FALSE(quadRemesh(m, s).ok());
+    s.targetFaces = 2;
+    EXPECT_FALSE(quadRemesh(icosphere(10.0, 1), s).ok());
+}
+
+} // namespace
+} // namespace vitrine::test
