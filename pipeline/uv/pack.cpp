@@ -4,7 +4,8 @@
 //   Placement: the "Tetris" horizon packer of Lévy et al. 2002 §5. The atlas is a grid of cells of
 //   ct = max(1, size / 1024) texels (exact texels up to 1024^2; coarser cells keep 8k atlases fast and
 //   only ever over-estimate coverage). Each chart is rasterised conservatively into per-column
-//   [bottom, top] cell ranges (every cell the chart touches, with a 1e-3 texel margin) and dilated by
+//   [bottom, top] cell ranges (every cell its boundary touches, with a 1e-3 texel margin: a column's
+//   extent is reached on the boundary) and dilated by
 //   d = ceil(ceil(padding / ct) / 2) cells, so that two placed charts are at least padding texels apart.
 //   Charts go in by decreasing height; for each of the four 90-degree rotations and every column x the
 //   chart drops onto the horizon; the position with the lowest resulting top, then the least wasted
@@ -16,6 +17,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 
 namespace vitrine::pipeline::uv::detail {
 
@@ -48,7 +50,21 @@ struct Footprint {
     std::vector<int> bottom, top; // per column, dilated; bottom > top: empty column
 };
 
-Footprint footprint(const Chart& c, int r, double s, int ct, int d) {
+using Edges = std::vector<std::array<std::uint32_t, 2>>;
+
+// A chart's boundary edges (used by one of its triangles): within any column slab, the chart's y extent
+// is reached on its boundary, so the horizon profile needs only these.
+Edges boundaryEdges(const Chart& c) {
+    std::map<std::pair<std::uint32_t, std::uint32_t>, int> use;
+    for (const auto& L : c.local)
+        for (int k = 0; k < 3; ++k) ++use[std::minmax(L[k], L[(k + 1) % 3])];
+    Edges e;
+    for (const auto& [k, n] : use)
+        if (n == 1) e.push_back({k.first, k.second});
+    return e;
+}
+
+Footprint footprint(const Chart& c, const Edges& boundary, int r, double s, int ct, int d) {
     Footprint f;
     glm::dvec2 lo(1e300), hi(-1e300);
     std::vector<glm::dvec2> q(c.uv.size());
@@ -58,31 +74,25 @@ Footprint footprint(const Chart& c, int r, double s, int ct, int d) {
     const double eps = 1e-3;
     const int w = int(std::floor((hi.x - lo.x + d * ct + eps) / ct)) + 1;
     std::vector<int> bot(w, std::numeric_limits<int>::max()), top(w, std::numeric_limits<int>::min());
-    for (const auto& L : c.local) {
-        const glm::dvec2 v[3] = {q[L[0]], q[L[1]], q[L[2]]};
-        const double x0 = std::min({v[0].x, v[1].x, v[2].x}) - eps, x1 = std::max({v[0].x, v[1].x, v[2].x}) + eps;
+    for (const auto& E : boundary) {
+        const glm::dvec2 a = q[E[0]], b = q[E[1]];
+        const double x0 = std::min(a.x, b.x) - eps, x1 = std::max(a.x, b.x) + eps;
         for (int col = std::max(0, int(std::floor(x0 / ct))); col <= std::min(w - 1, int(std::floor(x1 / ct))); ++col) {
             const double sa = col * ct - eps, sb = (col + 1) * ct + eps;
-            double ymin = 1e300, ymax = -1e300;
-            for (int e = 0; e < 3; ++e) {
-                const glm::dvec2 a = v[e], b = v[(e + 1) % 3];
-                // Clip segment ab to the slab sa <= x <= sb.
-                double t0 = 0, t1 = 1;
-                const double dx = b.x - a.x;
-                if (std::abs(dx) < 1e-300) {
-                    if (a.x < sa || a.x > sb) continue;
-                } else {
-                    double ta = (sa - a.x) / dx, tb = (sb - a.x) / dx;
-                    if (ta > tb) std::swap(ta, tb);
-                    t0 = std::max(t0, ta), t1 = std::min(t1, tb);
-                    if (t0 > t1) continue;
-                }
-                const double ya = a.y + (b.y - a.y) * t0, yb = a.y + (b.y - a.y) * t1;
-                ymin = std::min({ymin, ya, yb}), ymax = std::max({ymax, ya, yb});
+            // Clip segment ab to the slab sa <= x <= sb.
+            double t0 = 0, t1 = 1;
+            const double dx = b.x - a.x;
+            if (std::abs(dx) < 1e-300) {
+                if (a.x < sa || a.x > sb) continue;
+            } else {
+                double ta = (sa - a.x) / dx, tb = (sb - a.x) / dx;
+                if (ta > tb) std::swap(ta, tb);
+                t0 = std::max(t0, ta), t1 = std::min(t1, tb);
+                if (t0 > t1) continue;
             }
-            if (ymin > ymax) continue;
-            bot[col] = std::min(bot[col], int(std::floor((ymin - eps) / ct)));
-            top[col] = std::max(top[col], int(std::floor((ymax + eps) / ct)));
+            const double ya = a.y + (b.y - a.y) * t0, yb = a.y + (b.y - a.y) * t1;
+            bot[col] = std::min(bot[col], int(std::floor((std::min(ya, yb) - eps) / ct)));
+            top[col] = std::max(top[col], int(std::floor((std::max(ya, yb) + eps) / ct)));
         }
     }
     f.width = w + d;
@@ -104,8 +114,8 @@ struct Placement {
 };
 
 // Packs at scale s into a strip `grid` cells wide; returns the used height in cells.
-int packStrip(const std::vector<Chart>& charts, const std::vector<size_t>& order, double s, int grid, int ct, int d,
-              std::vector<Placement>& out) {
+int packStrip(const std::vector<Chart>& charts, const std::vector<Edges>& boundary, const std::vector<size_t>& order, double s, int grid,
+              int ct, int d, std::vector<Placement>& out) {
     std::vector<int> sky(grid, 0);
     out.assign(charts.size(), {});
     int used = 0;
@@ -113,7 +123,7 @@ int packStrip(const std::vector<Chart>& charts, const std::vector<size_t>& order
         long long bestTop = std::numeric_limits<long long>::max(), bestWaste = 0;
         Placement best;
         for (int r = 0; r < 4; ++r) {
-            const Footprint f = footprint(charts[ci], r, s, ct, d);
+            const Footprint f = footprint(charts[ci], boundary[ci], r, s, ct, d);
             if (f.width > grid) continue;
             for (int x = 0; x + f.width <= grid; ++x) {
                 int y = 0;
@@ -128,7 +138,7 @@ int packStrip(const std::vector<Chart>& charts, const std::vector<size_t>& order
             }
         }
         if (bestTop == std::numeric_limits<long long>::max()) return std::numeric_limits<int>::max(); // wider than the atlas
-        const Footprint f = footprint(charts[ci], best.rotation, s, ct, d);
+        const Footprint f = footprint(charts[ci], boundary[ci], best.rotation, s, ct, d);
         for (int c = 0; c < f.width; ++c)
             if (f.bottom[c] <= f.top[c]) sky[best.x + c] = std::max(sky[best.x + c], best.y + f.top[c] + 1);
         used = std::max(used, int(bestTop));
@@ -192,11 +202,13 @@ Packed packToSize(const std::vector<Chart>& charts, int size, int paddingPx, boo
     for (size_t i = 0; i < order.size(); ++i) order[i] = i;
     std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return height[a] > height[b]; });
 
+    std::vector<Edges> boundary;
+    for (const auto& c : charts) boundary.push_back(boundaryEdges(c));
     // 1. Horizon packer: the largest scale it fits (secant steps, then bisection to 1 %).
     double s = std::sqrt(0.6 * double(size) * size / area), lo = 0, hi = 0;
     std::vector<Placement> place, horizon;
     for (int iter = 0; iter < 40; ++iter) {
-        const int used = packStrip(charts, order, s, g.grid, g.ct, g.d, place);
+        const int used = packStrip(charts, boundary, order, s, g.grid, g.ct, g.d, place);
         if (used <= g.grid) {
             lo = s, horizon = place;
         } else {
