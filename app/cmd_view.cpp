@@ -30,7 +30,8 @@ holds the bytes of `vitrine render --format png8`.
   --auto-lod-frames K     ... for K frames in a row (default 30)
   --test-script STEPS     with --frames, comma-separated: resize, minimise (the window), drag (a 100 px
                           left drag), wheel (two notches at the centre), dblclick (frame the
-                          centre's surface point); see viewer.h
+                          centre's surface point), twist (two synthetic touches turn 30 deg);
+                          see viewer.h
   --kiosk-idle S[,H]      kiosk: turntable after S s idle (default 20), home after H s (default 4.5 S)
   --units mm|cm|m|in      units of a PLY/OBJ/STL model (default mm)
   --size WxH              window size (default 1280x960)
@@ -113,8 +114,8 @@ int run(std::span<const std::string> args) {
     if (auto t = a.get("--test-script")) {
         if (o.frames == 0) return fail("--test-script needs --frames N");
         for (const auto& step : split(*t, ','))
-            if (step != "resize" && step != "minimise" && step != "drag" && step != "wheel" && step != "dblclick")
-                return fail("--test-script: unknown step '" + step + "' (resize, minimise, drag, wheel, dblclick)");
+            if (step != "resize" && step != "minimise" && step != "drag" && step != "wheel" && step != "dblclick" && step != "twist")
+                return fail("--test-script: unknown step '" + step + "' (resize, minimise, drag, wheel, dblclick, twist)");
         o.testScript = *t;
     }
     if (auto k = a.get("--kiosk-idle")) {
@@ -139,6 +140,8 @@ int run(std::span<const std::string> args) {
                 r.swapchainCreations, r.minimisedFrames, r.meanGpuMs, r.meanCpuMs, render::lodName(r.finalLod), r.touchNote.c_str());
     std::printf("camera orbit:%.6f,%.6f,%.6f target %.6f,%.6f,%.6f mm\n", r.azimuthDeg, r.elevationDeg, r.distanceMm, r.targetMm.x,
                 r.targetMm.y, r.targetMm.z);
+    if (r.customLight)
+        std::printf("light directional:%.6f,%.6f,%.6f\n", r.lightDirection.x, r.lightDirection.y, r.lightDirection.z);
     if (!o.screenshot.empty()) std::printf("screenshot %s\n", o.screenshot.string().c_str());
     if (r.validationMessages > 0) {
         std::fprintf(stderr, "vitrine view: the Vulkan validation layer reported %d message(s)\n", r.validationMessages);

@@ -186,7 +186,8 @@ void UiPanel::build(PanelState& s, const glm::mat3& camToWorld) {
             if (s.customLight) {
                 lightSphere(s.lightDirection, camToWorld, 120.0f * scale);
                 ImGui::SliderFloat("illuminance (lux)", &s.lux, 0.0f, 50.0f, "%.2f");
-                ImGui::SliderFloat("colour temperature (K)", &s.kelvin, 1000.0f, 20000.0f, "%.0f K");
+                ImGui::Checkbox("colour temperature", &s.useKelvin);
+                if (s.useKelvin) ImGui::SliderFloat("(K)", &s.kelvin, 1000.0f, 20000.0f, "%.0f K");
             } else {
                 ImGui::TextWrapped("default: pi lux from the camera's upper left (or the file's lights)");
             }

@@ -295,7 +295,7 @@ glm::vec3 Viewer::defaultKeyDirection() const {
 RenderSettings Viewer::frameSettings() const {
     RenderSettings s = rendererSettings();
     if (m_panel.customLight) {
-        const auto rgb = colour::cctToLinearSrgb(m_panel.kelvin);
+        const auto rgb = m_panel.useKelvin ? colour::cctToLinearSrgb(m_panel.kelvin) : colour::Vec3{1.0, 1.0, 1.0};
         s.lights.back() = {m_panel.lightDirection, m_panel.lux, glm::vec3(float(rgb[0]), float(rgb[1]), float(rgb[2]))};
     }
     s.exposureStops = m_panel.exposureStops;
@@ -442,6 +442,17 @@ void Viewer::scriptStep() {
             m_gestures.mouseButton(MouseButton::Left, false, c + glm::vec2(100.0f, 0.0f), t + 0.45);
         }
         if (m_o.testScript.find("wheel") != std::string::npos) m_gestures.wheel(2.0f, c, t + 0.5);
+        if (m_o.testScript.find("twist") != std::string::npos) { // two fingers turning 30 deg counter-clockwise
+            auto at = [&](float deg) {
+                const float r = glm::radians(deg);
+                const glm::vec2 e{60.0f * std::cos(r), -60.0f * std::sin(r)};
+                return std::array<glm::vec2, 2>{c - e, c + e};
+            };
+            for (int f = 0; f < 2; ++f) m_gestures.touch({f + 1, TouchPhase::Down, at(0.0f)[size_t(f)], t});
+            for (int i = 1; i <= 6; ++i)
+                for (int f = 0; f < 2; ++f) m_gestures.touch({f + 1, TouchPhase::Move, at(5.0f * float(i))[size_t(f)], t + 0.05 * i});
+            for (int f = 0; f < 2; ++f) m_gestures.touch({f + 1, TouchPhase::Up, at(30.0f)[size_t(f)], t + 0.6});
+        }
         if (m_o.testScript.find("dblclick") != std::string::npos)
             for (double dt : {0.6, 0.7}) {
                 m_gestures.mouseButton(MouseButton::Left, true, c, t + dt);
@@ -658,6 +669,8 @@ Result<ViewerReport> Viewer::run() {
     m_report.elevationDeg = m_orbit->elevationDeg();
     m_report.distanceMm = m_orbit->distanceMm();
     m_report.targetMm = m_orbit->targetMm();
+    m_report.customLight = m_panel.customLight;
+    m_report.lightDirection = m_panel.lightDirection;
     m_ui.reset();
     m_renderer.reset();
     for (auto& f : m_frameRes) f.reset();

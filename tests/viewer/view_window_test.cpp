@@ -6,6 +6,7 @@
 
 #include "vitrine/image.h"
 
+#include <glm/glm.hpp>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -82,6 +83,8 @@ TEST(ViewerWindow, swapchainScreenshotMatchesOffscreenRender) {
     const CliRun v = view(q(kBox) + " --size 320x240 --no-ui --frames 4 --screenshot " + q(dir / "view.png"));
     ASSERT_EQ(v.code, 0) << v.output;
     EXPECT_NE(v.output.find("viewed 4 frames"), std::string::npos) << v.output;
+    // Xvfb has XInput 2.2 but no touch device: the viewer says it runs on the mouse alone.
+    EXPECT_NE(v.output.find("touch: XInput 2.2 present but no touch device: mouse only"), std::string::npos) << v.output;
     const CliRun r = render(q(kBox) + " --size 320x240 --out " + q(dir / "render.png"));
     ASSERT_EQ(r.code, 0) << r.output;
     expectSameImage(dir / "view.png", dir / "render.png");
@@ -307,4 +310,30 @@ TEST(ViewerWindow, doubleClickFramesTheSurfacePointUnderTheCursor) {
     EXPECT_NEAR(x, 0.0, mmPerPx);
     EXPECT_NEAR(y, 500.0 * std::tan(15.0 * M_PI / 180.0), mmPerPx);
     EXPECT_NEAR(orbitIn(v.output).dist, 0.5 * h.dist, 0.005 * h.dist);
+}
+
+TEST(ViewerWindow, twoFingerTwistTurnsTheKeyLightAboutTheVertical) {
+    REQUIRE_X();
+    const fs::path dir = test::scratchDir("viewer_twist");
+    const CliRun v = view(q(kBox) + " --size 240x180 --no-ui --frames 3 --test-script twist --screenshot " + q(dir / "view.png"));
+    ASSERT_EQ(v.code, 0) << v.output;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(v.output, m, std::regex(R"(light directional:(-?[0-9.]+),(-?[0-9.]+),(-?[0-9.]+))"))) << v.output;
+    const glm::vec3 got(std::stof(m[1]), std::stof(m[2]), std::stof(m[3]));
+    // The default key light at the home view (orbit 0,15): camera-space (0.5, -0.6, -1) (render_settings.h),
+    // turned 30 degrees counter-clockwise about +Y by the twist.
+    const float el = glm::radians(15.0f);
+    const glm::vec3 back(0.0f, std::sin(el), std::cos(el)), right(1, 0, 0), up = glm::cross(back, right);
+    const glm::vec3 k = glm::normalize(glm::vec3(0.5f, -0.6f, -1.0f));
+    const glm::vec3 key = right * k.x + up * k.y + back * k.z;
+    const float a = glm::radians(30.0f);
+    const glm::vec3 want(key.x * std::cos(a) + key.z * std::sin(a), key.y, -key.x * std::sin(a) + key.z * std::cos(a));
+    EXPECT_NEAR(got.x, want.x, 1e-3f);
+    EXPECT_NEAR(got.y, want.y, 1e-3f);
+    EXPECT_NEAR(got.z, want.z, 1e-3f);
+    // The frame is what `vitrine render` draws with that light (and the default's dim uniform sky).
+    const CliRun r = render(q(kBox) + " --size 240x180 --env uniform:0.25,0.25,0.25 --light directional:" + std::string(m[1]) + "," +
+                            std::string(m[2]) + "," + std::string(m[3]) + ":3.14159265 --out " + q(dir / "render.png"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    expectSameImage(dir / "view.png", dir / "render.png");
 }

@@ -24,7 +24,8 @@ struct PanelState {
     bool customLight = false;
     glm::vec3 lightDirection{0.3f, -0.6f, -0.7f}; // world, the direction the light travels
     float lux = 3.14159265f;
-    float kelvin = 6500.0f;                        // colour via vitrine::colour::cctToLinearSrgb
+    bool useKelvin = false;                        // white (1,1,1) unless a colour temperature is chosen
+    float kelvin = 5000.0f;                        // colour via vitrine::colour::cctToLinearSrgb
     // Environment (the map is fixed at load; intensity and rotation apply at once).
     float envIntensity = 1.0f;
     float envRotationDeg = 0.0f;

@@ -48,7 +48,8 @@ struct ViewerOptions {
     // frames/2), "minimise" (iconify at frames/4 + 1 for 3 frames, then restore), "drag" (at frame 1,
     // synthetic mouse events: a left drag of 100 px to the right that rests 0.4 s before the
     // release, so no fling), "wheel" (at frame 1, two wheel notches at the window's centre) and
-    // "dblclick" (at frame 1, a double click at the centre: frames the surface point there). With a
+    // "dblclick" (at frame 1, a double click at the centre: frames the surface point there) and
+    // "twist" (at frame 1, synthetic touches: two fingers turn 30 deg counter-clockwise). With a
     // script the animation clock advances 0.1 s per frame, whatever the real frame time.
     std::string testScript;
     double autoLodMs = 50.0;          // 0 turns the automatic LoD switch off
@@ -73,6 +74,8 @@ struct ViewerReport {
     // The orbit camera of the last frame (the CameraSpec conventions; distance and target in mm).
     float azimuthDeg = 0.0f, elevationDeg = 0.0f, distanceMm = 0.0f;
     glm::vec3 targetMm{0.0f};
+    bool customLight = false;        // a twist or the panel replaced the default key light
+    glm::vec3 lightDirection{0.0f};  // ... travelling along this world direction (pi lux, white unless chosen)
 };
 
 // Errors (with the file or the problem named): the model cannot be read, no display, no Vulkan
