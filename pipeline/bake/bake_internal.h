@@ -27,8 +27,9 @@ struct TexelHit {
     std::int32_t tri = -1;
     float b1 = 0, b2 = 0;
 };
+// overlaps (optional): centres strictly inside a second triangle (UV overlaps; shared edges do not count).
 std::vector<TexelHit> rasterise(const std::vector<glm::vec2>& uv, const std::vector<std::uint32_t>& indices,
-                                int res);
+                                int res, std::size_t* overlaps = nullptr);
 
 // rays.cpp: Embree 3 queries against the master (the only file that includes Embree).
 struct RayHit {

@@ -68,7 +68,8 @@ Level0 bakeLevel0(const master::TriMesh& master, const MasterRays& rays, const a
     const float dmax = float(s.maxDistanceRel * diag);
     const float aoDist = float(s.occlusionDistanceRel * diag);
     const double ambiguity = s.ambiguityRel * dmax;
-    const std::vector<TexelHit> raster = rasterise(d.uv0, d.indices, res);
+    std::size_t overlaps = 0;
+    const std::vector<TexelHit> raster = rasterise(d.uv0, d.indices, res, &overlaps);
     const std::vector<glm::dvec3> mn = masterVertexNormals(master);
     const bool colours = master.hasColors();
     const float alphaSq0 = alphaSqFromGloss(s.material.glossiness);
@@ -231,6 +232,7 @@ Level0 bakeLevel0(const master::TriMesh& master, const MasterRays& rays, const a
     out.report.samples = samples;
     out.report.misses = misses;
     out.report.ambiguous = ambiguous;
+    out.report.uvOverlaps = overlaps;
     out.report.backFacing = backFacing;
     out.report.maxDistanceMm = dmax;
     out.report.maxAbsHeightMm = maxAbsHeight;

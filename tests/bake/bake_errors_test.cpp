@@ -180,3 +180,18 @@ TEST(BakeReport, thinShellAboveTheSurfaceIsAmbiguous) {
     ASSERT_TRUE(t.ok()) << t.message();
     EXPECT_EQ(t->report.ambiguous, 0u);
 }
+
+TEST(BakeReport, overlappingUvTrianglesAreCounted) {
+    Inputs in;
+    auto r = bake::bakeMaps(in.master, in.derived, in.settings);
+    ASSERT_TRUE(r.ok()) << r.message();
+    EXPECT_EQ(r->report.uvOverlaps, 0u) << "shared edges are not overlaps";
+    // Every triangle twice: every centre strictly inside a triangle is claimed again.
+    const auto n = in.derived.indices.size();
+    for (size_t i = 0; i < n; ++i)
+        in.derived.indices.push_back(in.derived.indices[i]);
+    auto d = bake::bakeMaps(in.master, in.derived, in.settings);
+    ASSERT_TRUE(d.ok()) << d.message();
+    EXPECT_GT(d->report.uvOverlaps, d->report.samples * 9 / 10);
+    EXPECT_LE(d->report.uvOverlaps, d->report.samples);
+}

@@ -54,8 +54,10 @@ struct BakeReport {
     std::size_t ambiguous = 0;  // near-equal front and back hits, or a thin shell (a second, opposite-facing
                                 // surface within ambiguityRel * Δmax beyond the hit); the nearer hit is used
     std::size_t backFacing = 0; // the chosen hit's master normal faces away from the derived normal
-    double maxDistanceMm = 0;   // Δmax in mm
-    double maxAbsHeightMm = 0;  // largest |signed distance| found, mm
+    std::size_t uvOverlaps =
+        0;                     // supersample centres strictly inside two UV triangles (the first one is used)
+    double maxDistanceMm = 0;  // Δmax in mm
+    double maxAbsHeightMm = 0; // largest |signed distance| found, mm
     double coveredFraction = 0; // level-0 texels with at least one supersample hitting the master
     double seconds = 0;         // wall time of bakeMaps
 };
