@@ -24,6 +24,7 @@ struct Figures {
     size_t flipped = 0;
 };
 
+// Deviation with 200,000 random samples per surface plus every vertex (as `vitrine derive`).
 Figures remesh(const TriMesh& input, size_t faces, const char* name) {
     Figures f;
     QuadRemeshSettings s;
@@ -36,7 +37,7 @@ Figures remesh(const TriMesh& input, size_t faces, const char* name) {
     f.topo = topology(f.tris);
     f.cv = edgeLengthCv(f.quads, &f.meanEdge);
     pipeline::derive::DeviationSettings ds;
-    ds.samplesPerSurface = 50000;
+    ds.samplesPerSurface = 200000;
     auto dev = pipeline::derive::measureDeviation(input, f.tris, ds);
     EXPECT_TRUE(dev.ok());
     if (dev) f.hausdorffPercent = dev->percentOfDiagonal(dev->hausdorff);
@@ -69,25 +70,33 @@ TEST(QuadRemesh, sphereIsQuadDominantWatertightAndClose) {
     EXPECT_LT(f.hausdorffPercent, 0.48);
 }
 
-TEST(QuadRemesh, cubeQuadsFollowTheEdges) {
-    const TriMesh cube = gridCube(100.0, 20); // 4800 triangles
-    const Figures f = remesh(cube, 600, "cube");
-    EXPECT_GE(f.quads.quadFraction(), 0.90);
-    EXPECT_NEAR(double(f.quads.faces.size()), 600.0, 120.0);
-    expectClosedManifold(f);
-    EXPECT_EQ(euler(f.quads), 2);
-    EXPECT_EQ(f.flipped, 0u);
-    // Polygon edges parallel to an axis (the cube's edge directions) within 5 degrees.
+// Fraction of polygon edges parallel to a coordinate axis (the cube's edge directions) within 5 degrees.
+double axisAlignedFraction(const QuadMesh& q) {
     size_t aligned = 0;
-    const auto edges = polygonEdges(f.quads);
+    const auto edges = polygonEdges(q);
     for (auto [a, b] : edges) {
-        const glm::dvec3 d = glm::normalize(f.quads.positions[b] - f.quads.positions[a]);
+        const glm::dvec3 d = glm::normalize(q.positions[b] - q.positions[a]);
         aligned += std::max({std::abs(d.x), std::abs(d.y), std::abs(d.z)}) > std::cos(5.0 * M_PI / 180);
     }
-    const double alignedFraction = double(aligned) / double(edges.size());
-    std::printf("cube: %.1f %% of edges within 5 deg of an axis\n", 100 * alignedFraction);
-    EXPECT_GE(alignedFraction, 0.95);
-    EXPECT_LT(f.hausdorffPercent, 0.48);
+    return double(aligned) / double(edges.size());
+}
+
+// 600 faces: h = 10 mm divides the 100 mm side. 500 faces: h = 10.95 mm does not (9.1 cells per side);
+// the lattice, held on the sharp edges and corners, settles on whole cells (measured: 9 x 9 per side).
+TEST(QuadRemesh, cubeQuadsFollowTheEdges) {
+    const TriMesh cube = gridCube(100.0, 20); // 4800 triangles
+    for (size_t target : {600, 500}) {
+        const Figures f = remesh(cube, target, target == 600 ? "cube 600" : "cube 500");
+        EXPECT_GE(f.quads.quadFraction(), 0.95);
+        EXPECT_NEAR(double(f.quads.faces.size()), double(target), 0.2 * double(target));
+        expectClosedManifold(f);
+        EXPECT_EQ(euler(f.quads), 2);
+        EXPECT_EQ(f.flipped, 0u);
+        const double aligned = axisAlignedFraction(f.quads);
+        std::printf("cube %zu: %.1f %% of edges within 5 deg of an axis\n", target, 100 * aligned);
+        EXPECT_GE(aligned, 0.95);
+        EXPECT_LT(f.hausdorffPercent, 0.48);
+    }
 }
 
 TEST(QuadRemesh, torusKeepsItsGenus) {
