@@ -453,6 +453,12 @@ void Viewer::scriptStep() {
                 for (int f = 0; f < 2; ++f) m_gestures.touch({f + 1, TouchPhase::Move, at(5.0f * float(i))[size_t(f)], t + 0.05 * i});
             for (int f = 0; f < 2; ++f) m_gestures.touch({f + 1, TouchPhase::Up, at(30.0f)[size_t(f)], t + 0.6});
         }
+        if (m_o.testScript.find("panelshot") != std::string::npos && !m_o.screenshot.empty()) { // the panel's button
+            m_panel.shotRequested = true;
+            m_panel.shotWidth = int(2 * e.width);
+            m_panel.shotHeight = int(2 * e.height);
+            m_panel.shotPath = (m_o.screenshot.parent_path() / (m_o.screenshot.stem().string() + "_panel.png")).string();
+        }
         if (m_o.testScript.find("dblclick") != std::string::npos)
             for (double dt : {0.6, 0.7}) {
                 m_gestures.mouseButton(MouseButton::Left, true, c, t + dt);

@@ -337,3 +337,19 @@ TEST(ViewerWindow, twoFingerTwistTurnsTheKeyLightAboutTheVertical) {
     ASSERT_EQ(r.code, 0) << r.output;
     expectSameImage(dir / "view.png", dir / "render.png");
 }
+
+TEST(ViewerWindow, panelScreenshotButtonRendersAtAnySizeThroughTheHeadlessPath) {
+    REQUIRE_X();
+    const fs::path dir = test::scratchDir("viewer_panelshot");
+    const CliRun v = view(q(kBox) + " --size 200x150 --frames 2 --test-script panelshot --screenshot " + q(dir / "view.png"));
+    ASSERT_EQ(v.code, 0) << v.output;
+    EXPECT_NE(v.output.find("wrote"), std::string::npos) << v.output;
+    auto big = readImage(dir / "view_panel.png");
+    ASSERT_TRUE(big) << big.message();
+    EXPECT_EQ(big->width, 400);
+    EXPECT_EQ(big->height, 300);
+    // No panel in it (renderToImage draws the scene only), and the same view as `vitrine render`.
+    const CliRun r = render(q(kBox) + " --size 400x300 --out " + q(dir / "render.png"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    expectSameImage(dir / "view_panel.png", dir / "render.png");
+}

@@ -49,7 +49,9 @@ struct ViewerOptions {
     // synthetic mouse events: a left drag of 100 px to the right that rests 0.4 s before the
     // release, so no fling), "wheel" (at frame 1, two wheel notches at the window's centre) and
     // "dblclick" (at frame 1, a double click at the centre: frames the surface point there) and
-    // "twist" (at frame 1, synthetic touches: two fingers turn 30 deg counter-clockwise). With a
+    // "twist" (at frame 1, synthetic touches: two fingers turn 30 deg counter-clockwise) and
+    // "panelshot" (at frame 1, the panel's screenshot button at twice the window size, written
+    // beside `screenshot` as <stem>_panel.png). With a
     // script the animation clock advances 0.1 s per frame, whatever the real frame time.
     std::string testScript;
     double autoLodMs = 50.0;          // 0 turns the automatic LoD switch off
