@@ -141,6 +141,19 @@ TEST(BakePlane, diffuseFromVertexColourGradientWithinOneDeltaE00) {
         }
     std::printf("diffuse: worst dE00 %.3f\n", worst);
     EXPECT_LT(worst, 1.0);
+    // Level 1 of the baked chain is the linear-light average of level 0 (within one code value of rounding).
+    const ImageData& d1 = b.maps.diffuse[1];
+    ASSERT_EQ(d1.width, kSize / 2);
+    int off = 0;
+    for (int y = 0; y < d1.height; ++y)
+        for (int x = 0; x < d1.width; ++x)
+            for (int c = 0; c < 3; ++c) {
+                double lin = 0;
+                for (int k = 0; k < 4; ++k)
+                    lin += 0.25 * colour::srgbDecode(d.get(2 * x + k % 2, 2 * y + k / 2, c));
+                off += std::abs(d1.get(x, y, c) * 255.0 - colour::srgbEncode(lin) * 255.0) > 1.0;
+            }
+    EXPECT_EQ(off, 0);
 }
 
 TEST(BakePlane, masterWithoutColoursGivesUniformMaterialColour) {
