@@ -231,10 +231,14 @@ Packed packToSize(const std::vector<Chart>& charts, int size, int paddingPx, boo
     // 2. Bitmap packer (pack_bitmap.cpp), which nests charts: bisection between the horizon's scale and
     //    20 % above it, four steps (1.2^(1/16): 1.1 % resolution). Its success is not strictly monotonic
     //    in the scale, so this finds a good fitting scale, not necessarily the largest.
+    //    Each step tries the charts by decreasing height, then (on grids up to 512 cells, where it is
+    //    cheap) by decreasing area: +1 to 3 % fill on the bunny.
+    std::vector<size_t> byArea = order;
+    std::stable_sort(byArea.begin(), byArea.end(), [&](size_t a, size_t b) { return charts[a].area3d > charts[b].area3d; });
     std::vector<ChartPlacement> trial;
     for (double a = lo, b = lo * 1.2; refine && b / a > 1.012;) {
         const double t = std::sqrt(a * b);
-        if (packBitmap(charts, order, t, g, trial)) {
+        if (packBitmap(charts, order, t, g, trial) || (g.grid <= 512 && packBitmap(charts, byArea, t, g, trial))) {
             a = bestScale = t, best = trial;
         } else {
             b = t;

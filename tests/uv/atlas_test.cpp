@@ -201,7 +201,7 @@ TEST(UvAtlas, decimatedBunnyAtlasIsValid) {
     auto a = buildAtlas(m, s);
     ASSERT_TRUE(a) << a.message();
     EXPECT_EQ(a->report.partition, Partition::Organic);
-    expectValidAtlas("bunny", m, *a, 0.58); // measured 0.604
+    expectValidAtlas("bunny", m, *a, 0.58); // measured 0.618
     EXPECT_LE(a->report.charts, 80u);    // measured 60
     EXPECT_EQ(a->report.masterTriangles, 69451u);
     expectSmallestSize(m, s, *a);
