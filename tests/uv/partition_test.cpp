@@ -79,5 +79,31 @@ TEST(UvPartition, progressRisesToOne) {
     EXPECT_DOUBLE_EQ(seen.back(), 1.0);
 }
 
+// Messy but valid input: two components, a fin (an edge shared by three faces), a zero-area face, an
+// inconsistently oriented face and an unused vertex still give a valid atlas.
+TEST(UvPartition, messyMeshesGiveValidAtlases) {
+    TriMesh m = uvSphere(50, 2);
+    TriMesh c = subdividedCube(40, 3);
+    const auto base = std::uint32_t(m.positions.size());
+    for (auto p : c.positions) m.positions.push_back(p + glm::dvec3(200, 0, 0));
+    for (auto f : c.faces) m.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
+    const auto& e = m.faces[0];
+    m.positions.push_back((m.positions[e[0]] + m.positions[e[1]]) / 2.0 + glm::dvec3(0, 0, 30)); // fin tip
+    m.faces.push_back({e[0], e[1], std::uint32_t(m.positions.size() - 1)});
+    m.positions.push_back((m.positions[e[0]] + m.positions[e[2]]) / 2.0); // on an edge: a zero-area face
+    m.faces.push_back({e[0], e[2], std::uint32_t(m.positions.size() - 1)});
+    std::swap(m.faces[5][1], m.faces[5][2]); // one face flipped against its neighbours
+    m.positions.push_back({1e3, 1e3, 1e3});  // unused
+    auto a = buildAtlas(m, {});
+    ASSERT_TRUE(a) << a.message();
+    const AtlasCheck chk = checkAtlas(m, *a);
+    EXPECT_EQ(chk.outside, 0u);
+    EXPECT_EQ(chk.overlaps, 0u);
+    EXPECT_GE(chk.minGap, a->report.paddingPx);
+    // The flipped face is its own chart: in uv it is oriented like its 3D winding, like every face.
+    EXPECT_EQ(chk.flipped, 0u);
+    for (auto v : a->sourceVertex) EXPECT_NE(v, m.positions.size() - 1);
+}
+
 } // namespace
 } // namespace vitrine::test
