@@ -2,10 +2,10 @@
 // (pipeline/derive/derive.h).
 #include "args.h"
 #include "command.h"
+#include "lod_args.h"
 
 #include "vitrine/pipeline/derive/derive.h"
 
-#include <cctype>
 #include <cstdio>
 
 namespace vitrine::app {
@@ -51,25 +51,9 @@ int run(std::span<const std::string> args) {
         else return fail("--method must be decimate or quad, not '" + *m + "'");
     }
     if (auto l = parsed->get("--lod")) {
-        s.lods.clear();
-        for (const std::string& item : split(*l, ',')) {
-            const auto parts = split(item, ':');
-            if (parts.empty() || parts[0].empty() || parts.size() > 2) return fail("--lod '" + item + "': expected NAME:N");
-            for (char c : parts[0])
-                if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-') return fail("--lod: bad level name '" + parts[0] + "'");
-            pipeline::derive::LodSpec lod{parts[0], 0};
-            if (parts.size() == 2) {
-                auto n = parseInt(parts[1], "--lod " + parts[0]);
-                if (!n) return fail(n.message());
-                if (*n < 4) return fail("--lod " + parts[0] + ": the budget must be at least 4 triangles");
-                lod.triangles = size_t(*n);
-            } else if (lod.name != "mid" && lod.name != "low") {
-                return fail("--lod " + lod.name + ": needs a triangle count (NAME:N)");
-            }
-            for (const auto& other : s.lods)
-                if (other.name == lod.name) return fail("--lod: level '" + lod.name + "' given twice");
-            s.lods.push_back(lod);
-        }
+        auto lods = parseLodList(*l);
+        if (!lods) return fail(lods.message());
+        s.lods = *lods;
     }
     if (auto a = parsed->get("--feature-angle")) {
         auto v = parseNumber(*a, "--feature-angle");

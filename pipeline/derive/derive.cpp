@@ -155,12 +155,9 @@ Result<std::filesystem::path> writeDerivedPackage(const std::filesystem::path& d
     std::filesystem::create_directories(out, ec);
     if (ec) return makeError(out.string() + ": cannot create the output folder: " + ec.message());
     auto write = [&](const std::filesystem::path& path, const master::TriMesh& m, const std::string& name) -> Result<void> {
-        asset::Material mat;
-        mat.name = name;
-        mat.metallicFactor = 0.0f;
-        mat.roughnessFactor = 0.8f;
         asset::Scene scene = asset::sceneFromPrimitive(master::toPrimitive(m), name, r.masterPath);
-        scene.materials.push_back(mat);
+        // Deviation maps show their colours as they are (white base); a plain LoD looks like its master.
+        scene.materials.push_back(master::scanMaterial(name, m.hasColors()));
         scene.meshes[0].primitives[0].material = 0;
         return writeGlb(path, scene);
     };

@@ -55,7 +55,9 @@ Classification classify(const TriMesh& m, const ClassifySettings& s) {
     c.targetEdge = c.meanEdge;
     c.maxDistance = std::min(s.sculptureBound, c.diagonal / 4000.0);
     c.midTriangles = size_t(std::clamp(50000.0 * std::pow(2.0, c.score / 2.0), 20000.0, 1000000.0));
-    c.midTriangles = std::min(c.midTriangles, c.faces);
+    // A derived model is lighter than its master: at most half of its triangles (a mid-poly LoD as heavy as
+    // the master would be a copy, not a derived model).
+    c.midTriangles = std::min(c.midTriangles, std::max<size_t>(c.faces / 2, 4));
     c.lowTriangles = std::max<size_t>(c.midTriangles / 10, std::min<size_t>(c.faces, 1000));
     c.normalMapExponent = 13;
     for (int n = 8; n <= 13; ++n)

@@ -199,12 +199,8 @@ Result<void> writeMasterPackage(const std::filesystem::path& dir, const MasterRe
         return e;
     };
     asset::Primitive prim = toPrimitive(r.master);
-    asset::Material mat;
-    mat.name = "master";
-    mat.metallicFactor = 0.0f;
-    mat.roughnessFactor = 0.8f;
     asset::Scene scene = asset::sceneFromPrimitive(prim, "master", r.sourcePath);
-    scene.materials.push_back(mat);
+    scene.materials.push_back(scanMaterial("master", r.master.hasColors()));
     scene.meshes[0].primitives[0].material = 0;
     if (auto w = writeGlb(staging / "master.glb", scene); !w) return fail(w.error());
     PlyWriteOptions po;

@@ -44,6 +44,15 @@ Result<TriMesh> meshFromScene(const asset::Scene& scene) {
     return m;
 }
 
+asset::Material scanMaterial(const std::string& name, bool hasColours) {
+    asset::Material m;
+    m.name = name;
+    m.metallicFactor = 0.0f;
+    m.roughnessFactor = kScanRoughness;
+    if (!hasColours) m.baseColorFactor = glm::vec4(glm::vec3(kScanAlbedo), 1.0f);
+    return m;
+}
+
 asset::Primitive toPrimitive(const TriMesh& mesh) {
     asset::Primitive p;
     p.positions.reserve(mesh.positions.size());

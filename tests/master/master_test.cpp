@@ -47,7 +47,7 @@ TEST(Classify, sphereIsA3dClosedGenusZeroModelWithRecommendations) {
     EXPECT_DOUBLE_EQ(c.maxDistance, 0.05); // sculpture-sized: the seed's 0.05 mm
     // A_n = 5120 <= 2^(2n)/100 * 75 first holds for n = 8 (65536 * 0.75 = 49152).
     EXPECT_EQ(c.normalMapExponent, 8);
-    EXPECT_LE(c.midTriangles, c.faces);
+    EXPECT_LE(c.midTriangles, c.faces / 2);
 }
 
 TEST(Classify, flatPlateIs2dAndTorusLikeBookHasGenus) {

@@ -35,6 +35,15 @@ Result<TriMesh> meshFromScene(const asset::Scene& scene);
 // One primitive (float positions, smooth normals, colours) and a scene holding it.
 asset::Primitive toPrimitive(const TriMesh& mesh);
 
+// The material of an untextured scan model (the master, a derived model before baking): a dielectric
+// plaster of base colour kScanAlbedo and perceptual roughness kScanRoughness — the class the baker assumes
+// where the scan has no colour (bake::MaterialClass) and the renderer's default for bare geometry — so that
+// a model before and after baking is lit alike. With vertex colours, the base colour factor is 1 (COLOR_0
+// carries the colour).
+inline constexpr float kScanAlbedo = 0.6f;
+inline constexpr float kScanRoughness = 0.6f;
+asset::Material scanMaterial(const std::string& name, bool hasColours);
+
 Box bounds(const TriMesh& mesh);
 double meanEdgeLength(const TriMesh& mesh);   // over unique undirected edges, mm
 double surfaceArea(const TriMesh& mesh);      // mm^2

@@ -1,0 +1,257 @@
+// `vitrine process SCAN --out DIR`: the whole production chain for one artefact (DESIGN.md, "The flow"):
+// master -> derive -> bake (UV atlas, maps, mips) for every LoD -> pictures -> evidence -> report.html.
+// It only chains the stages (each also runs alone: master, derive, bake, render); the package is built in
+// a hidden staging folder beside DIR and renamed to DIR when complete, so a failed or killed run leaves no
+// half-written package and an existing package is replaced only by a complete one.
+#include "args.h"
+#include "command.h"
+#include "lod_args.h"
+#include "master_args.h"
+#include "pictures.h"
+
+#include "vitrine/pipeline/derive/derive.h"
+#include "vitrine/pipeline/package/textured_lod.h"
+#include "vitrine/pipeline/report/image_metrics.h"
+#include "vitrine/pipeline/report/report_html.h"
+
+#include <chrono>
+#include <cstdio>
+#include <unistd.h>
+
+namespace vitrine::app {
+namespace {
+
+const std::string kUsage = std::string(R"(usage: vitrine process SCAN --out DIR [options]
+
+The museum package of one artefact from its scan, with defaults that need no tuning:
+  1. master: repair, scale/align, classify, isotropic remesh within a distance bound of the scan;
+  2. derive: mid- and low-poly models by quadric decimation, each measured against the master;
+  3. bake: per LoD a UV atlas, hardened normals and baked diffuse, normal, height, gloss and occlusion
+     maps with their mip chains (PNG + KTX2), exported as a textured glb;
+  4. pictures of every stage from one camera, and the evidence: the low-poly model with maps is
+     compared with the master (PSNR, CIEDE2000) against the low-poly model without maps;
+  5. report.json (every figure, mm) and report.html (figures and pictures).
+Writes DIR/master.{glb,ply}, DIR/derived/*.glb, DIR/textures/*, DIR/pictures/*.png, DIR/report.{json,html}.
+
+  --out DIR               the package folder (replaced only when the new package is complete)
+  --lod NAME:N,...        derived levels (default mid,low with the master's recommended budgets)
+  --size auto|N           texture side of every LoD's maps (default auto: A_n <= 2^(2n)/100 F_r)
+  --picture-size N        pictures' side in pixels (default 768; 0: no pictures and no evidence)
+)") + std::string(masterOptionsHelp()) + R"(
+Exit codes: 0 written; 1 written but a check failed (the master's distance bound, a LoD budget, or maps
+that do not bring the low-poly model closer to the master); 2 bad input or usage (nothing written).
+)";
+
+using Clock = std::chrono::steady_clock;
+
+struct Staging {
+    std::filesystem::path dir;
+    bool keep = false;
+    ~Staging() {
+        std::error_code ec;
+        if (!keep && !dir.empty()) std::filesystem::remove_all(dir, ec);
+    }
+};
+
+// A hidden sibling of `out`: ".NAME.<what>-PID". (Built with append: GCC 12 -Wrestrict misfires on a
+// chain of operator+ here.)
+std::filesystem::path sibling(const std::filesystem::path& out, const char* what) {
+    std::string name(".");
+    name.append(out.filename().string()).append(".").append(what).append("-").append(std::to_string(::getpid()));
+    return out.parent_path() / name;
+}
+
+// Moves the finished staging folder to `out`, replacing an earlier package only once the new one is in place.
+Result<void> publish(const std::filesystem::path& staging, const std::filesystem::path& out) {
+    std::error_code ec;
+    std::filesystem::path old;
+    if (std::filesystem::exists(out, ec)) {
+        old = sibling(out, "old");
+        std::filesystem::rename(out, old, ec);
+        if (ec) return makeError(out.string() + ": cannot move the earlier package aside: " + ec.message());
+    }
+    std::filesystem::rename(staging, out, ec);
+    if (ec) {
+        if (!old.empty()) std::filesystem::rename(old, out, ec);
+        return makeError(out.string() + ": cannot move the new package into place: " + ec.message());
+    }
+    if (!old.empty()) std::filesystem::remove_all(old, ec);
+    return {};
+}
+
+void step(int n, int total, const char* what) { std::fprintf(stderr, "[%d/%d] %s\n", n, total, what); }
+
+int run(std::span<const std::string> args) {
+    std::vector<OptionSpec> spec = masterOptions();
+    for (const char* o : {"--out", "--lod", "--size", "--picture-size"}) spec.push_back({o});
+    auto parsed = parseArgs(args, spec);
+    auto usage = [](const std::string& msg) {
+        std::fprintf(stderr, "vitrine process: %s\n", msg.c_str());
+        return kExitUsage;
+    };
+    if (!parsed) return usage(parsed.message() + " (see vitrine process --help)");
+    const ParsedArgs& a = *parsed;
+    if (a.positional.size() != 1) return usage("expected one SCAN file (see vitrine process --help)");
+    if (!a.has("--out")) return usage("--out DIR is required");
+    auto masterSettings = parseMasterSettings(a);
+    if (!masterSettings) return usage(masterSettings.message());
+    pipeline::derive::DeriveSettings deriveSettings;
+    if (auto l = a.get("--lod")) {
+        auto lods = parseLodList(*l);
+        if (!lods) return usage(lods.message());
+        deriveSettings.lods = *lods;
+    }
+    pipeline::package::TexturedLodSettings bakeSettings;
+    if (auto v = a.get("--size"); v && *v != "auto") {
+        auto n = parseInt(*v, "--size");
+        if (!n) return usage(n.message());
+        if (*n < 16 || *n > 16384 || (*n & (*n - 1)) != 0) return usage("--size must be auto or a power of two in [16, 16384]");
+        bakeSettings.size = *n;
+    }
+    int pictureSize = 768;
+    if (auto v = a.get("--picture-size")) {
+        auto n = parseInt(*v, "--picture-size");
+        if (!n) return usage(n.message());
+        if (*n != 0 && (*n < 64 || *n > 4096)) return usage("--picture-size must be 0 or in [64, 4096]");
+        pictureSize = *n;
+    }
+    const std::filesystem::path scan = a.positional[0];
+    const std::filesystem::path out = std::filesystem::absolute(*a.get("--out")).lexically_normal();
+    if (out.filename().empty()) return usage("--out: not a folder name: " + out.string());
+    std::error_code ec;
+    std::filesystem::create_directories(out.parent_path(), ec);
+    Staging staging{sibling(out, "partial")};
+    std::filesystem::remove_all(staging.dir, ec);
+    std::filesystem::create_directories(staging.dir / "pictures", ec);
+    if (ec) return usage(staging.dir.string() + ": cannot create the staging folder: " + ec.message());
+    const auto t0 = Clock::now();
+    const int steps = pictureSize > 0 ? 5 : 4;
+    bool checksPassed = true;
+    auto progress = pipeline::stderrProgress();
+
+    step(1, steps, "master model");
+    auto master = pipeline::master::buildMaster(scan, *masterSettings, progress);
+    if (!master) return usage(master.message());
+    if (auto w = pipeline::master::writeMasterPackage(staging.dir, *master, *masterSettings); !w) return usage(w.message());
+    checksPassed &= !master->remeshed || master->remesh.boundMet;
+
+    step(2, steps, "derived models");
+    const auto masterGlb = staging.dir / "master.glb";
+    auto derived = pipeline::derive::deriveModels(masterGlb, staging.dir, deriveSettings, progress);
+    if (!derived) return usage(derived.message());
+    if (auto w = pipeline::derive::writeDerivedPackage(staging.dir, *derived, deriveSettings); !w) return usage(w.message());
+    for (const auto& l : derived->lods) checksPassed &= l.decimate.reachedBudget;
+
+    // Pictures of the untextured models come before the bake replaces derived/<lod>.glb.
+    std::vector<pipeline::report::Picture> pictures;
+    PictureCamera camera;
+    std::optional<ImageData> masterPicture, lowPlain;
+    const std::string evidenceLod = derived->lods.back().spec.name; // the lightest level
+    if (pictureSize > 0) {
+        step(3, steps, "pictures of the scan, the master and the derived models");
+        asset::Bounds b;
+        for (const auto& p : master->master.positions) b.extend(glm::vec3(p));
+        camera = pictureCameraFor(b, pictureSize);
+        auto shoot = [&](const std::filesystem::path& model, const std::string& file, PictureStyle style, const std::string& caption,
+                         const std::string& section, double unit = 1.0) -> Result<ImageData> {
+            auto image = renderPicture(model, staging.dir / "pictures" / file, camera, style, unit);
+            if (image) pictures.push_back({"pictures/" + file, caption, section});
+            return image;
+        };
+        if (auto r = shoot(scan, "scan.png", PictureStyle::Shaded, "the scan as read (" + std::to_string(master->readFaces) + " faces)",
+                           "Scan and master", masterSettings->read.unitToMm);
+            !r)
+            return usage(r.message());
+        auto m = shoot(masterGlb, "master.png", PictureStyle::Shaded,
+                       "master model (" + std::to_string(master->master.faces.size()) + " faces)", "Scan and master");
+        if (!m) return usage(m.message());
+        masterPicture = std::move(*m);
+        for (const auto& l : derived->lods) {
+            const auto lod = staging.dir / "derived" / (l.spec.name + ".glb");
+            auto plain = shoot(lod, l.spec.name + "_nomaps.png", PictureStyle::Shaded,
+                               l.spec.name + " (" + std::to_string(l.mesh.faces.size()) + " triangles) without maps", "Derived models");
+            if (!plain) return usage(plain.message());
+            if (l.spec.name == evidenceLod) lowPlain = std::move(*plain);
+            char caption[160];
+            std::snprintf(caption, sizeof caption, "%s: signed deviation from the master, blue -%.3g mm, white 0, red +%.3g mm",
+                          l.spec.name.c_str(), l.colourRangeMm, l.colourRangeMm);
+            if (auto r = shoot(staging.dir / "derived" / (l.spec.name + "_deviation.glb"), l.spec.name + "_deviation.png",
+                               PictureStyle::Colours, caption, "Derived models");
+                !r)
+                return usage(r.message());
+        }
+    }
+
+    step(pictureSize > 0 ? 4 : 3, steps, "UV atlas and baked maps");
+    std::vector<pipeline::package::TexturedLodResult> baked;
+    bakeSettings.masterTriangles = master->master.faces.size();
+    for (const auto& l : derived->lods) {
+        auto r = pipeline::package::bakeTexturedLod(master->master, l.mesh, l.spec.name, staging.dir, bakeSettings, progress);
+        if (!r) return usage(r.message());
+        baked.push_back(std::move(*r));
+    }
+    if (auto w = pipeline::package::mergeBakeSection(staging.dir, baked, bakeSettings); !w) return usage(w.message());
+
+    if (pictureSize > 0) {
+        step(5, steps, "pictures of the textured models and the evidence");
+        std::optional<ImageData> lowMaps;
+        for (const auto& l : derived->lods) {
+            const auto file = l.spec.name + "_maps.png";
+            auto image = renderPicture(staging.dir / "derived" / (l.spec.name + ".glb"), staging.dir / "pictures" / file, camera,
+                                       PictureStyle::Shaded);
+            if (!image) return usage(image.message());
+            pictures.push_back({"pictures/" + file, l.spec.name + " with its baked maps", "Textured models"});
+            if (l.spec.name == evidenceLod) lowMaps = std::move(*image);
+            for (const char* map : {"diffuse", "normal", "height", "gloss", "occlusion"})
+                pictures.push_back({"textures/" + l.spec.name + "_" + map + ".png", l.spec.name + " " + map + " map (level 0)", "Maps"});
+        }
+        auto without = pipeline::report::compareForeground(*masterPicture, *lowPlain);
+        auto with = pipeline::report::compareForeground(*masterPicture, *lowMaps);
+        if (!without || !with) return usage("evidence: " + (!without ? without.message() : with.message()));
+        const bool closer = with->psnrDb > without->psnrDb && with->meanDeltaE00 <= without->meanDeltaE00;
+        checksPassed &= closer;
+        auto entry = [&](const std::string& model, const std::string& image, const pipeline::report::ImageComparison& c) {
+            char b[512];
+            std::snprintf(b, sizeof b,
+                          R"({"model": "%s", "image": "%s", "reference": "pictures/master.png", "psnr_db": %.3f, "mean_delta_e00": %.4f, "p95_delta_e00": %.4f, "pixels": %zu})",
+                          model.c_str(), image.c_str(), c.psnrDb, c.meanDeltaE00, c.p95DeltaE00, c.pixels);
+            return std::string(b);
+        };
+        char cam[256];
+        std::snprintf(cam, sizeof cam, R"({"azimuth_deg": %.1f, "elevation_deg": %.1f, "distance_mm": %.3f, "size_px": %d})", camera.azimuthDeg,
+                      camera.elevationDeg, camera.distanceMm, camera.size);
+        const std::string evidence = std::string(R"({"lod": ")") + evidenceLod + R"(", "camera": )" + cam +
+                                     R"(, "lighting": "default studio: pi-lux key light, uniform environment 0.25", "metric": "foreground pixels (either image differs from the background); PSNR on sRGB-encoded RGB; CIEDE2000 on CIELAB D65", "comparisons": [)" +
+                                     entry(evidenceLod + " without maps", "pictures/" + evidenceLod + "_nomaps.png", *without) + ", " +
+                                     entry(evidenceLod + " with maps", "pictures/" + evidenceLod + "_maps.png", *with) +
+                                     "], \"maps_bring_closer\": " + (closer ? "true" : "false") + "}";
+        if (auto w = pipeline::package::mergeReportSection(staging.dir, "evidence", evidence); !w) return usage(w.message());
+        std::printf("evidence (%s vs master): without maps PSNR %.2f dB, mean dE00 %.3f; with maps PSNR %.2f dB, mean dE00 %.3f%s\n",
+                    evidenceLod.c_str(), without->psnrDb, without->meanDeltaE00, with->psnrDb, with->meanDeltaE00,
+                    closer ? "" : "  (the maps do NOT bring it closer)");
+    }
+    char total[64];
+    std::snprintf(total, sizeof total, "%.3f", std::chrono::duration<double>(Clock::now() - t0).count());
+    if (auto w = pipeline::package::mergeReportSection(staging.dir, "process", std::string(R"({"seconds": )") + total + "}"); !w)
+        return usage(w.message());
+    if (auto w = pipeline::report::writeReportHtml(staging.dir, pictures); !w) return usage(w.message());
+    if (auto w = publish(staging.dir, out); !w) return usage(w.message());
+    staging.keep = true;
+
+    std::printf("master: %zu -> %zu faces, scan -> master max %.4f mm, master -> scan max %.4f mm\n", master->readFaces,
+                master->master.faces.size(), master->inputToMaster.max, master->masterToInput.max);
+    for (size_t i = 0; i < derived->lods.size(); ++i) {
+        const auto& l = derived->lods[i];
+        const auto& b = baked[i];
+        std::printf("%-5s %7zu triangles, RMS %.4f mm, Hausdorff %.4f mm; maps %d px, %zu charts, fill %.1f %%, %zu misses\n",
+                    l.spec.name.c_str(), l.mesh.faces.size(), l.deviation.rms, l.deviation.hausdorff, b.atlas.textureSize,
+                    size_t(b.atlas.charts), 100.0 * b.atlas.fillRate, size_t(b.bake.misses));
+    }
+    std::printf("package %s (report.html) in %s s\n", out.string().c_str(), total);
+    return checksPassed ? kExitOk : kExitCheckFailed;
+}
+
+const Registrar kRegistrar({"process", "scan -> master, derived models, baked maps, pictures and report (the whole chain)", kUsage, run});
+
+} // namespace
+} // namespace vitrine::app

@@ -1,0 +1,227 @@
+// `vitrine process` end to end on a generated scan: a coloured sphere with fine bumps that the low-poly
+// model cannot carry in its geometry, so that its maps must bring it measurably closer to the master.
+#include "testsupport.h"
+
+#include "vitrine/gltf_reader.h"
+#include "vitrine/mesh_readers.h"
+#include "vitrine/ply_writer.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace vitrine {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+fs::path nodeModules() { return VITRINE_NODE_MODULES; }
+
+// An icosphere of radius 40 mm, subdivided `levels` times, displaced by 0.6 mm bumps (a product of
+// sines, about 6 mm wavelength) and painted with colour bands: the detail the maps have to carry.
+asset::Primitive bumpyColouredSphere(int levels) {
+    asset::Primitive p;
+    const float t = (1.0f + std::sqrt(5.0f)) / 2.0f;
+    std::vector<glm::vec3> v{{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                             {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+    std::vector<std::uint32_t> f{0, 11, 5, 0, 5, 1, 0, 1, 7, 0, 7, 10, 0, 10, 11, 1, 5, 9, 5, 11, 4, 11, 10, 2, 10, 7, 6, 7, 1, 8,
+                                 3, 9, 4, 3, 4, 2, 3, 2, 6, 3, 6, 8, 3, 8, 9, 4, 9, 5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8, 1};
+    for (int l = 0; l < levels; ++l) {
+        std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> mid;
+        auto middle = [&](std::uint32_t a, std::uint32_t b) {
+            auto key = std::minmax(a, b);
+            auto it = mid.find(key);
+            if (it != mid.end()) return it->second;
+            v.push_back(0.5f * (v[a] + v[b]));
+            return mid[key] = std::uint32_t(v.size() - 1);
+        };
+        std::vector<std::uint32_t> g;
+        for (size_t i = 0; i < f.size(); i += 3) {
+            const std::uint32_t a = f[i], b = f[i + 1], c = f[i + 2], ab = middle(a, b), bc = middle(b, c), ca = middle(c, a);
+            g.insert(g.end(), {a, ab, ca, b, bc, ab, c, ca, bc, ab, bc, ca});
+        }
+        f = g;
+    }
+    for (const glm::vec3& q : v) {
+        const glm::vec3 n = glm::normalize(q);
+        const float bump = 0.6f * std::sin(60.0f * n.x) * std::sin(60.0f * n.y) * std::sin(60.0f * n.z + 0.5f);
+        p.positions.push_back(n * (40.0f + bump));
+        const float band = 0.5f + 0.5f * std::sin(9.0f * n.y);
+        p.colors.push_back(glm::vec4(0.05f + 0.7f * band, 0.2f, 0.75f - 0.6f * band, 1.0f));
+    }
+    p.indices = f;
+    return p;
+}
+
+json readJson(const fs::path& path) {
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return json::parse(ss.str());
+}
+
+class Process : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        dir = new fs::path(test::scratchDir("process"));
+        ASSERT_TRUE(writePly(*dir / "scan.ply", bumpyColouredSphere(5)));
+        exitCode = test::runCommand("'" + test::vitrineBinary().string() + "' process '" + (*dir / "scan.ply").string() + "' --out '" +
+                                        (*dir / "pkg").string() + "' --lod mid:3000,low:600 --picture-size 256",
+                                    &log);
+    }
+    static void TearDownTestSuite() { delete dir; }
+    static fs::path* dir;
+    static int exitCode;
+    static std::string log;
+};
+fs::path* Process::dir = nullptr;
+int Process::exitCode = -1;
+std::string Process::log;
+
+TEST_F(Process, writesTheWholePackage) {
+    ASSERT_EQ(exitCode, 0) << log;
+    const fs::path pkg = *dir / "pkg";
+    for (const char* f : {"master.glb", "master.ply", "report.json", "report.html", "derived/mid.glb", "derived/low.glb",
+                          "derived/low_deviation.glb", "pictures/master.png", "pictures/low_nomaps.png", "pictures/low_maps.png"})
+        EXPECT_TRUE(fs::is_regular_file(pkg / f)) << f;
+    for (const char* lod : {"mid", "low"})
+        for (const char* map : {"diffuse", "normal", "height", "gloss", "occlusion", "orm"})
+            for (const char* ext : {".png", ".ktx2"})
+                EXPECT_TRUE(fs::is_regular_file(pkg / "textures" / (std::string(lod) + "_" + map + ext))) << lod << map << ext;
+    // No staging folder is left beside the package.
+    for (const auto& e : fs::directory_iterator(*dir)) EXPECT_EQ(e.path().filename().string().find(".pkg.partial"), std::string::npos);
+}
+
+TEST_F(Process, reportsAtlasBakeAndEvidence) {
+    ASSERT_EQ(exitCode, 0) << log;
+    const json r = readJson(*dir / "pkg/report.json");
+    ASSERT_TRUE(r.contains("bake") && r["bake"]["lods"].size() == 2) << r.dump(1);
+    for (const json& l : r["bake"]["lods"]) {
+        const int size = l["atlas"]["texture_size"];
+        EXPECT_EQ(size & (size - 1), 0) << size;
+        EXPECT_GE(size, 256);
+        EXPECT_GT(l["atlas"]["fill_rate"].get<double>(), 0.5);
+        EXPECT_LE(l["bake"]["misses"].get<double>(), 0.001 * l["bake"]["samples"].get<double>());
+        // The bumps are 0.6 mm: the height map must span them (the low-poly sits inside and outside).
+        EXPECT_GT(l["bake"]["max_abs_height_mm"].get<double>(), 0.3);
+    }
+    // The evidence: the low-poly model with maps is closer to the master than without, by a margin.
+    const json& c = r["evidence"]["comparisons"];
+    ASSERT_EQ(c.size(), 2u);
+    const double psnrWithout = c[0]["psnr_db"], psnrWith = c[1]["psnr_db"];
+    const double deWithout = c[0]["mean_delta_e00"], deWith = c[1]["mean_delta_e00"];
+    EXPECT_GT(psnrWith, psnrWithout + 1.0) << log;
+    EXPECT_LT(deWith, 0.8 * deWithout) << log;
+    EXPECT_TRUE(r["evidence"]["maps_bring_closer"].get<bool>());
+}
+
+TEST_F(Process, texturedModelsPassTheKhronosValidatorAndKtx2FilesOpenInKtxParse) {
+    ASSERT_EQ(exitCode, 0) << log;
+    const fs::path pkg = *dir / "pkg";
+    for (const char* glb : {"derived/mid.glb", "derived/low.glb", "master.glb"}) {
+        std::string out;
+        EXPECT_EQ(test::runCommand("VITRINE_NODE_MODULES='" + nodeModules().string() + "' node '" +
+                                       (test::sourceDir() / "tests/master/validate_gltf.js").string() + "' '" + (pkg / glb).string() + "'",
+                                   &out),
+                  0)
+            << glb << "\n" << out;
+        EXPECT_NE(out.find("errors 0"), std::string::npos) << out;
+    }
+    std::string files;
+    for (const char* map : {"diffuse", "normal", "height", "gloss", "occlusion", "orm"}) files += " '" + (pkg / "textures" / (std::string("low_") + map + ".ktx2")).string() + "'";
+    std::string out;
+    ASSERT_EQ(test::runCommand("VITRINE_NODE_MODULES='" + nodeModules().string() + "' node '" +
+                                   (test::sourceDir() / "tests/process/check_ktx2.js").string() + "'" + files,
+                               &out),
+              0)
+        << out;
+    // vkFormat (Vulkan 1.3 §"VkFormat"): 43 R8G8B8A8_SRGB (diffuse only), 37 R8G8B8A8_UNORM, 70 R16_UNORM, 9 R8_UNORM.
+    const json r = readJson(pkg / "report.json");
+    const int size = r["bake"]["lods"][1]["atlas"]["texture_size"];
+    const int levels = int(std::log2(size)) + 1;
+    std::istringstream lines(out);
+    std::map<std::string, std::vector<long>> seen;
+    std::string name;
+    long fmt, w, h, n, bytes;
+    while (lines >> name >> fmt >> w >> h >> n >> bytes) seen[name] = {fmt, w, h, n, bytes};
+    const std::map<std::string, long> formats{{"low_diffuse.ktx2", 43}, {"low_normal.ktx2", 37}, {"low_height.ktx2", 70},
+                                              {"low_gloss.ktx2", 9},     {"low_occlusion.ktx2", 9}, {"low_orm.ktx2", 37}};
+    for (const auto& [file, vk] : formats) {
+        ASSERT_TRUE(seen.count(file)) << file << "\n" << out;
+        EXPECT_EQ(seen[file][0], vk) << file;
+        EXPECT_EQ(seen[file][1], size) << file;
+        EXPECT_EQ(seen[file][3], levels) << file;
+    }
+}
+
+TEST_F(Process, texturedLowPolyReadsBackWithMapsTangentsAndMips) {
+    ASSERT_EQ(exitCode, 0) << log;
+    auto s = readScene(*dir / "pkg/derived/low.glb");
+    ASSERT_TRUE(s) << s.message();
+    const auto& p = s->meshes.at(0).primitives.at(0);
+    EXPECT_EQ(p.uv0.size(), p.positions.size());
+    EXPECT_EQ(p.tangents.size(), p.positions.size());
+    ASSERT_EQ(s->materials.size(), 1u);
+    const auto& m = s->materials[0];
+    EXPECT_TRUE(m.baseColorTexture.valid() && m.normalTexture.valid() && m.metallicRoughnessTexture.valid() && m.occlusionTexture.valid());
+    EXPECT_TRUE(m.heightTexture.valid());
+    EXPECT_GT(m.heightScaleMm, 0.0f);
+    // The KTX2 chains named in the images' extras were found and read (level 0 first, down to 1x1).
+    ASSERT_EQ(s->imageLevels.size(), s->images.size());
+    for (size_t i = 0; i < s->images.size(); ++i) {
+        ASSERT_FALSE(s->imageLevels[i].empty()) << "image " << i;
+        EXPECT_EQ(s->imageLevels[i].front().width, s->images[i].width);
+        EXPECT_EQ(s->imageLevels[i].back().width, 1);
+    }
+    for (const auto& w : s->warnings) ADD_FAILURE() << "warning: " << w;
+}
+
+TEST_F(Process, reportHtmlShowsOnlyExistingPictures) {
+    ASSERT_EQ(exitCode, 0) << log;
+    std::ifstream in(*dir / "pkg/report.html");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string html = ss.str();
+    size_t images = 0;
+    for (size_t at = html.find("<img src=\""); at != std::string::npos; at = html.find("<img src=\"", at + 1)) {
+        const size_t b = at + 10, e = html.find('"', b);
+        EXPECT_TRUE(fs::is_regular_file(*dir / "pkg" / html.substr(b, e - b))) << html.substr(b, e - b);
+        ++images;
+    }
+    EXPECT_GE(images, 12u);
+    EXPECT_NE(html.find("Hausdorff"), std::string::npos);
+}
+
+TEST(ProcessErrors, badScanWritesNothingAndKeepsAnEarlierPackage) {
+    const auto dir = test::scratchDir("process_bad");
+    test::writeText(dir / "broken.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n");
+    std::string out;
+    EXPECT_EQ(test::runCommand("'" + test::vitrineBinary().string() + "' process '" + (dir / "broken.ply").string() + "' --out '" +
+                                   (dir / "pkg").string() + "'",
+                               &out),
+              2)
+        << out;
+    EXPECT_NE(out.find("broken.ply"), std::string::npos) << out;
+    EXPECT_FALSE(fs::exists(dir / "pkg"));
+    // An earlier package survives a failed run untouched.
+    fs::create_directories(dir / "pkg");
+    test::writeText(dir / "pkg/report.json", "{\"earlier\": true}\n");
+    EXPECT_EQ(test::runCommand("'" + test::vitrineBinary().string() + "' process '" + (dir / "broken.ply").string() + "' --out '" +
+                                   (dir / "pkg").string() + "'",
+                               &out),
+              2);
+    EXPECT_EQ(readJson(dir / "pkg/report.json")["earlier"], true);
+    for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().filename().string().find("partial"), std::string::npos) << e.path();
+    // Wrong flags.
+    for (const char* args : {"--out", "x.ply --out d --size 300", "x.ply --out d --picture-size 5", "x.ply --out d --lod mid:2"}) {
+        EXPECT_EQ(test::runCommand("'" + test::vitrineBinary().string() + "' process " + args, &out), 2) << args << out;
+    }
+}
+
+} // namespace
+} // namespace vitrine
