@@ -33,7 +33,10 @@ std::array<SlotInfo, gpu::kTextureSlots> slotsOf(const asset::Material& m) {
              {&m.emissiveTexture, true},
              {&m.specularTexture, false},
              {&m.specularColorTexture, true},
-             {&m.heightTexture, false}}};
+             {&m.heightTexture, false},
+             {&m.diffuseTransmissionTexture, false},
+             {&m.diffuseTransmissionColorTexture, true},
+             {&m.thicknessTexture, false}}};
 }
 
 // Expands any ImageData to 4 channels in an uploadable format.

@@ -147,12 +147,13 @@ void main() {
     s.V = frame.cameraPosition.w > 0.5 ? -frame.cameraForward.xyz : normalize(frame.cameraPosition.xyz - worldPos);
     s.NoV = max(dot(s.N, s.V), 1e-4);
     // [DT]: the reflected diffuse lobe keeps 1 - t; the transmitted part is t * colour * attenuation.
-    float transmitFraction = material.transmission.x;
+    float transmitFraction = material.transmission.x * sampleSlot(kSlotTransmission, vec4(1.0)).a;
     vec3 transmitted = vec3(0.0);
     if (transmitFraction > 0.0) {
-        vec3 beer = material.transmission.z > 0.0 ? pow(material.attenuationColor.rgb, vec3(material.transmission.y / material.transmission.z))
+        float thickness = material.transmission.y * sampleSlot(kSlotThickness, vec4(1.0)).g; // mm
+        vec3 beer = material.transmission.z > 0.0 ? pow(material.attenuationColor.rgb, vec3(thickness / material.transmission.z))
                                                   : vec3(1.0);
-        transmitted = transmitFraction * material.transmissionColor.rgb * beer;
+        transmitted = transmitFraction * material.transmissionColor.rgb * sampleSlot(kSlotTransmissionColor, vec4(1.0)).rgb * beer;
     }
     s.diffuseColor = m.diffuseColor * (1.0 - transmitFraction);
     s.f0 = m.f0;

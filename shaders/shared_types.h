@@ -39,7 +39,7 @@ VITRINE_CONST kViewNormal = 2;    // shading normal (world) * 0.5 + 0.5
 VITRINE_CONST kViewHeight = 3;    // the height map's raw value (R), 0 without one
 VITRINE_CONST kViewGloss = 4;     // glossiness 1 - perceptual roughness
 
-VITRINE_CONST kTextureSlots = 8;
+VITRINE_CONST kTextureSlots = 11;
 VITRINE_CONST kSlotBaseColor = 0;  // base colour or spec-gloss diffuse (sRGB)
 VITRINE_CONST kSlotMetalRough = 1; // metallic-roughness (linear) or specular-glossiness (sRGB rgb, linear a)
 VITRINE_CONST kSlotNormal = 2;
@@ -48,6 +48,9 @@ VITRINE_CONST kSlotEmissive = 4;
 VITRINE_CONST kSlotSpecular = 5;      // KHR_materials_specular specularTexture (A)
 VITRINE_CONST kSlotSpecularColor = 6; // KHR_materials_specular specularColorTexture (sRGB)
 VITRINE_CONST kSlotHeight = 7;        // VITRINE_materials_height (R, linear): height = offset + scale * R, mm
+VITRINE_CONST kSlotTransmission = 8;      // KHR_materials_diffuse_transmission diffuseTransmissionTexture (A)
+VITRINE_CONST kSlotTransmissionColor = 9; // diffuseTransmissionColorTexture (sRGB)
+VITRINE_CONST kSlotThickness = 10;        // KHR_materials_volume thicknessTexture (G)
 
 struct GpuLight {
     vec4 positionType;    // xyz position (m), w type

@@ -423,6 +423,32 @@ TEST_F(MaterialFeatures, diffuseTransmissionThroughAThinSlabMatchesBeerLambert) 
     EXPECT_LE(render(opaque, r).get(16, 16, 1), 1e-6f);
     r.lights[0].direction = glm::vec3(0, 0, -1);
     EXPECT_NEAR(render(s, r).get(16, 16, 1), 0.4 * 0.9, 0.004);
+
+    // The textures multiply the factors: transmission A = 0.5, colour (sRGB) = linear 0.5 grey,
+    // thickness G = 0.6 (3 mm of the 5).
+    asset::Scene textured = s;
+    asset::Material& t = textured.materials[0];
+    ImageData a(4, 4, 4, PixelType::U8), c(4, 4, 4, PixelType::U8), d(4, 4, 4, PixelType::U8);
+    const float grey = float(colour::srgbEncode(0.5));
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 4; ++x)
+            for (int k = 0; k < 4; ++k) {
+                a.set(x, y, k, k == 3 ? 0.5f : 1.0f);
+                c.set(x, y, k, k == 3 ? 1.0f : grey);
+                d.set(x, y, k, k == 1 ? 0.6f : 1.0f);
+            }
+    t.diffuseTransmissionTexture.texture = addTexture(textured, a);
+    t.diffuseTransmissionColorTexture.texture = addTexture(textured, c);
+    t.thicknessTexture.texture = addTexture(textured, d);
+    r.lights[0].direction = glm::vec3(0, 0, 1);
+    const ImageData ti = render(textured, r);
+    for (int ch = 0; ch < 3; ++ch) {
+        // 8-bit textures: A and G quantised to k/255, the sRGB grey decodes to within 0.2 % of 0.5.
+        const double ta = std::round(0.5 * 255.0) / 255.0, tg = std::round(0.6 * 255.0) / 255.0;
+        const double expected = 0.6 * ta * m.diffuseTransmissionColorFactor[ch] * 0.5 *
+                                std::pow(m.attenuationColor[ch], 5.0 * tg / 10.0);
+        EXPECT_NEAR(ti.get(16, 16, ch), expected, 0.005 * expected) << "channel " << ch;
+    }
 }
 
 TEST_F(MaterialFeatures, prefilteredCubeKeepsTheMapsOrientation) {
