@@ -47,6 +47,7 @@ Result<void> validate(const master::TriMesh& mesh, const AtlasSettings& s) {
     if (!(s.maxChartStretch >= 1)) return err("maxChartStretch must be >= 1");
     if (!(s.minChartAreaFraction >= 0 && s.minChartAreaFraction < 0.5)) return err("minChartAreaFraction must be in [0, 0.5)");
     if (s.lloydIterations < 0 || s.lloydIterations > 100) return err("lloydIterations must be in [0, 100]");
+    if (s.arapIterations < 0 || s.arapIterations > 100) return err("arapIterations must be in [0, 100]");
     return {};
 }
 
@@ -90,6 +91,7 @@ Result<Atlas> buildAtlas(const master::TriMesh& mesh, const AtlasSettings& setti
         Chart chart = detail::makeChart(info, faces);
         detail::FlattenStats stats;
         const bool solved = detail::flattenLscm(info, chart, stats);
+        if (solved && stats.flipped == 0 && detail::refineArap(info, chart, settings.arapIterations, stats)) ++rep.arapCharts;
         if (faces.size() > 1 && (!solved || stats.flipped > 0)) {
             split(rep.splitsFlip);
             continue;

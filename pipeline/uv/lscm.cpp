@@ -16,6 +16,34 @@
 
 namespace vitrine::pipeline::uv::detail {
 
+FlattenStats chartStats(const MeshInfo& info, const Chart& chart) {
+    FlattenStats stats;
+    double l2sum = 0, asum = 0;
+    for (size_t t = 0; t < chart.local.size(); ++t) {
+        const double area = info.area[chart.faces[t]];
+        if (!(area > 0)) continue;
+        const auto& L = chart.local[t];
+        const auto& P = info.mesh->positions;
+        const TriangleStretch s = triangleStretch(P[chart.vertices[L[0]]], P[chart.vertices[L[1]]], P[chart.vertices[L[2]]], chart.uv[L[0]],
+                                                  chart.uv[L[1]], chart.uv[L[2]]);
+        // A flip, or a triangle collapsed to (numerically) nothing in uv.
+        if (!(s.uvArea > 1e-12 * area)) {
+            ++stats.flipped;
+            continue;
+        }
+        l2sum += s.l2 * s.l2 * area, asum += area;
+    }
+    // Normalised by the chart's uv / 3D area ratio (Sander et al. 2001), so that 1 is ideal.
+    double uvArea = 0;
+    for (const auto& L : chart.local) {
+        const glm::dvec2 a = chart.uv[L[1]] - chart.uv[L[0]], b = chart.uv[L[2]] - chart.uv[L[0]];
+        uvArea += 0.5 * std::abs(a.x * b.y - a.y * b.x);
+    }
+    const double k = chart.area3d > 0 && uvArea > 0 ? std::sqrt(uvArea / chart.area3d) : 1.0;
+    stats.stretchL2 = asum > 0 ? std::sqrt(l2sum / asum) * k : 1.0;
+    return stats;
+}
+
 bool flattenLscm(const MeshInfo& info, Chart& chart, FlattenStats& stats) {
     const auto& mesh = *info.mesh;
     const size_t n = chart.vertices.size();
@@ -129,21 +157,7 @@ bool flattenLscm(const MeshInfo& info, Chart& chart, FlattenStats& stats) {
     const double k = std::abs(signedArea) > 0 ? std::sqrt(chart.area3d / std::abs(signedArea)) : 1.0;
     for (auto& q : chart.uv) q *= k;
 
-    stats = {};
-    double l2sum = 0, asum = 0;
-    for (size_t t = 0; t < chart.local.size(); ++t) {
-        const double area = info.area[chart.faces[t]];
-        if (!(area > 0)) continue;
-        const auto& L = chart.local[t];
-        const TriangleStretch s = triangleStretch(P(L[0]), P(L[1]), P(L[2]), chart.uv[L[0]], chart.uv[L[1]], chart.uv[L[2]]);
-        // A flip, or a triangle collapsed to (numerically) nothing in uv.
-        if (!(s.uvArea > 1e-12 * area)) {
-            ++stats.flipped;
-            continue;
-        }
-        l2sum += s.l2 * s.l2 * area, asum += area;
-    }
-    stats.stretchL2 = asum > 0 ? std::sqrt(l2sum / asum) : 1.0; // uv area = 3D area: already normalised
+    stats = chartStats(info, chart);
     return true;
 }
 

@@ -64,6 +64,11 @@ struct FlattenStats {
     double stretchL2 = 1;
 };
 bool flattenLscm(const MeshInfo& info, Chart& chart, FlattenStats& stats);
+FlattenStats chartStats(const MeshInfo& info, const Chart& chart); // flips and normalised L2 of chart.uv
+// arap.cpp: as-rigid-as-possible refinement (Liu et al. 2008) of a flattened chart, `iterations`
+// local/global rounds, rescaled to the chart's 3D area. Keeps the previous uv (and returns false) when
+// the result would have a flipped triangle or more L2 stretch.
+bool refineArap(const MeshInfo& info, Chart& chart, int iterations, FlattenStats& stats);
 
 // metrics.cpp: Sander et al. 2001 stretch of one triangle's uv -> surface map (uv in any unit).
 struct TriangleStretch {

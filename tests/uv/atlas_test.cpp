@@ -15,7 +15,7 @@ using pipeline::uv::buildAtlas;
 using pipeline::uv::Partition;
 
 // Bounds stated once, asserted for every mesh (docs/uv.md gives the measured values).
-constexpr double kMaxStretchLinf = 3.0;   // Sander Linf, normalised (bunny: 2.1)
+constexpr double kMaxStretchLinf = 3.0;   // Sander Linf, normalised (bunny: 1.69)
 constexpr double kMaxStretchL2 = 1.05;    // Sander L2, normalised (all: <= 1.003)
 constexpr double kMaxDensitySpread = 0.01; // per-chart texels/mm within +-1 % of the mean
 
@@ -79,7 +79,7 @@ TEST(UvAtlas, sphereGivesFewUnflippedChartsWithEvenDensity) {
     auto a = buildAtlas(m, s);
     ASSERT_TRUE(a) << a.message();
     EXPECT_EQ(a->report.partition, Partition::Organic);
-    expectValidAtlas("sphere", m, *a, 0.58); // measured 0.618
+    expectValidAtlas("sphere", m, *a, 0.58); // measured 0.614
     EXPECT_LE(a->report.charts, 10u);     // measured 7
     expectSmallestSize(m, s, *a);
 }
@@ -178,7 +178,7 @@ TEST(UvAtlas, bumpyBlobGivesFewCharts) {
     auto a = buildAtlas(m, {});
     ASSERT_TRUE(a) << a.message();
     EXPECT_EQ(a->report.partition, Partition::Organic);
-    expectValidAtlas("blob", m, *a, 0.55); // measured 0.590
+    expectValidAtlas("blob", m, *a, 0.55); // measured 0.588
     EXPECT_LE(a->report.charts, 12u);   // measured 8
 }
 
@@ -201,7 +201,7 @@ TEST(UvAtlas, decimatedBunnyAtlasIsValid) {
     auto a = buildAtlas(m, s);
     ASSERT_TRUE(a) << a.message();
     EXPECT_EQ(a->report.partition, Partition::Organic);
-    expectValidAtlas("bunny", m, *a, 0.58); // measured 0.618
+    expectValidAtlas("bunny", m, *a, 0.58); // measured 0.612
     EXPECT_LE(a->report.charts, 80u);    // measured 60
     EXPECT_EQ(a->report.masterTriangles, 69451u);
     expectSmallestSize(m, s, *a);

@@ -54,6 +54,7 @@ TEST(UvPartition, chartsOverTheStretchBoundAreSplit) {
     const TriMesh m = uvSphere(50, 4);
     AtlasSettings loose;
     loose.organicConeDeg = 85;
+    loose.arapIterations = 0; // LSCM alone: ARAP would bring these caps under the bound
     auto a = buildAtlas(m, loose);
     ASSERT_TRUE(a) << a.message();
     AtlasSettings tight = loose;
@@ -65,6 +66,27 @@ TEST(UvPartition, chartsOverTheStretchBoundAreSplit) {
     EXPECT_GT(b->report.charts, a->report.charts);
     EXPECT_LE(b->report.stretchL2, 1.01);
     expectBasics(m, *b, "sphere tight stretch");
+}
+
+// ARAP (Liu et al. 2008) after LSCM evens out the area scale: less area distortion and L2 stretch,
+// no flips (checked in expectBasics), on the wide-cone sphere caps.
+TEST(UvPartition, arapReducesAreaDistortion) {
+    const TriMesh m = uvSphere(50, 4);
+    AtlasSettings lscm;
+    lscm.organicConeDeg = 85;
+    lscm.arapIterations = 0;
+    AtlasSettings arap = lscm;
+    arap.arapIterations = 5;
+    auto a = buildAtlas(m, lscm), b = buildAtlas(m, arap);
+    ASSERT_TRUE(a && b);
+    std::printf("[uv] sphere cone 85: LSCM area max %.3f mean %.4f L2 %.4f; ARAP (%zu charts kept) area max %.3f mean %.4f L2 %.4f\n",
+                a->report.areaDistortionMax, a->report.areaDistortionMean, a->report.stretchL2, b->report.arapCharts,
+                b->report.areaDistortionMax, b->report.areaDistortionMean, b->report.stretchL2);
+    EXPECT_EQ(a->report.arapCharts, 0u);
+    EXPECT_GT(b->report.arapCharts, 0u);
+    EXPECT_LT(b->report.areaDistortionMean - 1, 0.8 * (a->report.areaDistortionMean - 1));
+    EXPECT_LT(b->report.stretchL2, a->report.stretchL2);
+    expectBasics(m, *b, "sphere arap");
 }
 
 TEST(UvPartition, progressRisesToOne) {

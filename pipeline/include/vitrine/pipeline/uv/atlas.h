@@ -7,8 +7,9 @@
 //      uses sharp features as chart borders). Auto decides from dihedral-angle statistics. Every chart
 //      is made a topological disk (Euler characteristic 1, one boundary loop), cut otherwise.
 //   2. Flattening (lscm.cpp): least squares conformal maps (Lévy et al. 2002 §4), two pinned vertices,
-//      Eigen SimplicialLDLT on the normal equations. A chart whose map has a flipped triangle or whose
-//      L2 stretch (Sander et al. 2001) exceeds maxChartStretch is split in two and redone.
+//      Eigen SimplicialLDLT on the normal equations, then ARAP refinement (arap.cpp, Liu et al. 2008),
+//      kept only when it flips nothing and lowers the stretch. A chart whose map has a flipped triangle
+//      or whose L2 stretch (Sander et al. 2001) exceeds maxChartStretch is split in two and redone.
 //   3. Packing (pack.cpp): every chart scaled by its 3D area (even texel density), rotated to its
 //      minimal-area bounding box, placed by the "Tetris" horizon packer of Lévy et al. 2002 §5
 //      (sorted by height, four rotations tried), with paddingPx empty texels between charts at the
@@ -44,6 +45,7 @@ struct AtlasSettings {
     int lloydIterations = 4;         // organic: variational (Lloyd) re-seeding rounds
     double minChartAreaFraction = 0.002; // charts smaller than this fraction of the area merge into a neighbour
     double maxChartStretch = 1.5;    // per-chart normalised L2 stretch above which a chart is split and redone
+    int arapIterations = 5;          // ARAP refinement rounds after LSCM (Liu et al. 2008); 0: LSCM only
 };
 
 struct AtlasReport {
@@ -52,6 +54,7 @@ struct AtlasReport {
     double flatEdgeFraction = 0;   // share of edge length with a dihedral angle under 2 degrees
     size_t charts = 0;
     size_t splitsTopology = 0, splitsFlip = 0, splitsStretch = 0; // charts cut, by reason
+    size_t arapCharts = 0;         // charts whose ARAP refinement was kept (no flip, less L2 stretch)
     int textureSize = 0;           // texels per side, power of two
     int paddingPx = 0;
     double fillRate = 0;           // 0..1: texels covered by triangles (analytic area) / textureSize^2
