@@ -67,9 +67,9 @@ void solveOrientation(std::vector<Level>& levels, int iterations) {
             if (hasDirection(l, i)) l.q[i] = unitTangent(l.cDir[i], l.n[i], i);
             else l.q[i] = unitTangent(coarse ? coarse->q[l.parent[i]] : someTangent(i, l.n[i]), l.n[i], i);
         });
-        // Coarse levels are cheap: sweep them 4x longer, which removes spurious singularity pairs (on the
-        // test torus: 91.5 % quads instead of 89.8 %).
-        const int sweeps = li > 0 ? 4 * iterations : iterations;
+        // Small coarse levels (up to 100k vertices) are cheap: sweep them 4x longer, which removes
+        // spurious singularity pairs (on the test torus: 91.5 % quads instead of 89.8 %).
+        const int sweeps = li > 0 && l.size() <= 100000 ? 4 * iterations : iterations;
         sweep(l, sweeps, [&](std::uint32_t i) {
             if (hasDirection(l, i)) return;
             const glm::dvec3 ni = l.n[i];
