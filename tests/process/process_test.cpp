@@ -22,6 +22,19 @@ namespace fs = std::filesystem;
 
 fs::path nodeModules() { return VITRINE_NODE_MODULES; }
 
+// Shell-quoted path, and `vitrine ARGS`. (Strings are appended, not built with "literal" + string: GCC 12's
+// -Wrestrict misfires on that.)
+std::string q(const fs::path& p) {
+    std::string s(1, '\'');
+    return s.append(p.string()).append(1, '\'');
+}
+int vitrine(const std::string& args, std::string* out) { return test::runCommand(q(test::vitrineBinary()).append(" ").append(args), out); }
+int node(const std::string& script, const std::string& args, std::string* out) {
+    std::string cmd("VITRINE_NODE_MODULES=");
+    cmd.append(q(nodeModules())).append(" node ").append(q(test::sourceDir() / script)).append(" ").append(args);
+    return test::runCommand(cmd, out);
+}
+
 // An icosphere of radius 40 mm, subdivided `levels` times, displaced by 0.6 mm bumps (a product of
 // sines, about 6 mm wavelength) and painted with colour bands: the detail the maps have to carry.
 asset::Primitive bumpyColouredSphere(int levels) {
@@ -70,9 +83,7 @@ protected:
     static void SetUpTestSuite() {
         dir = new fs::path(test::scratchDir("process"));
         ASSERT_TRUE(writePly(*dir / "scan.ply", bumpyColouredSphere(5)));
-        exitCode = test::runCommand("'" + test::vitrineBinary().string() + "' process '" + (*dir / "scan.ply").string() + "' --out '" +
-                                        (*dir / "pkg").string() + "' --lod mid:3000,low:600 --picture-size 256",
-                                    &log);
+        exitCode = vitrine("process " + q(*dir / "scan.ply") + " --out " + q(*dir / "pkg") + " --lod mid:3000,low:600 --picture-size 256", &log);
     }
     static void TearDownTestSuite() { delete dir; }
     static fs::path* dir;
@@ -125,20 +136,15 @@ TEST_F(Process, texturedModelsPassTheKhronosValidatorAndKtx2FilesOpenInKtxParse)
     const fs::path pkg = *dir / "pkg";
     for (const char* glb : {"derived/mid.glb", "derived/low.glb", "master.glb"}) {
         std::string out;
-        EXPECT_EQ(test::runCommand("VITRINE_NODE_MODULES='" + nodeModules().string() + "' node '" +
-                                       (test::sourceDir() / "tests/master/validate_gltf.js").string() + "' '" + (pkg / glb).string() + "'",
-                                   &out),
-                  0)
+        EXPECT_EQ(node("tests/master/validate_gltf.js", q(pkg / glb), &out), 0)
             << glb << "\n" << out;
         EXPECT_NE(out.find("errors 0"), std::string::npos) << out;
     }
     std::string files;
-    for (const char* map : {"diffuse", "normal", "height", "gloss", "occlusion", "orm"}) files += " '" + (pkg / "textures" / (std::string("low_") + map + ".ktx2")).string() + "'";
+    for (const char* map : {"diffuse", "normal", "height", "gloss", "occlusion", "orm"})
+        files.append(" ").append(q(pkg / "textures" / (std::string("low_") + map + ".ktx2")));
     std::string out;
-    ASSERT_EQ(test::runCommand("VITRINE_NODE_MODULES='" + nodeModules().string() + "' node '" +
-                                   (test::sourceDir() / "tests/process/check_ktx2.js").string() + "'" + files,
-                               &out),
-              0)
+    ASSERT_EQ(node("tests/process/check_ktx2.js", files, &out), 0)
         << out;
     // vkFormat (Vulkan 1.3 §"VkFormat"): 43 R8G8B8A8_SRGB (diffuse only), 37 R8G8B8A8_UNORM, 70 R16_UNORM, 9 R8_UNORM.
     const json r = readJson(pkg / "report.json");
@@ -197,29 +203,39 @@ TEST_F(Process, reportHtmlShowsOnlyExistingPictures) {
     EXPECT_NE(html.find("Hausdorff"), std::string::npos);
 }
 
+// The second scan of the evidence (issue 7): a man-made part, the gear wheel of the npm stl-models package
+// (mm). Its low-poly model loses the flat faces' creases; the hardened normals and the normal map restore them.
+TEST(ProcessGearwheel, geometricChartsAndMapsBringTheLowPolyCloser) {
+    const auto dir = test::scratchDir("process_gear");
+    std::string out;
+    ASSERT_EQ(vitrine("process " + q(nodeModules() / "stl-models/objects/gearwheel.bin.stl") + " --out " + q(dir / "pkg") + " --picture-size 384",
+                      &out),
+              0)
+        << out;
+    const json r = readJson(dir / "pkg/report.json");
+    for (const json& l : r["bake"]["lods"]) EXPECT_EQ(l["atlas"]["partition"], "geometric") << l["name"];
+    const json& c = r["evidence"]["comparisons"];
+    EXPECT_GT(c[1]["psnr_db"].get<double>(), c[0]["psnr_db"].get<double>() + 3.0) << out;
+    EXPECT_LT(c[1]["mean_delta_e00"].get<double>(), 0.5 * c[0]["mean_delta_e00"].get<double>()) << out;
+}
+
 TEST(ProcessErrors, badScanWritesNothingAndKeepsAnEarlierPackage) {
     const auto dir = test::scratchDir("process_bad");
     test::writeText(dir / "broken.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n");
     std::string out;
-    EXPECT_EQ(test::runCommand("'" + test::vitrineBinary().string() + "' process '" + (dir / "broken.ply").string() + "' --out '" +
-                                   (dir / "pkg").string() + "'",
-                               &out),
-              2)
-        << out;
+    const std::string broken = "process " + q(dir / "broken.ply") + " --out " + q(dir / "pkg");
+    EXPECT_EQ(vitrine(broken, &out), 2) << out;
     EXPECT_NE(out.find("broken.ply"), std::string::npos) << out;
     EXPECT_FALSE(fs::exists(dir / "pkg"));
     // An earlier package survives a failed run untouched.
     fs::create_directories(dir / "pkg");
     test::writeText(dir / "pkg/report.json", "{\"earlier\": true}\n");
-    EXPECT_EQ(test::runCommand("'" + test::vitrineBinary().string() + "' process '" + (dir / "broken.ply").string() + "' --out '" +
-                                   (dir / "pkg").string() + "'",
-                               &out),
-              2);
+    EXPECT_EQ(vitrine(broken, &out), 2);
     EXPECT_EQ(readJson(dir / "pkg/report.json")["earlier"], true);
     for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().filename().string().find("partial"), std::string::npos) << e.path();
     // Wrong flags.
     for (const char* args : {"--out", "x.ply --out d --size 300", "x.ply --out d --picture-size 5", "x.ply --out d --lod mid:2"}) {
-        EXPECT_EQ(test::runCommand("'" + test::vitrineBinary().string() + "' process " + args, &out), 2) << args << out;
+        EXPECT_EQ(vitrine(std::string("process ") + args, &out), 2) << args << out;
     }
 }
 
