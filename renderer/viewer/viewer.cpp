@@ -582,6 +582,10 @@ Result<void> Viewer::drawFrame(bool screenshotFrame) {
         si.pSignalSemaphoreInfos = &signal;
         VK_CHECK(vkQueueSubmit2(m_ctx->queue(), 1, &si, fence));
         f.timed = m_queries != VK_NULL_HANDLE;
+        // CPU time: building the UI, recording and submitting (not the present, which on lavapipe
+        // waits for the software rendering to finish).
+        m_panel.cpuMs = (m_window->time() - cpu0) * 1e3;
+        m_cpuSum += m_panel.cpuMs;
 
         VkSemaphore done = m_swapchain->renderDone(index);
         VkSwapchainKHR sc = m_swapchain->handle();
@@ -594,8 +598,6 @@ Result<void> Viewer::drawFrame(bool screenshotFrame) {
         const VkResult pres = vkQueuePresentKHR(m_ctx->queue(), &pi);
         if (pres == VK_ERROR_OUT_OF_DATE_KHR || pres == VK_SUBOPTIMAL_KHR || acq == VK_SUBOPTIMAL_KHR) m_needRecreate = true;
         else VK_CHECK(pres);
-        m_panel.cpuMs = (m_window->time() - cpu0) * 1e3;
-        m_cpuSum += m_panel.cpuMs;
         m_report.frames++;
         m_report.lastExtent = m_swapchain->extent();
         m_slot = (m_slot + 1) % kFramesInFlight;
