@@ -51,8 +51,8 @@ Result<TexturedLodResult> bakeTexturedLod(const master::TriMesh& master, const m
     if (!atlas) return makeError("bake " + name + ": UV atlas: " + atlas.message());
     r.atlas = atlas->report;
     asset::Primitive prim = std::move(atlas->primitive);
-    // MikkTSpace frames, with vertices split where corners disagree (mirrored UVs), BEFORE baking: the
-    // baker's per-vertex computeTangents then sees exactly the frames the glb will carry.
+    // MikkTSpace frames, with vertices split where corners disagree (mirrored UVs), BEFORE baking: the baker
+    // uses a primitive's own tangents, so the maps are baked in exactly the frames the glb carries.
     generateTangentsSplitting(prim);
 
     bake::BakeSettings bs = s.bake;
@@ -144,6 +144,9 @@ std::string bakeReportJson(const std::vector<TexturedLodResult>& lods, const Tex
                          {"area_distortion_mean", a.areaDistortionMean},
                          {"angle_distortion_mean_deg", a.angleDistortionMeanDeg},
                          {"angle_distortion_max_deg", a.angleDistortionMaxDeg},
+                         {"sharp_edge_fraction", a.sharpEdgeFraction},
+                         {"flat_edge_fraction", a.flatEdgeFraction},
+                         {"splits", {{"topology", a.splitsTopology}, {"flip", a.splitsFlip}, {"stretch", a.splitsStretch}}},
                          {"size_rule_master_triangles", a.masterTriangles},
                          {"size_rule_met", a.sizeRuleMet},
                          {"seconds", a.seconds}}},
@@ -154,6 +157,7 @@ std::string bakeReportJson(const std::vector<TexturedLodResult>& lods, const Tex
                          {"misses", b.misses},
                          {"ambiguous", b.ambiguous},
                          {"back_facing", b.backFacing},
+                         {"uv_overlaps", b.uvOverlaps},
                          {"max_distance_mm", b.maxDistanceMm},
                          {"max_abs_height_mm", b.maxAbsHeightMm},
                          {"covered_fraction", b.coveredFraction},
