@@ -1,4 +1,4 @@
-// `vitrine view` in a real window: Xvfb (xvfb-run -a picks a free display) and lavapipe, with the
+// `vitrine view` in a real window: Xvfb (started once per test process) and lavapipe, with the
 // validation layer on (test_main.cpp sets VITRINE_VALIDATION=1, which the child inherits; any
 // message makes the viewer exit 1). The screenshot is read back from the swapchain image itself.
 #include "golden.h"
@@ -10,6 +10,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <regex>
 
@@ -20,13 +26,54 @@ namespace {
 
 const fs::path kBox = "/usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"; // assimp-testmodels
 
-// "xvfb-run -a ... " when an X server can be started, else empty (the test skips).
+// One Xvfb per test process, started with -displayfd so that the server itself picks a free display
+// number (ctest runs tests in parallel; xvfb-run -a can race for the same number). Killed at exit.
+class XServer {
+public:
+    static XServer& get() {
+        static XServer s;
+        return s;
+    }
+    ~XServer() {
+        if (m_pid > 0) {
+            kill(m_pid, SIGTERM);
+            waitpid(m_pid, nullptr, 0);
+        }
+    }
+    const std::string& display() const { return m_display; } // ":N", empty when none could start
+
+private:
+    XServer() {
+        if (test::runCommand("command -v Xvfb >/dev/null") != 0) return;
+        int fds[2];
+        if (pipe(fds) != 0) return;
+        m_pid = fork();
+        if (m_pid == 0) {
+            close(fds[0]);
+            const int devnull = open("/dev/null", O_WRONLY);
+            dup2(devnull, 1);
+            dup2(devnull, 2);
+            const std::string fd = std::to_string(fds[1]);
+            execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1024x768x24", "-nolisten", "tcp", (char*)nullptr);
+            _exit(127);
+        }
+        close(fds[1]);
+        if (m_pid < 0) return;
+        std::string number;
+        pollfd pfd{fds[0], POLLIN, 0};
+        char c;
+        while (poll(&pfd, 1, 15000) > 0 && read(fds[0], &c, 1) == 1 && c != '\n') number += c;
+        close(fds[0]);
+        if (!number.empty()) m_display = ":" + number;
+    }
+    pid_t m_pid = -1;
+    std::string m_display;
+};
+
+// "DISPLAY=:N " when an X server runs, else empty (the test skips).
 std::string xvfb() {
-    static const std::string prefix = [] {
-        const std::string p = "xvfb-run -a -s '-screen 0 1024x768x24' ";
-        return test::runCommand(p + "true") == 0 ? p : std::string();
-    }();
-    return prefix;
+    const std::string& d = XServer::get().display();
+    return d.empty() ? std::string() : "DISPLAY=" + d + " ";
 }
 
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
@@ -53,7 +100,7 @@ int swapchainsIn(const std::string& out) {
 
 #define REQUIRE_X()                                                                                         \
     do {                                                                                                    \
-        if (xvfb().empty()) GTEST_SKIP() << "no X server can be started (xvfb-run -a true failed)";         \
+        if (xvfb().empty()) GTEST_SKIP() << "no X server can be started (Xvfb -displayfd failed or is not installed)";         \
     } while (0)
 
 // The swapchain frame and the offscreen render of the same view agree within the golden tolerance
