@@ -136,7 +136,8 @@ int main(int argc, char** argv) {
                 dev->hausdorff, dev->percentOfDiagonal(dev->hausdorff));
     std::printf("\nInstant Meshes (published, not run: no Debian package, so no peer in this process): %.1f s on 2 threads, max deviation %.2f %%\n",
                 kImSeconds, kImMaxDeviationPct);
-    std::printf("ratios vitrine / Instant Meshes: time %.2f (wall), max deviation %.2f\n", wall / kImSeconds,
-                dev->percentOfDiagonal(dev->hausdorff) / kImMaxDeviationPct);
+    std::printf("ratios vitrine / Instant Meshes: time %.2f (wall; this machine is shared, see the CPU time), "
+                "CPU time %.2f (ours / 2 threads x %.1f s, an upper bound of theirs), max deviation %.2f\n",
+                wall / kImSeconds, cpuS / (2 * kImSeconds), kImSeconds, dev->percentOfDiagonal(dev->hausdorff) / kImMaxDeviationPct);
     return 0;
 }

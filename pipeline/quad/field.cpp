@@ -48,7 +48,7 @@ glm::dvec3 constrainAndRound(const Level& l, std::uint32_t i, glm::dvec3 o, doub
         const bool alongQ = std::abs(glm::dot(l.cDir[i], q)) >= std::abs(glm::dot(l.cDir[i], t));
         const glm::dvec3 u = alongQ ? q : t, v = alongQ ? t : q;
         o += v * glm::dot(l.cPoint[i] - o, v);
-        return o + u * (std::round(glm::dot(p - o, u) / h) * h);
+        return o + u * (fastRound(glm::dot(p - o, u) / h) * h);
     }
     case Constraint::None: break;
     }

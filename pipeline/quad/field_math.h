@@ -11,6 +11,14 @@
 
 namespace vitrine::pipeline::quad::detail {
 
+// floor and round by integer conversion: inlined (std::round is a libm call, 12 % of the benchmark's
+// profile). Lattice coordinates are far inside the range of a 64-bit integer.
+inline double fastFloor(double x) {
+    const double i = double(static_cast<long long>(x));
+    return i > x ? i - 1.0 : i;
+}
+inline double fastRound(double x) { return fastFloor(x + 0.5); }
+
 // The representatives of two 4-RoSy directions that agree best (IM15 eq. 3, extrinsic): among
 // {±q0, ±n0×q0} and {±q1, ±n1×q1} the pair with the largest dot product.
 inline std::pair<glm::dvec3, glm::dvec3> compatOrientation(const glm::dvec3& q0, const glm::dvec3& n0, const glm::dvec3& q1,
@@ -53,38 +61,35 @@ inline glm::dvec3 middlePoint(const glm::dvec3& p0, const glm::dvec3& n0, const 
 // The lattice point of (o, q, t, h) at the lower corner of the cell containing x's projection.
 inline glm::dvec3 latticeFloor(const glm::dvec3& o, const glm::dvec3& q, const glm::dvec3& t, double h, const glm::dvec3& x) {
     const glm::dvec3 d = x - o;
-    return o + q * (std::floor(glm::dot(d, q) / h) * h) + t * (std::floor(glm::dot(d, t) / h) * h);
+    return o + q * (fastFloor(glm::dot(d, q) / h) * h) + t * (fastFloor(glm::dot(d, t) / h) * h);
 }
 
 // The lattice point of (o, q, t, h) nearest x's projection (IM15 eq. 8, "round").
 inline glm::dvec3 latticeRound(const glm::dvec3& o, const glm::dvec3& q, const glm::dvec3& t, double h, const glm::dvec3& x) {
     const glm::dvec3 d = x - o;
-    return o + q * (std::round(glm::dot(d, q) / h) * h) + t * (std::round(glm::dot(d, t) / h) * h);
+    return o + q * (fastRound(glm::dot(d, q) / h) * h) + t * (fastRound(glm::dot(d, t) / h) * h);
 }
 
 // The pair of lattice points, one of each vertex's lattice, that lie closest together near the two
-// vertices' common middle point (IM15 eq. 6-7, extrinsic): the four corners of each lattice's cell
-// around the middle point are compared.
+// vertices' common middle point (IM15 eq. 6-7, extrinsic).
 inline std::pair<glm::dvec3, glm::dvec3> compatPosition(const glm::dvec3& p0, const glm::dvec3& n0, const glm::dvec3& q0,
                                                         const glm::dvec3& o0, const glm::dvec3& p1, const glm::dvec3& n1,
                                                         const glm::dvec3& q1, const glm::dvec3& o1, double h) {
     const glm::dvec3 t0 = glm::cross(n0, q0), t1 = glm::cross(n1, q1);
     const glm::dvec3 mid = middlePoint(p0, n0, p1, n1);
-    const glm::dvec3 b0 = latticeFloor(o0, q0, t0, h, mid), b1 = latticeFloor(o1, q1, t1, h, mid);
-    glm::dvec3 c0[4], c1[4];
-    for (int i = 0; i < 4; ++i) {
-        c0[i] = b0 + (q0 * double(i & 1) + t0 * double(i >> 1)) * h;
-        c1[i] = b1 + (q1 * double(i & 1) + t1 * double(i >> 1)) * h;
-    }
+    // The 4 corners of lattice 0's cell around the middle point, each with the point of lattice 1
+    // nearest to it (the 4 x 4 comparison of the corners, done by rounding).
+    const glm::dvec3 b0 = latticeFloor(o0, q0, t0, h, mid);
     double best = 1e300;
-    int bi = 0, bj = 0;
-    for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j) {
-            const glm::dvec3 d = c0[i] - c1[j];
-            const double d2 = glm::dot(d, d);
-            if (d2 < best) best = d2, bi = i, bj = j;
-        }
-    return {c0[bi], c1[bj]};
+    glm::dvec3 r0(0.0), r1(0.0);
+    for (int i = 0; i < 4; ++i) {
+        const glm::dvec3 c0 = b0 + (q0 * double(i & 1) + t0 * double(i >> 1)) * h;
+        const glm::dvec3 c1 = latticeRound(o1, q1, t1, h, c0);
+        const glm::dvec3 d = c0 - c1;
+        const double d2 = glm::dot(d, d);
+        if (d2 < best) best = d2, r0 = c0, r1 = c1;
+    }
+    return {r0, r1};
 }
 
 } // namespace vitrine::pipeline::quad::detail
