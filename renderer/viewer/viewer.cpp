@@ -88,6 +88,7 @@ private:
     int m_gpuCount = 0;
     double m_cpuSum = 0.0;
     int m_iconifyAt = -1;
+    int m_turnsSinceIconify = 0;
     bool m_scriptInputDone = false;
     vk::Buffer m_shot; // swapchain readback of the screenshot frame
     ViewerReport m_report;
@@ -475,7 +476,9 @@ void Viewer::scriptStep() {
             m_window->iconify();
             m_iconifyAt = n;
         }
-        if (m_iconifyAt >= 0 && n == m_iconifyAt + 3) {
+        // Restore after 6 loop turns, rendered or not (with a window manager an iconified window
+        // renders nothing, so frames do not advance meanwhile).
+        if (m_iconifyAt >= 0 && ++m_turnsSinceIconify >= 6) {
             m_window->restore();
             m_iconifyAt = -2;
         }
@@ -634,7 +637,9 @@ Result<ViewerReport> Viewer::run() {
         if (quit) break;
         if (m_o.frames > 0) scriptStep();
         const VkExtent2D fb = m_window->framebufferSize();
-        if (fb.width == 0 || fb.height == 0) { // minimised: render nothing, wait for events
+        // Minimised: render nothing, wait for events. On X11 an iconified window keeps its size (the
+        // window manager only unmaps it), so the iconified state is checked as well as a 0x0 framebuffer.
+        if (fb.width == 0 || fb.height == 0 || m_window->iconified()) {
             m_report.minimisedFrames++;
             glfwWaitEventsTimeout(0.05);
             if (m_o.frames > 0 && m_report.minimisedFrames > 200) return makeError("the window stayed minimised");

@@ -2,6 +2,7 @@
 // validation layer on (test_main.cpp sets VITRINE_VALIDATION=1, which the child inherits; any
 // message makes the viewer exit 1). The screenshot is read back from the swapchain image itself.
 #include "golden.h"
+#include "mini_wm.h"
 #include "testsupport.h"
 
 #include "vitrine/image.h"
@@ -399,4 +400,22 @@ TEST(ViewerWindow, panelScreenshotButtonRendersAtAnySizeThroughTheHeadlessPath) 
     const CliRun r = render(q(kBox) + " --size 400x300 --out " + q(dir / "render.png"));
     ASSERT_EQ(r.code, 0) << r.output;
     expectSameImage(dir / "view_panel.png", dir / "render.png");
+}
+
+TEST(ViewerWindow, iconifyUnderAWindowManagerPausesRenderingAndRestores) {
+    REQUIRE_X();
+    const fs::path dir = test::scratchDir("viewer_iconify");
+    test::MiniWindowManager wm(XServer::get().display());
+    ASSERT_TRUE(wm.running());
+    const CliRun v = view(q(kBox) + " --size 320x240 --no-ui --frames 10 --test-script resize,minimise --screenshot " + q(dir / "view.png"));
+    ASSERT_EQ(v.code, 0) << v.output; // exit 1 would mean a validation message
+    EXPECT_EQ(wm.iconified(), 1);
+    EXPECT_EQ(wm.restored(), 1);
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(v.output, m, std::regex(R"((\d+) minimised turn)"))) << v.output;
+    EXPECT_GE(std::stoi(m[1]), 1) << "nothing is rendered while iconified (WM_STATE arrives asynchronously)\n" << v.output;
+    EXPECT_GE(swapchainsIn(v.output), 3) << v.output;
+    const CliRun r = render(q(kBox) + " --size 320x240 --out " + q(dir / "render.png"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    expectSameImage(dir / "view.png", dir / "render.png");
 }

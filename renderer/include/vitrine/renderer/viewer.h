@@ -45,7 +45,7 @@ struct ViewerOptions {
     int frames = 0;                   // > 0: render this many frames, then exit
     std::filesystem::path screenshot; // with frames: the last swapchain image as png8
     // Scripted actions for tests, comma-separated: "resize" (shrink at frames/4, grow back at
-    // frames/2), "minimise" (iconify at frames/4 + 1 for 3 frames, then restore), "drag" (at frame 1,
+    // frames/2), "minimise" (iconify at frames/4 + 1, restore 6 loop turns later), "drag" (at frame 1,
     // synthetic mouse events: a left drag of 100 px to the right that rests 0.4 s before the
     // release, so no fling), "wheel" (at frame 1, two wheel notches at the window's centre) and
     // "dblclick" (at frame 1, a double click at the centre: frames the surface point there) and
@@ -62,7 +62,7 @@ struct ViewerOptions {
 struct ViewerReport {
     int frames = 0;                  // frames presented
     int swapchainCreations = 0;      // the first one included
-    int minimisedFrames = 0;         // loop turns skipped with a zero-sized framebuffer
+    int minimisedFrames = 0;         // loop turns skipped while iconified or with a 0x0 framebuffer
     int validationMessages = 0;
     std::string device;
     std::string presentMode;
