@@ -460,6 +460,8 @@ void Viewer::scriptStep() {
             m_panel.shotHeight = int(2 * e.height);
             m_panel.shotPath = (m_o.screenshot.parent_path() / (m_o.screenshot.stem().string() + "_panel.png")).string();
         }
+        if (m_o.testScript.find("esc") != std::string::npos) m_window->injectKey({GLFW_KEY_ESCAPE, 0});
+        if (m_o.testScript.find("chord") != std::string::npos) m_window->injectKey({GLFW_KEY_Q, GLFW_MOD_CONTROL | GLFW_MOD_ALT});
         if (m_o.testScript.find("dblclick") != std::string::npos)
             for (double dt : {0.6, 0.7}) {
                 m_gestures.mouseButton(MouseButton::Left, true, c, t + dt);

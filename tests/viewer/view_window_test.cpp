@@ -419,3 +419,22 @@ TEST(ViewerWindow, iconifyUnderAWindowManagerPausesRenderingAndRestores) {
     ASSERT_EQ(r.code, 0) << r.output;
     expectSameImage(dir / "view.png", dir / "render.png");
 }
+
+TEST(ViewerWindow, kioskIgnoresEscapeButTheOperatorChordQuits) {
+    REQUIRE_X();
+    auto frames = [](const std::string& out) {
+        std::smatch m;
+        return std::regex_search(out, m, std::regex(R"(viewed (\d+) frames)")) ? std::stoi(m[1]) : -1;
+    };
+    const std::string small = " --size 160x120 --no-ui --frames 4 --test-script ";
+    const CliRun window = view(q(kBox) + small + "esc");
+    ASSERT_EQ(window.code, 0) << window.output;
+    // The key is typed after frame 1 and read at the start of the turn after frame 2.
+    EXPECT_EQ(frames(window.output), 2) << "Escape closes a normal window\n" << window.output;
+    const CliRun kiosk = view(q(kBox) + " --kiosk --frames 4 --test-script esc");
+    ASSERT_EQ(kiosk.code, 0) << kiosk.output;
+    EXPECT_EQ(frames(kiosk.output), 4) << "kiosk mode refuses Escape\n" << kiosk.output;
+    const CliRun chord = view(q(kBox) + " --kiosk --frames 4 --test-script chord");
+    ASSERT_EQ(chord.code, 0) << chord.output;
+    EXPECT_EQ(frames(chord.output), 2) << "Ctrl+Alt+Q quits even in kiosk mode\n" << chord.output;
+}

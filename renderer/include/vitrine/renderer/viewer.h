@@ -51,7 +51,8 @@ struct ViewerOptions {
     // "dblclick" (at frame 1, a double click at the centre: frames the surface point there) and
     // "twist" (at frame 1, synthetic touches: two fingers turn 30 deg counter-clockwise) and
     // "panelshot" (at frame 1, the panel's screenshot button at twice the window size, written
-    // beside `screenshot` as <stem>_panel.png). With a
+    // beside `screenshot` as <stem>_panel.png), "esc" and "chord" (at frame 1, the Escape key or
+    // Ctrl+Alt+Q, as if typed: kiosk mode ignores Escape). With a
     // script the animation clock advances 0.1 s per frame, whatever the real frame time.
     std::string testScript;
     double autoLodMs = 50.0;          // 0 turns the automatic LoD switch off

@@ -53,6 +53,7 @@ public:
     // Mouse input goes to `g` unless `blocked()` returns true (the UI has the mouse). Null: nowhere.
     void setGestureSink(GestureRecognizer* g, std::function<bool()> blocked = {});
     std::vector<KeyStroke> takeKeys();
+    void injectKey(const KeyStroke& k) { m_keys.push_back(k); m_input = true; } // test scripts
     bool anyInputSinceLastCall(); // any key, button, motion or wheel since the previous call
     bool closeRequested() const;
     void cancelClose();            // the close button was refused (kiosk mode)
