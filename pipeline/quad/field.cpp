@@ -83,6 +83,12 @@ void solveOrientation(std::vector<Level>& levels, int iterations) {
                 sum = len > 1e-12 ? sum / len : l.q[i];
                 w += 1;
             }
+            if (!l.kDir.empty() && l.kWeight[i] > 0) { // principal curvature as one more, weighted neighbour
+                const auto [a, b] = compatOrientation(sum, ni, l.kDir[i], ni);
+                sum = tangentOf(a * w + b * l.kWeight[i], ni);
+                const double len = glm::length(sum);
+                sum = len > 1e-12 ? sum / len : l.q[i];
+            }
             l.q[i] = sum;
         });
     }

@@ -2,6 +2,8 @@
 // greedy colouring that lets one colour at a time be smoothed in parallel.
 #include "hierarchy.h"
 
+#include "field_math.h"
+
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
 
@@ -65,8 +67,23 @@ Level coarsen(Level& f) {
         if (f.parent[i] == kNone) f.parent[i] = std::uint32_t(c.children.size()), c.children.push_back({i, kNone});
     const size_t m = c.children.size();
     c.p.resize(m), c.n.resize(m), c.area.resize(m), c.kind.resize(m), c.cPoint.resize(m), c.cDir.resize(m);
+    const bool curvature = !f.kDir.empty();
+    if (curvature) c.kDir.resize(m), c.kWeight.resize(m);
     tbb::parallel_for(size_t(0), m, [&](size_t v) {
         const auto [a, b] = c.children[v];
+        if (curvature) { // the children's directions, matched as 4-RoSy, weighted and projected
+            glm::dvec3 d = f.kDir[a] * f.kWeight[a];
+            double w = f.kWeight[a];
+            if (b != kNone) {
+                const auto [x, y] = compatOrientation(f.kDir[a], f.n[a], f.kDir[b], f.n[b]);
+                d = x * f.kWeight[a] + y * f.kWeight[b], w = 0.5 * (f.kWeight[a] + f.kWeight[b]);
+            }
+            glm::dvec3 n = b == kNone ? f.n[a] : glm::normalize(f.n[a] * f.area[a] + f.n[b] * f.area[b] + glm::dvec3(1e-30));
+            d -= n * glm::dot(n, d);
+            const double len = glm::length(d);
+            c.kDir[v] = len > 1e-12 ? d / len : f.kDir[a];
+            c.kWeight[v] = len > 1e-12 ? w : 0.0;
+        }
         if (b == kNone) {
             c.p[v] = f.p[a], c.n[v] = f.n[a], c.area[v] = f.area[a];
             c.kind[v] = f.kind[a], c.cPoint[v] = f.cPoint[a], c.cDir[v] = f.cDir[a];

@@ -24,6 +24,8 @@ struct Level {
     std::vector<std::vector<std::uint32_t>> phases; // independent sets (greedy colouring)
     std::vector<Constraint> kind;
     std::vector<glm::dvec3> cPoint, cDir;
+    std::vector<glm::dvec3> kDir;     // principal curvature direction (unit tangent), empty: none
+    std::vector<double> kWeight;      // its weight in the orientation smoothing (0: isotropic)
     std::vector<glm::dvec3> q, o;     // orientation and position fields
 
     size_t size() const { return p.size(); }

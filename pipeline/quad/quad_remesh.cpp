@@ -277,6 +277,55 @@ size_t splitPinchedVertices(std::vector<std::array<std::uint32_t, 4>>& faces, st
     return copies;
 }
 
+// Principal curvature direction per vertex (the shape operator S fitted by least squares to the
+// normal differences along the one-ring, S e_ij ~ n_j - n_i in the tangent plane; Rusinkiewicz 2004
+// §3 uses the same relation per face), and its weight: the anisotropy |k1 - k2| times h, scaled by
+// `scale` and capped at 2 (a strongly anisotropic vertex counts like two neighbours).
+void principalDirections(Level& l, double h, double scale) {
+    const size_t n = l.size();
+    l.kDir.clear(), l.kWeight.clear();
+    if (scale <= 0) return; // off: no curvature term on any level
+    l.kDir.assign(n, glm::dvec3(0.0));
+    l.kWeight.assign(n, 0.0);
+    tbb::parallel_for(size_t(0), n, [&](size_t i) {
+        const glm::dvec3 nn = l.n[i];
+        const glm::dvec3 u = std::abs(nn.x) < 0.9 ? glm::normalize(glm::cross(nn, glm::dvec3(1, 0, 0)))
+                                                  : glm::normalize(glm::cross(nn, glm::dvec3(0, 1, 0)));
+        const glm::dvec3 w = glm::cross(nn, u);
+        // Unknowns (a, b, c) of S = [[a, b], [b, c]]: rows (ex, ey, 0) . = dnx and (0, ex, ey) . = dny.
+        double A[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, r[3] = {0, 0, 0};
+        for (std::uint32_t k = l.adjStart[i]; k < l.adjStart[i + 1]; ++k) {
+            const std::uint32_t j = l.adj[k];
+            const glm::dvec3 e = l.p[j] - l.p[i], dn = l.n[j] - nn;
+            const double ex = glm::dot(e, u), ey = glm::dot(e, w), nx = glm::dot(dn, u), ny = glm::dot(dn, w);
+            const double r1[3] = {ex, ey, 0}, r2[3] = {0, ex, ey};
+            for (int a = 0; a < 3; ++a) {
+                for (int b = 0; b < 3; ++b) A[a][b] += r1[a] * r1[b] + r2[a] * r2[b];
+                r[a] += r1[a] * nx + r2[a] * ny;
+            }
+        }
+        // Cramer's rule on the 3x3 normal equations.
+        auto det3 = [](double M[3][3]) {
+            return M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) - M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
+                   M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0]);
+        };
+        const double d = det3(A);
+        if (!(std::abs(d) > 1e-30)) return;
+        double x[3];
+        for (int c = 0; c < 3; ++c) {
+            double M[3][3];
+            for (int a = 0; a < 3; ++a)
+                for (int b = 0; b < 3; ++b) M[a][b] = b == c ? r[a] : A[a][b];
+            x[c] = det3(M) / d;
+        }
+        const double a = x[0], b = x[1], c = x[2];
+        const double half = 0.5 * (a - c), root = std::sqrt(half * half + b * b); // k1 - k2 = 2 root
+        const double theta = 0.5 * std::atan2(2 * b, a - c);                     // eigenvector of k1
+        l.kDir[i] = u * std::cos(theta) + w * std::sin(theta);
+        l.kWeight[i] = std::min(2.0, scale * 2.0 * root * h);
+    });
+}
+
 } // namespace
 
 Result<QuadMesh> quadRemesh(const TriMesh& input, const QuadRemeshSettings& s, QuadRemeshReport* report, const ProgressFn& progress) {
@@ -306,6 +355,7 @@ Result<QuadMesh> quadRemesh(const TriMesh& input, const QuadRemeshSettings& s, Q
     std::vector<Level> levels(1);
     const Features feat = buildLevel0(*fine, s.featureAngleDeg, levels[0]);
     rep.featureVertices = feat.feature, rep.cornerVertices = feat.corner, rep.boundaryVertices = feat.boundaryCount;
+    principalDirections(levels[0], h, s.curvatureWeight);
     auto t = std::chrono::steady_clock::now();
     detail::buildHierarchy(levels);
     rep.levels = levels.size();

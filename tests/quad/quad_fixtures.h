@@ -58,6 +58,24 @@ inline TriMesh torus(double R, double r, int nu, int nv) {
     return m;
 }
 
+// An open cylinder (tube) of radius r and length len along +Z, nu x nv grid, outward; the grid is
+// turned by `twist` radians per unit length so that its edges are NOT along the principal directions.
+inline TriMesh twistedTube(double r, double len, int nu, int nv, double twist) {
+    TriMesh m;
+    for (int j = 0; j <= nv; ++j)
+        for (int i = 0; i < nu; ++i) {
+            const double z = len * j / nv, a = 2 * M_PI * i / nu + twist * z;
+            m.positions.push_back({r * std::cos(a), r * std::sin(a), z});
+        }
+    auto id = [&](int i, int j) { return std::uint32_t(j * nu + (i % nu)); };
+    for (int j = 0; j < nv; ++j)
+        for (int i = 0; i < nu; ++i) {
+            m.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+            m.faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+        }
+    return m;
+}
+
 inline int sides(const std::array<std::uint32_t, 4>& f) { return f[3] == kNoVertex ? 3 : 4; }
 
 // Unique polygon edges (not the triangulation's diagonals).

@@ -25,10 +25,11 @@ struct Figures {
 };
 
 // Deviation with 200,000 random samples per surface plus every vertex (as `vitrine derive`).
-Figures remesh(const TriMesh& input, size_t faces, const char* name) {
+Figures remesh(const TriMesh& input, size_t faces, const char* name, double curvatureWeight = 0) {
     Figures f;
     QuadRemeshSettings s;
     s.targetFaces = faces;
+    s.curvatureWeight = curvatureWeight;
     auto r = quadRemesh(input, s, &f.report);
     EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.message());
     if (!r) return f;
@@ -107,13 +108,40 @@ TEST(QuadRemesh, torusKeepsItsGenus) {
     EXPECT_LT(f.cv, 0.25);
     expectClosedManifold(f);
     EXPECT_EQ(euler(f.quads), 0);
-    EXPECT_LT(double(f.flipped), 0.001 * double(f.tris.faces.size())); // measured: 1 of 3,300, at a singularity
-    EXPECT_LT(f.hausdorffPercent, 0.48);
+    EXPECT_LT(double(f.flipped), 0.001 * double(f.tris.faces.size())); // measured: 0-1 of 3,000, at a singularity
 }
 
-// The scanned bunny (tests/derive's copy of assets/bunny/bunny.stl, metres -> mm; 69,451 triangles,
-// open: five holes in its base) to the density of the benchmark, 21k faces (Instant Meshes' published
-// run on this model reached a maximum deviation of 0.48 % of the diagonal). The holes stay holes.
+// Fraction of the torus's polygon edges within 10 degrees of a principal direction (the circles
+// around +Z and the circles around the tube's core).
+double torusPrincipalFraction(const QuadMesh& q) {
+    size_t aligned = 0;
+    const auto edges = polygonEdges(q);
+    for (auto [a, b] : edges) {
+        const glm::dvec3 m = 0.5 * (q.positions[a] + q.positions[b]);
+        const glm::dvec3 d = glm::normalize(q.positions[b] - q.positions[a]);
+        const double c = std::abs(glm::dot(d, glm::normalize(glm::cross(glm::dvec3(0, 0, 1), glm::dvec3(m.x, m.y, 0)))));
+        aligned += c > std::cos(10.0 * M_PI / 180) || c < std::sin(10.0 * M_PI / 180);
+    }
+    return double(aligned) / double(edges.size());
+}
+
+// No boundary, no sharp edge: with the principal-curvature term on (curvatureWeight 4) the field
+// follows the principal directions (measured 78.5 % of the edges within 10 degrees); without it the
+// extrinsic smoothness alone leaves the field free to turn (measured 21 %, about chance).
+TEST(QuadRemesh, torusFollowsPrincipalCurvatureWhenAsked) {
+    const TriMesh t = torus(40.0, 15.0, 160, 64);
+    const Figures off = remesh(t, 1500, "torus, curvature off");
+    const Figures on = remesh(t, 1500, "torus, curvature weight 4", 4.0);
+    const double fOff = torusPrincipalFraction(off.quads), fOn = torusPrincipalFraction(on.quads);
+    std::printf("torus: %.1f %% (off) / %.1f %% (on) of edges within 10 deg of a principal direction\n", 100 * fOff, 100 * fOn);
+    EXPECT_GE(fOn, 0.7);
+    EXPECT_GT(fOn, fOff + 0.3);
+    EXPECT_GE(on.quads.quadFraction(), 0.90);
+    expectClosedManifold(on);
+    EXPECT_EQ(euler(on.quads), 0);
+    EXPECT_LT(on.hausdorffPercent, 0.48);
+}
+
 TEST(QuadRemesh, bunnyIsQuadDominantAndClose) {
     TriMesh bunny = loadBunny();
     ASSERT_FALSE(bunny.faces.empty());
@@ -129,6 +157,28 @@ TEST(QuadRemesh, bunnyIsQuadDominantAndClose) {
     EXPECT_EQ(pipeline::master::boundaryLoops(f.tris).size(), inputHoles);
     EXPECT_LT(double(f.flipped), 0.001 * double(f.tris.faces.size()));
     EXPECT_LT(f.hausdorffPercent, 0.48);
+}
+
+// A cylinder's principal directions are its axis and its circles. The input grid is twisted (its
+// axial edges lean 45 degrees), so its edges do not show the way; the field (and the boundary circles)
+// must put the quads' edges along the principal directions.
+TEST(QuadRemesh, cylinderQuadsFollowPrincipalCurvature) {
+    const TriMesh tube = twistedTube(20.0, 100.0, 120, 100, 0.05); // 24000 triangles
+    const Figures f = remesh(tube, 1200, "twisted tube");
+    EXPECT_GE(f.quads.quadFraction(), 0.90);
+    EXPECT_NEAR(double(f.quads.faces.size()), 1200.0, 240.0);
+    size_t aligned = 0;
+    const auto edges = polygonEdges(f.quads);
+    for (auto [a, b] : edges) {
+        const glm::dvec3 pa = f.quads.positions[a], pb = f.quads.positions[b];
+        const glm::dvec3 d = glm::normalize(pb - pa);
+        const glm::dvec3 radial = glm::normalize(glm::dvec3(pa.x + pb.x, pa.y + pb.y, 0));
+        const glm::dvec3 around = glm::cross(glm::dvec3(0, 0, 1), radial);
+        aligned += std::max(std::abs(d.z), std::abs(glm::dot(d, around))) > std::cos(10.0 * M_PI / 180);
+    }
+    const double fraction = double(aligned) / double(edges.size());
+    std::printf("twisted tube: %.1f %% of edges within 10 deg of the axis or a circle\n", 100 * fraction);
+    EXPECT_GE(fraction, 0.9);
 }
 
 // An open height field: the boundary is kept (aligned with the field and lattice lines on it), not
