@@ -41,6 +41,9 @@ Renders MODEL (.glb .gltf .ply .obj .stl) offscreen with Vulkan (lavapipe when t
                           output = 2^STOPS * L / (1.2 * 2^EV100), EV100 = log2(N^2/T) - log2(ISO/100)
   --msaa 4|1              multisample anti-aliasing of the scene pass (default 4 where the device has it)
   --format png8|png16|exr pixel format (default png8; exr is linear 2^STOPS * radiance, no tone curve)
+  --subsurface on|off     screen-space subsurface scattering of translucent materials (default on)
+  --parallax on|off       parallax occlusion mapping of height maps (default on)
+  --anisotropy N          anisotropic texture filtering, 1..16 (1 = trilinear only; default 16)
   --units mm|cm|m         units of a PLY/OBJ/STL model (default mm; glTF is always metres)
 
 Without any light in the file or on the command line and without --env, a default studio light is used:
@@ -196,6 +199,21 @@ Result<render::RenderSettings> parseSettings(const ParsedArgs& a) {
         if (*m != "1" && *m != "4") return makeError("--msaa: expected 1 or 4, got '" + *m + "'");
         s.msaa = *m == "4";
     }
+    auto onOff = [&](const char* name, bool& field) -> Result<void> {
+        if (auto v = a.get(name)) {
+            if (*v != "on" && *v != "off") return makeError(std::string(name) + ": expected on or off, got '" + *v + "'");
+            field = *v == "on";
+        }
+        return {};
+    };
+    if (auto r = onOff("--subsurface", s.subsurface); !r) return r.error();
+    if (auto r = onOff("--parallax", s.parallax); !r) return r.error();
+    if (auto v = a.get("--anisotropy")) {
+        auto n = parseNumber(*v, "--anisotropy");
+        if (!n) return n.error();
+        if (*n < 1 || *n > 16) return makeError("--anisotropy must be within 1..16, got '" + *v + "'");
+        s.maxAnisotropy = float(*n);
+    }
     if (auto f = a.get("--format")) {
         if (*f == "png8") s.format = render::OutputFormat::Png8;
         else if (*f == "png16") s.format = render::OutputFormat::Png16;
@@ -208,7 +226,8 @@ Result<render::RenderSettings> parseSettings(const ParsedArgs& a) {
 int run(std::span<const std::string> args) {
     static const OptionSpec spec[] = {{"--out"},      {"--size"},          {"--camera"},        {"--light", true, true},
                                       {"--env"},      {"--env-intensity"}, {"--env-rotation"},  {"--tonemap"},
-                                      {"--exposure"}, {"--format"},        {"--units"}, {"--camera-exposure"}, {"--msaa"}};
+                                      {"--exposure"}, {"--format"},        {"--units"}, {"--camera-exposure"}, {"--msaa"},
+                                      {"--subsurface"}, {"--parallax"}, {"--anisotropy"}};
     auto parsed = parseArgs(args, spec);
     if (!parsed) {
         std::fprintf(stderr, "vitrine render: %s (see vitrine render --help)\n", parsed.message().c_str());

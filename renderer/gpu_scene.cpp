@@ -260,6 +260,8 @@ void SceneRenderer::Impl::upload(const asset::Scene& scene) {
         const auto u = materialUniforms(m, uploadSettings.parallax);
         gm.uniforms = vk::createBufferWithData(ctx, &u, sizeof u, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
         gm.blend = m.alphaMode == asset::AlphaMode::Blend;
+        // subsurfaceMaterial (shaders/subsurface.glsl) on the same uniforms:
+        anySubsurface |= (u.transmission.x > 0.0f || u.transmission.y > 0.0f) && !gm.blend;
         gm.doubleSided = m.doubleSided;
         VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
         ai.descriptorPool = pool;

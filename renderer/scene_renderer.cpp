@@ -24,6 +24,8 @@ struct PipelineDesc {
     bool depthBias = false; // shadow maps: slope-scaled bias against acne
     bool positionOnly = false; // the depth-only vertex shader reads only the position
     bool wireframe = false;    // VK_POLYGON_MODE_LINE (the viewer's wireframe view; needs fillModeNonSolid)
+    uint32_t colorAttachments = 1; // the scene pass: 2 (hdr and the subsurface target, both colorFormat, same blend)
+    bool additive = false;     // ONE + ONE (the subsurface pass adding its blur onto the hdr target)
 };
 
 vk::UniquePipeline createPipeline(vk::Context& ctx, const PipelineDesc& d) {
@@ -84,17 +86,27 @@ vk::UniquePipeline createPipeline(vk::Context& ctx, const PipelineDesc& d) {
         att.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
         att.alphaBlendOp = VK_BLEND_OP_ADD;
     }
+    if (d.additive) {
+        att.blendEnable = VK_TRUE;
+        att.srcColorBlendFactor = att.dstColorBlendFactor = VK_BLEND_FACTOR_ONE;
+        att.srcAlphaBlendFactor = att.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+        att.colorBlendOp = att.alphaBlendOp = VK_BLEND_OP_ADD;
+    }
+    // Identical states for every attachment (no independentBlend needed): the subsurface target's
+    // alpha is 0 wherever a blended material draws, so "over" leaves it unchanged there.
+    const VkPipelineColorBlendAttachmentState atts[2] = {att, att};
+    const VkFormat formats[2] = {d.colorFormat, d.colorFormat};
     VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-    cb.attachmentCount = depthOnly ? 0 : 1;
-    cb.pAttachments = &att;
+    cb.attachmentCount = depthOnly ? 0 : d.colorAttachments;
+    cb.pAttachments = atts;
     std::vector<VkDynamicState> dyn = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
     if (d.vertexInput) dyn.push_back(VK_DYNAMIC_STATE_CULL_MODE);
     VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
     dy.dynamicStateCount = uint32_t(dyn.size());
     dy.pDynamicStates = dyn.data();
     VkPipelineRenderingCreateInfo rendering{VK_STRUCTURE_TYPE_PIPELINE_RENDERING_CREATE_INFO};
-    rendering.colorAttachmentCount = depthOnly ? 0 : 1;
-    rendering.pColorAttachmentFormats = &d.colorFormat;
+    rendering.colorAttachmentCount = depthOnly ? 0 : d.colorAttachments;
+    rendering.pColorAttachmentFormats = formats;
     rendering.depthAttachmentFormat = d.depthFormat;
 
     VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO, &rendering};
@@ -164,15 +176,24 @@ void SceneRenderer::Impl::createPipelines() {
     auto skyFrag = vk::createShaderModule(ctx, shaders::spirv("sky.frag"));
     auto meshVert = vk::createShaderModule(ctx, shaders::spirv("mesh.vert"));
     auto meshFrag = vk::createShaderModule(ctx, shaders::spirv("mesh.frag"));
-    sky = createPipeline(ctx, {fullscreen, skyFrag, sceneLayout, hdrFormat, kDepthFormat, samples});
-    opaque = createPipeline(ctx, {meshVert, meshFrag, sceneLayout, hdrFormat, kDepthFormat, samples, true, true, true, false});
-    blended = createPipeline(ctx, {meshVert, meshFrag, sceneLayout, hdrFormat, kDepthFormat, samples, true, true, false, true});
+    auto scenePass = [](PipelineDesc p) { // hdr + the subsurface target (mesh.frag's outDiffuse)
+        p.colorAttachments = 2;
+        return p;
+    };
+    sky = createPipeline(ctx, scenePass({fullscreen, skyFrag, sceneLayout, hdrFormat, kDepthFormat, samples}));
+    opaque = createPipeline(ctx, scenePass({meshVert, meshFrag, sceneLayout, hdrFormat, kDepthFormat, samples, true, true, true, false}));
+    blended = createPipeline(ctx, scenePass({meshVert, meshFrag, sceneLayout, hdrFormat, kDepthFormat, samples, true, true, false, true}));
+    auto sssFrag = vk::createShaderModule(ctx, shaders::spirv("sss.frag"));
+    sssBlur = createPipeline(ctx, {fullscreen, sssFrag, tonemapPipelineLayout, hdrFormat});
+    PipelineDesc composite{fullscreen, sssFrag, tonemapPipelineLayout, hdrFormat};
+    composite.additive = true;
+    sssComposite = createPipeline(ctx, composite);
     VkPhysicalDeviceFeatures features{};
     vkGetPhysicalDeviceFeatures(ctx.physicalDevice(), &features);
     if (features.fillModeNonSolid) { // context.cpp enables it where the device has it
         PipelineDesc w{meshVert, meshFrag, sceneLayout, hdrFormat, kDepthFormat, samples, true, true, true, false};
         w.wireframe = true;
-        wire = createPipeline(ctx, w);
+        wire = createPipeline(ctx, scenePass(w));
     }
     auto shadowVert = vk::createShaderModule(ctx, shaders::spirv("shadow.vert"));
     shadow = createPipeline(ctx, {shadowVert, VK_NULL_HANDLE, sceneLayout, VK_FORMAT_UNDEFINED, kDepthFormat,
@@ -265,7 +286,7 @@ void SceneRenderer::Impl::recordShadows(VkCommandBuffer cmd) const {
 }
 
 void SceneRenderer::Impl::recordScene(VkCommandBuffer cmd, VkImageView colorView, VkImageView resolve, VkImageView depth,
-                                      VkExtent2D extent, FrameStats* stats) const {
+                                      VkExtent2D extent, FrameStats* stats, VkImageView sssColor, VkImageView sssResolve) const {
     VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
     color.imageView = colorView;
     color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
@@ -277,6 +298,9 @@ void SceneRenderer::Impl::recordScene(VkCommandBuffer cmd, VkImageView colorView
         color.resolveImageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
         color.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
     }
+    VkRenderingAttachmentInfo colors[2] = {color, color}; // [1]: the subsurface target, cleared to 0
+    colors[1].imageView = sssColor;
+    colors[1].resolveImageView = samples != VK_SAMPLE_COUNT_1_BIT ? sssResolve : VK_NULL_HANDLE;
     VkRenderingAttachmentInfo dep{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
     dep.imageView = depth;
     dep.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
@@ -286,8 +310,8 @@ void SceneRenderer::Impl::recordScene(VkCommandBuffer cmd, VkImageView colorView
     VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
     ri.renderArea = {{0, 0}, extent};
     ri.layerCount = 1;
-    ri.colorAttachmentCount = 1;
-    ri.pColorAttachments = &color;
+    ri.colorAttachmentCount = 2;
+    ri.pColorAttachments = colors;
     ri.pDepthAttachment = &dep;
     vkCmdBeginRendering(cmd, &ri);
     setViewport(cmd, extent);
@@ -418,9 +442,9 @@ Result<std::unique_ptr<FrameResources>> SceneRenderer::createFrame(VkExtent2D ex
                                       VK_IMAGE_ASPECT_COLOR_BIT, r.samples);
 
         // The output pass samples the HDR target through its own small descriptor pool.
-        VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1};
+        VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 3}; // hdr, sssDiffuse, sssTemp
         VkDescriptorPoolCreateInfo pci{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
-        pci.maxSets = 1;
+        pci.maxSets = 3;
         pci.poolSizeCount = 1;
         pci.pPoolSizes = &size;
         VkDescriptorPool rawPool;
@@ -438,6 +462,7 @@ Result<std::unique_ptr<FrameResources>> SceneRenderer::createFrame(VkExtent2D ex
         w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
         w.pImageInfo = &ii;
         vkUpdateDescriptorSets(ctx.device(), 1, &w, 0, nullptr);
+        r.createSubsurfaceTargets(*f);
         return std::make_unique<FrameResources>(std::move(f));
     } catch (const vk::VulkanError& e) {
         return makeError(std::string("renderer: ") + e.what());
@@ -483,7 +508,11 @@ Result<void> SceneRenderer::recordFrame(VkCommandBuffer cmd, FrameResources& fra
     if (!cam) return cam.error();
     try {
         r.tonemapPipeline(target.format);
-        r.recordUniforms(cmd, r.frameUniformsFor(settings, *cam));
+        gpu::FrameUniforms uniforms = r.frameUniformsFor(settings, *cam);
+        const bool subsurface = settings.subsurface && r.anySubsurface;
+        // Pixels per metre across the view at 1 m depth (perspective) or at any depth (orthographic).
+        uniforms.subsurface = glm::vec4(subsurface ? 1.0f : 0.0f, 0.5f * float(extent.height) * std::abs(cam->projection[1][1]), 0, 0);
+        r.recordUniforms(cmd, uniforms);
         auto stamp = [&](uint32_t k) { // FrameStats::timestamps (bench/frame)
             if (stats && stats->timestamps)
                 vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, stats->timestamps, stats->firstQuery + k);
@@ -502,9 +531,16 @@ Result<void> SceneRenderer::recordFrame(VkCommandBuffer cmd, FrameResources& fra
             imageBarrier(cmd, f.msaa.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                          VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_NONE,
                          VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+        for (const vk::Image* img : {&f.sssMsaa, &f.sssDiffuse})
+            if (img->image)
+                imageBarrier(cmd, img->image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                             VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_NONE,
+                             VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
         r.recordShadows(cmd);
         stamp(1);
-        r.recordScene(cmd, f.msaa.image ? f.msaa.view.get() : f.hdr.view.get(), f.hdr.view, f.depth.view, extent, stats);
+        r.recordScene(cmd, f.msaa.image ? f.msaa.view.get() : f.hdr.view.get(), f.hdr.view, f.depth.view, extent, stats,
+                      f.sssMsaa.image ? f.sssMsaa.view.get() : f.sssDiffuse.view.get(), f.sssDiffuse.view);
+        if (subsurface) r.recordSubsurface(cmd, f); // counted in the scene pass's time
         stamp(2);
         imageBarrier(cmd, f.hdr.image, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
                      VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT,

@@ -43,6 +43,11 @@ struct FrameResources::Impl {
     vk::Image depth;
     vk::UniqueDescriptorPool pool;
     VkDescriptorSet hdrSet = VK_NULL_HANDLE; // tonemapLayout: binding 0 = hdr
+    // Subsurface scattering (subsurface_pass.cpp): the scene pass's second colour attachment (diffuse
+    // light of scattering materials; multisampled when samples > 1, resolved into sssDiffuse) and the
+    // blur's intermediate; each sampled through a tonemapLayout set.
+    vk::Image sssMsaa, sssDiffuse, sssTemp;
+    VkDescriptorSet sssDiffuseSet = VK_NULL_HANDLE, sssTempSet = VK_NULL_HANDLE;
 };
 
 struct SceneRenderer::Impl {
@@ -72,6 +77,8 @@ struct SceneRenderer::Impl {
     vk::UniquePipelineLayout sceneLayout, tonemapPipelineLayout;
     vk::UniquePipeline sky, opaque, blended, shadow;
     vk::UniquePipeline wire; // opaque in VK_POLYGON_MODE_LINE; null without fillModeNonSolid
+    vk::UniquePipeline sssBlur, sssComposite; // sss.frag: pass 0 into sssTemp, pass 1 added onto hdr
+    bool anySubsurface = false; // a material scatters (subsurfaceMaterial in subsurface.glsl): set by upload
     ChannelView channelView = ChannelView::Shaded;
     std::map<VkFormat, vk::UniquePipeline> tonemap;
     VkFormat hdrFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
@@ -90,7 +97,12 @@ struct SceneRenderer::Impl {
     // Records sky + meshes into `color`/`depth` (multisampled when samples > 1, then resolved into
     // `resolve`; all in attachment layouts).
     void recordScene(VkCommandBuffer cmd, VkImageView color, VkImageView resolve, VkImageView depth, VkExtent2D extent,
-                     FrameStats* stats) const;
+                     FrameStats* stats, VkImageView sssColor, VkImageView sssResolve) const;
+    // The two blur passes of the subsurface target, adding the result onto f.hdr (subsurface_pass.cpp).
+    // Expects f.sssDiffuse and f.hdr in COLOR_ATTACHMENT_OPTIMAL after the scene pass.
+    void recordSubsurface(VkCommandBuffer cmd, const FrameResources::Impl& f) const;
+    // Creates frame f's subsurface images and descriptor sets from f.pool (subsurface_pass.cpp).
+    void createSubsurfaceTargets(FrameResources::Impl& f) const;
     // Writes `u` into frameUniforms inside the command buffer, ordered after earlier frames' reads.
     void recordUniforms(VkCommandBuffer cmd, const gpu::FrameUniforms& u) const;
     void recordOutput(VkCommandBuffer cmd, VkDescriptorSet hdrSet, VkImageView target, VkFormat format, VkExtent2D extent,

@@ -66,4 +66,22 @@ vec3 evaluateBsdfCompensated(Surface s, vec3 L, vec3 energyCompensation) {
 }
 
 vec3 evaluateBsdf(Surface s, vec3 L) { return evaluateBsdfCompensated(s, L, vec3(1.0)); }
+
+// The two lobes of evaluateBsdfCompensated on their own (their sum is that function's value up to
+// rounding), for materials whose diffuse light goes through the subsurface pass (subsurface.glsl).
+vec3 evaluateDiffuseLobe(Surface s, vec3 L) {
+    vec3 H = normalize(s.V + L);
+    float NoL = clamp(dot(s.N, L), 0.0, 1.0);
+    float LoH = clamp(dot(L, H), 0.0, 1.0);
+    vec3 F = F_Schlick(s.f0, s.f90, LoH);
+    return (1.0 - F) * s.diffuseColor * (Fd_Burley(s.NoV, NoL, LoH, s.perceptualRoughness) / PI) * NoL;
+}
+vec3 evaluateSpecularLobe(Surface s, vec3 L, vec3 energyCompensation) {
+    vec3 H = normalize(s.V + L);
+    float NoL = clamp(dot(s.N, L), 0.0, 1.0);
+    float NoH = clamp(dot(s.N, H), 0.0, 1.0);
+    float LoH = clamp(dot(L, H), 0.0, 1.0);
+    vec3 F = F_Schlick(s.f0, s.f90, LoH);
+    return F * (D_GGX(NoH, s.alpha) * V_SmithGGXCorrelated(s.NoV, NoL, s.alpha)) * energyCompensation * NoL;
+}
 #endif

@@ -12,6 +12,9 @@
 //        KHR_materials_volume, Beer-Lambert attenuation over the thickness d: c^(d / attenuationDistance)
 //        (KHR_materials_volume, "Attenuation"). Thin slab: the surface itself is both interfaces.
 // Parallax occlusion mapping of height maps: parallax.glsl.
+// Subsurface scattering (subsurface.glsl): with FrameUniforms::subsurface.x on, scattering materials
+// write their diffuse light (reflected, transmitted, ambient) to outDiffuse instead of outColor, with
+// the profile width in pixels in alpha; sss.frag.glsl blurs it and adds it back. Others write 0 there.
 #extension GL_GOOGLE_include_directive : require
 #include "shared_types.h"
 #include "brdf.glsl"
@@ -21,6 +24,7 @@
 #include "material.glsl"
 #include "parallax.glsl"
 #include "shadows.glsl"
+#include "subsurface.glsl"
 
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 layout(set = 0, binding = 1) uniform sampler2D envMap;
@@ -37,6 +41,7 @@ layout(location = 3) in vec2 inUv0;
 layout(location = 4) in vec2 inUv1;
 layout(location = 5) in vec4 inColor;
 layout(location = 0) out vec4 outColor;
+layout(location = 1) out vec4 outDiffuse; // subsurface target: rgb diffuse radiance, a profile width d (px)
 
 // The uv sets after parallax displacement, and the undisplaced sets' screen-space derivatives.
 vec2 gUv0, gUv1, gDx0, gDy0, gDx1, gDy1;
@@ -101,6 +106,7 @@ vec3 shadingNormal(bool frontFacing) {
 }
 
 void main() {
+    outDiffuse = vec4(0.0);
     gUv0 = inUv0;
     gUv1 = inUv1;
     gDx0 = dFdx(inUv0);
@@ -112,11 +118,13 @@ void main() {
     // Parallax occlusion mapping: the frame is computed in uniform control flow (derivatives).
     UvFrame pf = uvFrame(inWorldPos * 1000.0, slotUv(material, kSlotHeight, inUv0, inUv1), geomN);
     vec2 heightUv = vec2(0.0);
+    vec2 heightSO = material.height.xy; // the height map's (scale, offset) in mm after parallaxFade
     float hitHeight = 0.0;
     if (material.height.z > 0.5 && pf.valid) {
         vec3 V0 = frame.cameraPosition.w > 0.5 ? -frame.cameraForward.xyz : normalize(frame.cameraPosition.xyz - inWorldPos);
         vec2 uvH = slotUv(material, kSlotHeight, inUv0, inUv1);
-        heightUv = parallaxUv(textures[kSlotHeight], uvH, pf, V0, material.height.xy, hitHeight);
+        heightSO = parallaxFade(material.height.xy, pf, V0); // towards grazing views the relief flattens
+        heightUv = parallaxUv(textures[kSlotHeight], uvH, pf, V0, heightSO, hitHeight);
         vec2 d = heightUv - uvH;
         // Back to the height map's own uv set through the inverse of its texture transform's linear part.
         vec4 r0 = material.uvTransform[2 * kSlotHeight], r1 = material.uvTransform[2 * kSlotHeight + 1];
@@ -161,6 +169,8 @@ void main() {
     s.perceptualRoughness = m.perceptualRoughness;
     s.alpha = alphaFromRoughness(m.perceptualRoughness);
     vec3 transmitWeight = transmitted * (1.0 - F_Schlick(s.f0, s.f90, s.NoV)); // leaves through the front interface
+    const bool sss = frame.subsurface.x > 0.5 && subsurfaceMaterial(material);
+    vec3 diffuse = vec3(0.0); // the subsurface target's radiance (sss only)
 
     // Directional albedo of the single-scattering lobe (Ess) and the split-sum weights [Karis 2013].
     // Table entries sit at 0, 1/(n-1), ..., 1 (environment.h): map [0,1] onto the texel centres.
@@ -182,11 +192,17 @@ void main() {
             // [DT]: light reaching the back. The shadow lookup offsets towards the light (the back side).
             vec3 Et = E;
             if (i == frame.counts.y) Et *= shadowVisibility(shadowMap, frame.shadowViewProj, frame.shadowParams, frame.shadowLight, inWorldPos, -geomN, L);
-            color += transmitWeight * (max(-dot(s.N, L), 0.0) / PI) * Et;
+            vec3 t = transmitWeight * (max(-dot(s.N, L), 0.0) / PI) * Et;
+            if (sss) diffuse += t; else color += t;
         }
         if (i == frame.counts.y) E *= shadowVisibility(shadowMap, frame.shadowViewProj, frame.shadowParams, frame.shadowLight, inWorldPos, geomN, L);
-        if (gParallax && i == keyLight) E *= parallaxShadow(textures[kSlotHeight], heightUv, hitHeight, pf, L, material.height.xy);
-        color += evaluateBsdfCompensated(s, L, energyCompensation) * E;
+        if (gParallax && i == keyLight) E *= parallaxShadow(textures[kSlotHeight], heightUv, hitHeight, pf, L, heightSO);
+        if (sss) {
+            diffuse += evaluateDiffuseLobe(s, L) * E;
+            color += evaluateSpecularLobe(s, L, energyCompensation) * E;
+        } else {
+            color += evaluateBsdfCompensated(s, L, energyCompensation) * E;
+        }
     }
 
     int envMode = int(frame.env.x);
@@ -210,10 +226,18 @@ void main() {
         vec3 Favg = s.f0 + (s.f90 - s.f0) / 21.0;
         vec3 Fms = FssEss * Favg / (1.0 - Ems * Favg);
         vec3 kd = s.diffuseColor * (1.0 - FssEss - Fms * Ems);
-        vec3 ambient = FssEss * specularRadiance + (Fms * Ems + kd) * diffuseRadiance;
-        ambient += transmitted * (1.0 - FssEss - Fms * Ems) * backRadiance; // [DT] from the back hemisphere
-        color += ambient * frame.env.y * m.occlusion;
+        if (sss) {
+            diffuse += (kd * diffuseRadiance + transmitted * (1.0 - FssEss - Fms * Ems) * backRadiance) * frame.env.y * m.occlusion;
+            color += (FssEss * specularRadiance + Fms * Ems * diffuseRadiance) * frame.env.y * m.occlusion;
+        } else {
+            vec3 ambient = FssEss * specularRadiance + (Fms * Ems + kd) * diffuseRadiance;
+            ambient += transmitted * (1.0 - FssEss - Fms * Ems) * backRadiance; // [DT] from the back hemisphere
+            color += ambient * frame.env.y * m.occlusion;
+        }
     }
     color += m.emissive;
     outColor = vec4(color, m.alpha);
+    if (sss)
+        outDiffuse = vec4(diffuse, subsurfaceWidthPx(material, m.diffuseColor, inWorldPos, frame.cameraPosition,
+                                                     frame.cameraForward.xyz, frame.subsurface.y));
 }

@@ -9,6 +9,17 @@
 // Units: heights are millimetres (DESIGN.md: a signed displacement along the low-poly normal,
 // height = offset + scale * R), so the uv shift per mm of height follows from dp/du, dp/dv in mm; no
 // artist-tuned "parallax scale". The reference (rendered) surface is height 0.
+// UV atlases (a derived model's chart atlas, pipeline/uv): a ray marched far across the map leaves its
+// chart and reads other charts' texels, which showed as speckles near silhouettes. Two limits keep it
+// inside (both vanish for ordinary views, so the tests' head-on and 40-45 degree views are unchanged):
+//  - parallaxFade: the relief is scaled down smoothly from full at V.N >= kParallaxFadeFull (66 deg
+//    from the normal) to flat at V.N <= kParallaxFadeZero (81 deg), where the shift per mm grows as
+//    1 / V.N;
+//  - parallaxUv: the largest uv offset along the view ray is at most kParallaxMaxTexels texels of the
+//    height map's finest mip level in use (the pixel's smaller level-0 footprint, as the anisotropic
+//    filter reads it, at least 1 texel; the larger axis would allow long rays where uvs converge, at
+//    poles); a longer ray is flattened (its shift scaled) to that length. With the baker's 4-texel padding and 8-texel
+//    dilation (pipeline/uv, pipeline/bake) this is about the band of filled texels around a chart.
 #ifndef PARALLAX_GLSL
 #define PARALLAX_GLSL
 
@@ -53,6 +64,15 @@ float heightMm(sampler2D map, vec2 uv, UvFrame f, vec2 scaleOffset) {
     return scaleOffset.y + scaleOffset.x * textureGrad(map, uv, f.gradX, f.gradY).r;
 }
 
+const float kParallaxFadeFull = 0.4;  // V.N
+const float kParallaxFadeZero = 0.15;
+const float kParallaxMaxTexels = 8.0;
+
+// The (scale, offset) of the height map after the grazing fade (see the header). V: towards the eye.
+vec2 parallaxFade(vec2 scaleOffset, UvFrame f, vec3 V) {
+    return scaleOffset * smoothstep(kParallaxFadeZero, kParallaxFadeFull, dot(V, f.N));
+}
+
 // [1] §3. V: unit direction from the surface towards the eye. Returns the uv where the view ray meets
 // the height field; hitHeight receives the height there (mm).
 vec2 parallaxUv(sampler2D map, vec2 uv, UvFrame f, vec3 V, vec2 scaleOffset, out float hitHeight) {
@@ -62,6 +82,11 @@ vec2 parallaxUv(sampler2D map, vec2 uv, UvFrame f, vec3 V, vec2 scaleOffset, out
     // limits the offset the same way).
     float VoN = max(dot(V, f.N), 0.1);
     vec2 shift = uvPerMm(f, V) / VoN; // the ray at height h (mm) above the surface is at uv + h * shift
+    // The offset bound (header): |h * shift| in level-0 texels <= kParallaxMaxTexels * footprint.
+    vec2 size = vec2(textureSize(map, 0));
+    float footprint = max(1.0, min(length(f.gradX * size), length(f.gradY * size)));
+    float reach = max(abs(hLo), abs(hHi)) * length(shift * size);
+    if (reach > kParallaxMaxTexels * footprint) shift *= kParallaxMaxTexels * footprint / reach;
     int steps = int(mix(48.0, 12.0, VoN)); // [1]: sample count rises towards grazing views
     float dh = (hHi - hLo) / float(steps);
     float h = hHi;

@@ -73,6 +73,8 @@ struct FrameUniforms {
     vec4 shadowParams;    // x texel size (m; perspective: at 1 m from the light), y filter radius (texels),
                           // z normal offset (texels), w 1/size
     vec4 shadowLight;     // xyz position of a spot light casting the shadow (m), w 1 = perspective map
+    vec4 subsurface;      // screen-space subsurface scattering (sss.frag.glsl): x 1 = on, y pixels per metre
+                          // across the view at 1 m view depth (orthographic: at any depth), z w unused
     GpuLight lights[kMaxLights];
 };
 

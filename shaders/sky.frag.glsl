@@ -9,6 +9,7 @@ layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 layout(set = 0, binding = 1) uniform sampler2D envMap;
 layout(location = 0) in vec2 uv;
 layout(location = 0) out vec4 outColor;
+layout(location = 1) out vec4 outDiffuse; // the subsurface target (mesh.frag.glsl): nothing scatters here
 
 void main() {
     int mode = int(frame.env.x);
@@ -22,4 +23,5 @@ void main() {
         L = textureLod(envMap, equirectUv(rotateY(dir, frame.env.z)), 0.0).rgb * frame.env.y;
     }
     outColor = vec4(L, 1.0);
+    outDiffuse = vec4(0.0);
 }

@@ -57,6 +57,8 @@ struct RenderSettings {
     std::optional<PhysicalCamera> physicalCamera; // when set: output = 2^stops * L / (1.2 * 2^EV100)
     OutputFormat format = OutputFormat::Png8;
     bool msaa = true;                         // 4x multisampling where the device has it
+    bool subsurface = true;                   // screen-space subsurface scattering of translucent materials
+                                              // (diffuse transmission or volume thickness; shaders/subsurface.glsl)
     // Fixed when the scene is uploaded (SceneRenderer::create), not per frame:
     float maxAnisotropy = 16.0f;              // texture filtering; <= 1 turns anisotropy off (trilinear only);
                                               // clamped to the device limit, unused without samplerAnisotropy
