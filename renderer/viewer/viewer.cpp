@@ -38,6 +38,13 @@ struct PerFrame {
 class Viewer {
 public:
     explicit Viewer(const ViewerOptions& o) : m_o(o), m_settings(o.settings) {}
+    ~Viewer() { // also on error paths: the GPU may still use what the members own
+        if (!m_ctx) return;
+        vkDeviceWaitIdle(m_ctx->device());
+        if (m_queries) vkDestroyQueryPool(m_ctx->device(), m_queries, nullptr);
+    }
+    Viewer(const Viewer&) = delete;
+    Viewer& operator=(const Viewer&) = delete;
     Result<ViewerReport> run();
 
 private:
