@@ -39,6 +39,7 @@ holds the bytes of `vitrine render --format png8`.
   --size WxH              window size (default 1280x960)
   --camera orbit:AZ,EL    the home view (default orbit:0,15, as `vitrine render`); the distance is framed
   --light --env --env-intensity --env-rotation --tonemap --exposure --camera-exposure --msaa
+  --subsurface --parallax --anisotropy
                           as for `vitrine render` (see vitrine render --help)
 
 Mouse: left drag orbits, right or middle drag pans, the wheel zooms about the cursor, a double click
@@ -56,7 +57,7 @@ int run(std::span<const std::string> args) {
         {"--frames"},     {"--screenshot"},   {"--auto-lod-ms"},       {"--auto-lod-frames"}, {"--test-script"}, {"--kiosk-idle"},
         {"--units"},      {"--size"},         {"--camera"},            {"--light", true, true}, {"--env"},
         {"--env-intensity"}, {"--env-rotation"}, {"--tonemap"},        {"--exposure"},        {"--camera-exposure"},
-        {"--msaa"}};
+        {"--msaa"},       {"--subsurface"},   {"--parallax"},          {"--anisotropy"}};
     auto fail = [](const std::string& m) {
         std::fprintf(stderr, "vitrine view: %s\n", m.c_str());
         return kExitUsage;

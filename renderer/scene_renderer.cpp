@@ -509,7 +509,8 @@ Result<void> SceneRenderer::recordFrame(VkCommandBuffer cmd, FrameResources& fra
     try {
         r.tonemapPipeline(target.format);
         gpu::FrameUniforms uniforms = r.frameUniformsFor(settings, *cam);
-        const bool subsurface = settings.subsurface && r.anySubsurface;
+        // Channel views write material inputs, not light: nothing to scatter (mesh.frag's early return).
+        const bool subsurface = settings.subsurface && r.anySubsurface && r.channelView == ChannelView::Shaded;
         // Pixels per metre across the view at 1 m depth (perspective) or at any depth (orthographic).
         uniforms.subsurface = glm::vec4(subsurface ? 1.0f : 0.0f, 0.5f * float(extent.height) * std::abs(cam->projection[1][1]), 0, 0);
         r.recordUniforms(cmd, uniforms);
