@@ -34,6 +34,8 @@ Result<pipeline::master::TriMesh> readMesh(const std::string& path, const MeshRe
     if (!scene) return scene.error();
     auto mesh = pipeline::master::meshFromScene(*scene);
     if (!mesh) return makeError(path + ": " + mesh.message());
+    // A glb splits vertices along creases and seams; the atlas and the baker need the connected surface.
+    pipeline::master::weldExactDuplicates(*mesh);
     return mesh;
 }
 

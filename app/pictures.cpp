@@ -36,18 +36,23 @@ render::RenderSettings pictureSettings(const PictureCamera& camera, PictureStyle
     return s;
 }
 
+Result<ImageData> renderPicture(const asset::Scene& scene, const std::string& name, const std::filesystem::path& out,
+                                const PictureCamera& camera, PictureStyle style) {
+    int messages = 0;
+    auto image = render::renderOffscreen(scene, pictureSettings(camera, style), &messages);
+    if (!image) return makeError(name + ": render failed: " + image.message());
+    if (messages > 0) return makeError(name + ": the Vulkan validation layer reported " + std::to_string(messages) + " message(s)");
+    if (auto w = writeImage(out, *image); !w) return w.error();
+    return image;
+}
+
 Result<ImageData> renderPicture(const std::filesystem::path& model, const std::filesystem::path& out, const PictureCamera& camera,
                                 PictureStyle style, double unitToMm) {
     MeshReadOptions read;
     read.unitToMm = unitToMm;
     auto scene = readScene(model, read);
     if (!scene) return scene.error();
-    int messages = 0;
-    auto image = render::renderOffscreen(*scene, pictureSettings(camera, style), &messages);
-    if (!image) return makeError(model.string() + ": render failed: " + image.message());
-    if (messages > 0) return makeError(model.string() + ": the Vulkan validation layer reported " + std::to_string(messages) + " message(s)");
-    if (auto w = writeImage(out, *image); !w) return w.error();
-    return image;
+    return renderPicture(*scene, model.string(), out, camera, style);
 }
 
 } // namespace vitrine::app

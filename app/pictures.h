@@ -33,5 +33,8 @@ render::RenderSettings pictureSettings(const PictureCamera& camera, PictureStyle
 // atomically; also returns the image. Errors name the file; a validation-layer message is an error too.
 Result<ImageData> renderPicture(const std::filesystem::path& model, const std::filesystem::path& out, const PictureCamera& camera,
                                 PictureStyle style, double unitToMm = 1.0);
+// The same for a scene in memory; `name` is used in messages.
+Result<ImageData> renderPicture(const asset::Scene& scene, const std::string& name, const std::filesystem::path& out,
+                                const PictureCamera& camera, PictureStyle style);
 
 } // namespace vitrine::app

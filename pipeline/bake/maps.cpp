@@ -16,19 +16,13 @@
 namespace vitrine::pipeline::bake::detail {
 namespace {
 
-std::vector<glm::dvec3> masterVertexNormals(const master::TriMesh& m) {
-    std::vector<glm::dvec3> n(m.positions.size(), glm::dvec3(0.0));
-    for (const auto& f : m.faces) {
-        // Area-weighted: the unnormalised face normal is twice the area times the unit normal.
-        const glm::dvec3 fn =
-            glm::cross(m.positions[f[1]] - m.positions[f[0]], m.positions[f[2]] - m.positions[f[0]]);
-        for (int k = 0; k < 3; ++k)
-            n[f[k]] += fn;
-    }
-    for (auto& v : n) {
-        const double l = glm::length(v);
-        v = l > 0 ? v / l : glm::dvec3(0, 0, 1);
-    }
+// The master's shading normal per triangle corner (index 3 * face + k): smooth, but split where faces meet
+// at more than the crease angle — the same normals the master's glb is shaded with (master::toPrimitive),
+// so a crease the master keeps sharp is baked sharp, not rounded into the normal map.
+std::vector<glm::dvec3> masterCornerNormals(const master::TriMesh& m, double creaseAngleDeg) {
+    const asset::Primitive p = master::toPrimitive(m, creaseAngleDeg);
+    std::vector<glm::dvec3> n(p.indices.size());
+    for (size_t i = 0; i < p.indices.size(); ++i) n[i] = glm::dvec3(p.normals[p.indices[i]]);
     return n;
 }
 
@@ -70,7 +64,7 @@ Level0 bakeLevel0(const master::TriMesh& master, const MasterRays& rays, const a
     const double ambiguity = s.ambiguityRel * dmax;
     std::size_t overlaps = 0;
     const std::vector<TexelHit> raster = rasterise(d.uv0, d.indices, res, &overlaps);
-    const std::vector<glm::dvec3> mn = masterVertexNormals(master);
+    const std::vector<glm::dvec3> mn = masterCornerNormals(master, s.creaseAngleDeg);
     const bool colours = master.hasColors();
     const float alphaSq0 = alphaSqFromGloss(s.material.glossiness);
 
@@ -136,7 +130,7 @@ Level0 bakeLevel0(const master::TriMesh& master, const MasterRays& rays, const a
         glm::dvec4 col(0.0);
         for (int k = 0; k < 3; ++k) {
             q += wm[k] * master.positions[f[k]];
-            nm += wm[k] * mn[f[k]];
+            nm += wm[k] * mn[3 * size_t(h.prim) + size_t(k)];
             if (colours) col += wm[k] * glm::dvec4(master.colors[f[k]]);
         }
         nm = glm::normalize(nm);

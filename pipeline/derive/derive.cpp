@@ -50,6 +50,8 @@ Result<DeriveResult> deriveModels(const std::filesystem::path& masterPath, const
     if (!scene) return scene.error();
     auto mesh = master::meshFromScene(*scene);
     if (!mesh) return makeError(masterPath.string() + ": " + mesh.message());
+    // A glb carries copies of a vertex along normal creases; the decimator needs the connected surface.
+    master::weldExactDuplicates(*mesh);
     DeriveResult r;
     r.masterPath = masterPath.string();
     r.masterVertices = mesh->positions.size();
@@ -155,7 +157,8 @@ Result<std::filesystem::path> writeDerivedPackage(const std::filesystem::path& d
     std::filesystem::create_directories(out, ec);
     if (ec) return makeError(out.string() + ": cannot create the output folder: " + ec.message());
     auto write = [&](const std::filesystem::path& path, const master::TriMesh& m, const std::string& name) -> Result<void> {
-        asset::Scene scene = asset::sceneFromPrimitive(master::toPrimitive(m), name, r.masterPath);
+        // Normals split at the decimator's feature angle: the sharp edges it kept stay sharp in the shading.
+        asset::Scene scene = asset::sceneFromPrimitive(master::toPrimitive(m, s.decimate.featureAngleDeg), name, r.masterPath);
         // Deviation maps show their colours as they are (white base); a plain LoD looks like its master.
         scene.materials.push_back(master::scanMaterial(name, m.hasColors()));
         scene.meshes[0].primitives[0].material = 0;

@@ -199,7 +199,9 @@ Result<void> writeMasterPackage(const std::filesystem::path& dir, const MasterRe
         return e;
     };
     asset::Primitive prim = toPrimitive(r.master);
-    asset::Scene scene = asset::sceneFromPrimitive(prim, "master", r.sourcePath);
+    // The glb's normals are split at the remesher's feature angle, so the creases it kept shade sharp; the PLY
+    // (the scholars' full-precision copy) keeps one vertex per position.
+    asset::Scene scene = asset::sceneFromPrimitive(toPrimitive(r.master, s.remesh.featureAngleDeg), "master", r.sourcePath);
     scene.materials.push_back(scanMaterial("master", r.master.hasColors()));
     scene.meshes[0].primitives[0].material = 0;
     if (auto w = writeGlb(staging / "master.glb", scene); !w) return fail(w.error());

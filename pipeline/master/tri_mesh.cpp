@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 #include <unordered_set>
 
 namespace vitrine::pipeline::master {
@@ -53,14 +54,86 @@ asset::Material scanMaterial(const std::string& name, bool hasColours) {
     return m;
 }
 
-asset::Primitive toPrimitive(const TriMesh& mesh) {
+asset::Primitive toPrimitive(const TriMesh& mesh, double creaseAngleDeg) {
     asset::Primitive p;
     p.positions.reserve(mesh.positions.size());
     for (const auto& q : mesh.positions) p.positions.push_back(glm::vec3(q));
     for (const auto& f : mesh.faces) p.indices.insert(p.indices.end(), f.begin(), f.end());
-    p.normals = asset::computeVertexNormals(p.positions, p.indices);
     if (mesh.hasColors()) p.colors = mesh.colors;
+    if (!(creaseAngleDeg > 0)) {
+        p.normals = asset::computeVertexNormals(p.positions, p.indices);
+        return p;
+    }
+    // "Auto smooth" (as in Blender and 3ds Max smoothing by angle): each corner averages the area-weighted
+    // normals of the faces around its vertex that lie within the crease angle of its own face, and corners
+    // of a vertex that end up with different normals become separate vertices.
+    const size_t nv = mesh.positions.size(), nf = mesh.faces.size();
+    std::vector<glm::dvec3> faceN(nf); // area-weighted (|cross| = 2 area)
+    std::vector<std::vector<std::uint32_t>> facesOf(nv);
+    for (size_t f = 0; f < nf; ++f) {
+        const auto& t = mesh.faces[f];
+        faceN[f] = glm::cross(mesh.positions[t[1]] - mesh.positions[t[0]], mesh.positions[t[2]] - mesh.positions[t[0]]);
+        for (std::uint32_t v : t) facesOf[v].push_back(std::uint32_t(f));
+    }
+    const double cosCrease = std::cos(glm::radians(creaseAngleDeg));
+    auto unit = [](const glm::dvec3& v) { const double l = glm::length(v); return l > 0 ? v / l : glm::dvec3(0, 0, 1); };
+    std::vector<glm::vec3> normals(nv, glm::vec3(0.0f));
+    std::vector<std::vector<std::pair<glm::vec3, std::uint32_t>>> copies(nv); // per vertex: distinct normals -> vertex index
+    std::vector<glm::vec3> extraPos;
+    std::vector<glm::vec4> extraCol;
+    std::vector<glm::vec3> extraN;
+    for (size_t f = 0; f < nf; ++f)
+        for (int k = 0; k < 3; ++k) {
+            const std::uint32_t v = mesh.faces[f][k];
+            const glm::dvec3 own = unit(faceN[f]);
+            glm::dvec3 sum(0.0);
+            for (std::uint32_t g : facesOf[v])
+                if (glm::dot(unit(faceN[g]), own) >= cosCrease) sum += faceN[g];
+            const glm::vec3 n = glm::vec3(unit(sum));
+            std::uint32_t index = v;
+            auto& list = copies[v];
+            bool found = false;
+            for (const auto& [cn, ci] : list)
+                if (glm::dot(cn, n) > 0.99999f) index = ci, found = true;
+            if (!found) {
+                if (list.empty()) {
+                    normals[v] = n;
+                } else {
+                    index = std::uint32_t(nv + extraPos.size());
+                    extraPos.push_back(p.positions[v]);
+                    extraN.push_back(n);
+                    if (!p.colors.empty()) extraCol.push_back(p.colors[v]);
+                }
+                list.push_back({n, index});
+            }
+            p.indices[3 * f + size_t(k)] = index;
+        }
+    p.positions.insert(p.positions.end(), extraPos.begin(), extraPos.end());
+    normals.insert(normals.end(), extraN.begin(), extraN.end());
+    if (!p.colors.empty()) p.colors.insert(p.colors.end(), extraCol.begin(), extraCol.end());
+    p.normals = std::move(normals);
     return p;
+}
+
+size_t weldExactDuplicates(TriMesh& mesh) {
+    struct Hash {
+        size_t operator()(const glm::dvec3& p) const {
+            const std::hash<double> h;
+            return h(p.x) ^ (h(p.y) * 0x9e3779b97f4a7c15ull) ^ (h(p.z) * 0xc2b2ae3d27d4eb4full);
+        }
+    };
+    std::unordered_map<glm::dvec3, std::uint32_t, Hash> first;
+    std::vector<std::uint32_t> remap(mesh.positions.size());
+    size_t merged = 0;
+    for (size_t i = 0; i < mesh.positions.size(); ++i) {
+        auto [it, inserted] = first.emplace(mesh.positions[i], std::uint32_t(i));
+        remap[i] = it->second;
+        merged += inserted ? 0 : 1;
+    }
+    for (auto& f : mesh.faces)
+        for (auto& v : f) v = remap[v];
+    if (merged) compactVertices(mesh);
+    return merged;
 }
 
 Box bounds(const TriMesh& mesh) {

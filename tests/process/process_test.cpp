@@ -203,9 +203,10 @@ TEST_F(Process, reportHtmlShowsOnlyExistingPictures) {
     EXPECT_NE(html.find("Hausdorff"), std::string::npos);
 }
 
-// The second scan of the evidence (issue 7): a man-made part, the gear wheel of the npm stl-models package
-// (mm). Its low-poly model loses the flat faces' creases; the hardened normals and the normal map restore them.
-TEST(ProcessGearwheel, geometricChartsAndMapsBringTheLowPolyCloser) {
+// A man-made part, the gear wheel of the npm stl-models package (mm): geometric charts, and a low-poly model
+// that keeps the flat faces and creases (normals split at the feature angle), so its maps have little to add;
+// they must not make it worse, and its deviation and bake figures stay within bounds.
+TEST(ProcessGearwheel, geometricChartsAndMapsThatDoNotHurt) {
     const auto dir = test::scratchDir("process_gear");
     std::string out;
     ASSERT_EQ(vitrine("process " + q(nodeModules() / "stl-models/objects/gearwheel.bin.stl") + " --out " + q(dir / "pkg") + " --picture-size 384",
@@ -215,8 +216,11 @@ TEST(ProcessGearwheel, geometricChartsAndMapsBringTheLowPolyCloser) {
     const json r = readJson(dir / "pkg/report.json");
     for (const json& l : r["bake"]["lods"]) EXPECT_EQ(l["atlas"]["partition"], "geometric") << l["name"];
     const json& c = r["evidence"]["comparisons"];
-    EXPECT_GT(c[1]["psnr_db"].get<double>(), c[0]["psnr_db"].get<double>() + 3.0) << out;
-    EXPECT_LT(c[1]["mean_delta_e00"].get<double>(), 0.5 * c[0]["mean_delta_e00"].get<double>()) << out;
+    EXPECT_GT(c[0]["psnr_db"].get<double>(), 35.0) << out; // the creases kept: close without maps already
+    EXPECT_GT(c[1]["psnr_db"].get<double>(), c[0]["psnr_db"].get<double>() - 1.0) << out;
+    EXPECT_LT(c[1]["mean_delta_e00"].get<double>(), 0.5) << out;
+    EXPECT_FALSE(r["evidence"]["maps_hurt"].get<bool>());
+    EXPECT_LT(r["derived"]["lods"][1]["deviation"]["hausdorff_percent_of_diagonal"].get<double>(), 1.0);
 }
 
 TEST(ProcessErrors, badScanWritesNothingAndKeepsAnEarlierPackage) {

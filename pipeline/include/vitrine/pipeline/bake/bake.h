@@ -45,6 +45,7 @@ struct BakeSettings {
     int normalBits = 8;     // 8 or 16
     int occlusionRays = 32; // hemisphere rays per level-0 texel, shared by its supersamples; 0: none
     double occlusionDistanceRel = 0.05; // occlusion rays' length, fraction of the master's diagonal
+    double creaseAngleDeg = 45.0; // the master's normals split where faces meet at more than this (its remesher's feature angle)
 };
 
 struct BakeReport {

@@ -33,7 +33,9 @@ struct Box {
 Result<TriMesh> meshFromScene(const asset::Scene& scene);
 
 // One primitive (float positions, smooth normals, colours) and a scene holding it.
-asset::Primitive toPrimitive(const TriMesh& mesh);
+// creaseAngleDeg > 0: normals are split where faces meet at more than that angle (vertices duplicated
+// there), so flat faces of a low-poly model stay flat; 0: one smooth normal per vertex.
+asset::Primitive toPrimitive(const TriMesh& mesh, double creaseAngleDeg = 0.0);
 
 // The material of an untextured scan model (the master, a derived model before baking): a dielectric
 // plaster of base colour kScanAlbedo and perceptual roughness kScanRoughness — the class the baker assumes
@@ -48,6 +50,10 @@ Box bounds(const TriMesh& mesh);
 double meanEdgeLength(const TriMesh& mesh);   // over unique undirected edges, mm
 double surfaceArea(const TriMesh& mesh);      // mm^2
 double signedVolume(const TriMesh& mesh);     // mm^3 (divergence theorem; meaningful when closed)
+
+// Merges vertices at bit-identical positions (the copies a glb carries along normal creases and UV seams),
+// keeping the first one's colour; returns how many were merged. Faces are renumbered, not removed.
+size_t weldExactDuplicates(TriMesh& mesh);
 
 // Removes vertices no face uses, renumbering faces (colours follow).
 void compactVertices(TriMesh& mesh);
