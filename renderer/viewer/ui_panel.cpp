@@ -179,7 +179,8 @@ void UiPanel::build(PanelState& s, const glm::mat3& camToWorld) {
     }
     if (s.panelVisible) {
         ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
-        ImGui::SetNextWindowSize(ImVec2(320 * scale, 0), ImGuiCond_FirstUseEver);
+        ImGui::SetNextWindowSize(ImVec2(std::min(320.0f * scale, 0.45f * float(m_extent.width)), 0), ImGuiCond_FirstUseEver);
+        ImGui::SetNextWindowCollapsed(m_extent.width < 800, ImGuiCond_FirstUseEver); // small windows: the model first
         ImGui::Begin("Vitrine (Tab hides)");
         if (ImGui::CollapsingHeader("Light", ImGuiTreeNodeFlags_DefaultOpen)) {
             ImGui::Checkbox("custom key light", &s.customLight);
