@@ -48,11 +48,11 @@ TriMesh subdivide(const TriMesh& m) {
 }
 
 double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
-// CPU time of this thread: both simplifiers are single-threaded, and the bench machine is shared, so
-// wall time alone varies with the neighbours' load.
+// CPU time of the process, all threads (vitrine's set-up stages run on TBB; meshoptimizer is
+// single-threaded): the bench machine is shared, so wall time alone varies with the neighbours' load.
 double cpu() {
     timespec t{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
     return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 

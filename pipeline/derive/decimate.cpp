@@ -1,19 +1,23 @@
 // Quadric-error edge-collapse decimation (Garland & Heckbert 1997); see decimate.h for the rules.
 #include "vitrine/pipeline/derive/decimate.h"
 
+#include "decimate_heap.h"
 #include "vitrine/colour.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <queue>
-#include <unordered_map>
+#include <random>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 namespace vitrine::pipeline::derive {
 namespace {
 
 using master::TriMesh;
 using Face = std::array<std::uint32_t, 3>;
+using detail::Candidate;
+using detail::CandidateHeap;
 
 // Symmetric 4x4 quadric (GH97 §5): Q(p) = p^T A p + 2 b.p + c.
 struct Quadric {
@@ -36,12 +40,15 @@ struct Quadric {
                          2 * (b0 * p.x + b1 * p.y + b2 * p.z) + c;
         return std::max(0.0, v);
     }
-    // The minimiser, when A is well conditioned (its determinant not tiny against its scale).
+    // The minimiser, when A is well conditioned (its determinant not tiny against its scale): the
+    // explicit cofactor inverse of the symmetric 3x3 A (Cramer's rule), -A^-1 b.
     bool minimiser(glm::dvec3& out) const {
-        const glm::dmat3 A(a00, a01, a02, a01, a11, a12, a02, a12, a22);
-        const double det = glm::determinant(A), s = (a00 + a11 + a22) / 3.0;
+        const double c00 = a11 * a22 - a12 * a12, c01 = a02 * a12 - a01 * a22, c02 = a01 * a12 - a02 * a11;
+        const double det = a00 * c00 + a01 * c01 + a02 * c02, s = (a00 + a11 + a22) / 3.0;
         if (!(s > 0) || std::abs(det) < 1e-9 * s * s * s) return false;
-        out = -(glm::inverse(A) * glm::dvec3(b0, b1, b2));
+        const double c11 = a00 * a22 - a02 * a02, c12 = a01 * a02 - a00 * a12, c22 = a00 * a11 - a01 * a01;
+        const double k = -1.0 / det;
+        out = glm::dvec3(c00 * b0 + c01 * b1 + c02 * b2, c01 * b0 + c11 * b1 + c12 * b2, c02 * b0 + c12 * b1 + c22 * b2) * k;
         return std::isfinite(out.x) && std::isfinite(out.y) && std::isfinite(out.z);
     }
 };
@@ -55,13 +62,6 @@ double quality(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
     return l > 0 ? 2.0 * std::sqrt(3.0) * glm::length(triNormal(a, b, c)) / l : 0.0; // 4 sqrt3 * area / sum l^2
 }
 
-struct Candidate {
-    double cost;
-    std::uint32_t u, v; // u survives at `p`, v goes
-    std::uint32_t stampU, stampV;
-    bool operator<(const Candidate& o) const { return cost > o.cost; } // min-heap
-};
-
 class Decimator {
 public:
     Decimator(const TriMesh& m, const DecimateSettings& s, DecimateReport& r)
@@ -71,26 +71,46 @@ public:
         const size_t nv = m_pos.size(), nf = m_faces.size();
         m_alive.assign(nf, 1);
         m_live = nf;
-        m_vf.assign(nv, {});
+        {
+            std::vector<std::uint32_t> valence(nv, 0);
+            for (const auto& t : m_faces)
+                for (auto i : t) ++valence[i];
+            m_vf.resize(nv);
+            for (size_t i = 0; i < nv; ++i) m_vf[i].reserve(valence[i]);
+        }
         for (std::uint32_t f = 0; f < nf; ++f)
             for (auto i : m_faces[f]) m_vf[i].push_back(f);
         m_q.assign(nv, Quadric{});
         m_boundary.assign(nv, 0);
         m_locked.assign(nv, 0);
         m_stamp.assign(nv, 0);
-        m_n0.assign(nf, glm::dvec3(0.0));
+        m_mark.assign(nv, 0);
         buildQuadrics();
         lockTips();
-        for (const auto& [key, count] : m_edgeFaces) {
-            (void)count;
-            push(std::uint32_t(key >> 32), std::uint32_t(key & 0xffffffffu));
+        {
+            // Equal costs (flat regions: many exact zeros) pop in pool-slot order; the edges are
+            // shuffled first (fixed seed: deterministic) so ties do not sweep the mesh in vertex order.
+            std::mt19937_64 rng(0x5eed);
+            for (size_t e = m_edges.size(); e > 1; --e) std::swap(m_edges[e - 1], m_edges[rng() % e]);
+            std::vector<std::pair<float, Candidate>> initial(m_edges.size());
+            tbb::parallel_for(tbb::blocked_range<size_t>(0, m_edges.size(), 4096), [&](const tbb::blocked_range<size_t>& range) {
+                for (size_t e = range.begin(); e < range.end(); ++e) {
+                    const auto [u, v] = m_edges[e];
+                    initial[e] = {float(cost(u, v)), {u, v, 0, 0}};
+                }
+            });
+            initial.erase(std::remove_if(initial.begin(), initial.end(), [](const auto& c) { return c.first < 0; }), initial.end());
+            m_heap.assign(initial);
         }
-        m_edgeFaces.clear();
+        std::vector<std::array<std::uint32_t, 2>>().swap(m_edges);
         const size_t target = std::max<size_t>(m_s.targetTriangles, 1);
+        auto isStale = [&](const Candidate& c) { return m_stamp[c.u] != c.stampU || m_stamp[c.v] != c.stampV; };
         while (m_live > target && !m_heap.empty()) {
-            const Candidate c = m_heap.top();
-            m_heap.pop();
-            if (m_vf[c.u].empty() || m_vf[c.v].empty() || m_stamp[c.u] != c.stampU || m_stamp[c.v] != c.stampV) continue;
+            // Most queued candidates go stale (each collapse re-queues the survivor's edges): purge
+            // them in one pass once they outnumber the live edges (about 1.5 per face).
+            if (m_heap.size() > 4 * m_live) m_heap.compact(isStale);
+            const Candidate c = m_heap.pop();
+            if (isStale(c) || m_vf[c.u].empty() || m_vf[c.v].empty()) continue;
             glm::dvec3 p;
             std::uint32_t u = c.u, v = c.v;
             if (!place(u, v, p)) continue;
@@ -103,6 +123,7 @@ public:
     TriMesh result() const {
         TriMesh out;
         std::vector<std::uint32_t> remap(m_pos.size(), UINT32_MAX);
+        out.faces.reserve(m_live);
         for (size_t f = 0; f < m_faces.size(); ++f) {
             if (!m_alive[f]) continue;
             Face g;
@@ -121,41 +142,88 @@ public:
     }
 
 private:
-    static std::uint64_t key(std::uint32_t a, std::uint32_t b) {
-        if (a > b) std::swap(a, b);
-        return (std::uint64_t(a) << 32) | b;
+    // Undirected edges (a < b) with their first two faces and face count, found per vertex from its face
+    // list (no hash map): for vertex a, the faces around it name each neighbour b > a once per shared face.
+    struct EdgeFaces {
+        std::uint32_t a, b, f0, f1, count;
+    };
+    std::vector<EdgeFaces> collectEdges() const {
+        const size_t nv = m_pos.size();
+        std::vector<std::vector<EdgeFaces>> chunks((nv + 8191) / 8192);
+        tbb::parallel_for(size_t(0), chunks.size(), [&](size_t c) {
+            std::vector<std::array<std::uint32_t, 2>> around; // (b, f)
+            auto& out = chunks[c];
+            for (size_t a = c * 8192; a < std::min(nv, (c + 1) * 8192); ++a) {
+                around.clear();
+                for (auto f : m_vf[a])
+                    for (auto b : m_faces[f])
+                        if (b > a) around.push_back({b, f});
+                std::sort(around.begin(), around.end());
+                for (size_t i = 0; i < around.size();) {
+                    size_t j = i;
+                    while (j < around.size() && around[j][0] == around[i][0]) ++j;
+                    out.push_back({std::uint32_t(a), around[i][0], around[i][1], j - i > 1 ? around[i + 1][1] : around[i][1], std::uint32_t(j - i)});
+                    i = j;
+                }
+            }
+        });
+        std::vector<EdgeFaces> edges;
+        size_t total = 0;
+        for (const auto& c : chunks) total += c.size();
+        edges.reserve(total);
+        for (const auto& c : chunks) edges.insert(edges.end(), c.begin(), c.end());
+        return edges;
     }
 
     void buildQuadrics() {
-        std::vector<glm::dvec3> fn(m_faces.size());
-        for (size_t f = 0; f < m_faces.size(); ++f) {
-            const auto& t = m_faces[f];
-            const glm::dvec3 n = triNormal(m_pos[t[0]], m_pos[t[1]], m_pos[t[2]]);
-            const double len = glm::length(n);
-            fn[f] = len > 0 ? n / len : glm::dvec3(0.0);
-            m_n0[f] = fn[f];
-            if (len <= 0) continue;
-            const Quadric q = Quadric::plane(fn[f], -glm::dot(fn[f], m_pos[t[0]]), 0.5 * len); // area-weighted
-            for (auto i : t) m_q[i] += q;
-        }
-        // Edges and their faces (first two; a third makes the edge non-manifold and it is treated as a boundary).
-        std::unordered_map<std::uint64_t, std::array<std::uint32_t, 3>> edges; // face0, face1, count
-        edges.reserve(m_faces.size() * 2);
-        for (std::uint32_t f = 0; f < m_faces.size(); ++f)
-            for (int k = 0; k < 3; ++k) {
-                auto& e = edges[key(m_faces[f][k], m_faces[f][(k + 1) % 3])];
-                if (e[2] < 2) e[e[2]] = f;
-                ++e[2];
+        const size_t nf = m_faces.size(), nv = m_pos.size();
+        std::vector<glm::dvec3>& fn = m_n0;
+        fn.assign(nf, glm::dvec3(0.0));
+        std::vector<double> area(nf, 0.0);
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, nf, 8192), [&](const tbb::blocked_range<size_t>& range) {
+            for (size_t f = range.begin(); f < range.end(); ++f) {
+                const auto& t = m_faces[f];
+                const glm::dvec3 n = triNormal(m_pos[t[0]], m_pos[t[1]], m_pos[t[2]]);
+                const double len = glm::length(n);
+                if (len > 0) fn[f] = n / len, area[f] = 0.5 * len;
             }
+        });
+        // Each vertex sums its faces' area-weighted plane quadrics in its face-list order:
+        // deterministic, no races.
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, nv, 8192), [&](const tbb::blocked_range<size_t>& range) {
+            for (size_t i = range.begin(); i < range.end(); ++i)
+                for (auto f : m_vf[i])
+                    if (area[f] > 0) m_q[i] += Quadric::plane(fn[f], -glm::dot(fn[f], m_pos[m_faces[f][0]]), area[f]);
+        });
+        std::vector<double>().swap(area);
+        // Edges and their faces (first two; a third makes the edge non-manifold and it is treated as a boundary).
+        const std::vector<EdgeFaces> edges = collectEdges();
         std::vector<colour::Vec3> lab;
         if (!m_col.empty()) {
             lab.resize(m_col.size());
-            for (size_t i = 0; i < m_col.size(); ++i) lab[i] = colour::linearSrgbToLabD50({m_col[i].r, m_col[i].g, m_col[i].b});
+            tbb::parallel_for(size_t(0), m_col.size(), [&](size_t i) { lab[i] = colour::linearSrgbToLabD50({m_col[i].r, m_col[i].g, m_col[i].b}); });
         }
+        // Classify every edge in parallel (0 plain, 1 boundary, 2 sharp, 3 seam), then add constraint
+        // planes in edge order.
         const double cosFeature = std::cos(m_s.featureAngleDeg * M_PI / 180.0);
-        for (const auto& [k, e] : edges) {
-            m_edgeFaces[k] = e[2];
-            const std::uint32_t a = std::uint32_t(k >> 32), b = std::uint32_t(k & 0xffffffffu);
+        std::vector<std::uint8_t> kind(edges.size(), 0);
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, edges.size(), 8192), [&](const tbb::blocked_range<size_t>& range) {
+            for (size_t k = range.begin(); k < range.end(); ++k) {
+                const EdgeFaces& e = edges[k];
+                if (e.count != 2) kind[k] = 1;
+                else if (glm::dot(fn[e.f0], fn[e.f1]) < cosFeature) kind[k] = 2;
+                else if (!lab.empty() && colour::deltaE2000(lab[e.a], lab[e.b]) > m_s.seamDeltaE) kind[k] = 3;
+            }
+        });
+        m_edges.resize(edges.size());
+        for (size_t k = 0; k < edges.size(); ++k) {
+            const EdgeFaces& e = edges[k];
+            const std::uint32_t a = e.a, b = e.b;
+            m_edges[k] = {a, b};
+            if (kind[k] == 0) continue;
+            if (kind[k] == 1) m_boundary[a] = m_boundary[b] = 1, ++m_r.boundaryEdges;
+            else if (kind[k] == 2) ++m_r.featureEdges;
+            else ++m_r.seamEdges;
             const glm::dvec3 ed = m_pos[b] - m_pos[a];
             const double l2 = glm::dot(ed, ed);
             if (l2 <= 0) continue;
@@ -168,19 +236,9 @@ private:
                 const Quadric q = Quadric::plane(m, -glm::dot(m, m_pos[a]), w * l2);
                 m_q[a] += q, m_q[b] += q;
             };
-            if (e[2] != 2) {
-                m_boundary[a] = m_boundary[b] = 1;
-                ++m_r.boundaryEdges;
-                constrain(e[0], m_s.boundaryWeight);
-                continue;
-            }
-            if (glm::dot(fn[e[0]], fn[e[1]]) < cosFeature) {
-                ++m_r.featureEdges;
-                constrain(e[0], m_s.featureWeight), constrain(e[1], m_s.featureWeight);
-            } else if (!lab.empty() && colour::deltaE2000(lab[a], lab[b]) > m_s.seamDeltaE) {
-                ++m_r.seamEdges;
-                constrain(e[0], m_s.seamWeight), constrain(e[1], m_s.seamWeight);
-            }
+            if (kind[k] == 1) constrain(e.f0, m_s.boundaryWeight);
+            else if (kind[k] == 2) constrain(e.f0, m_s.featureWeight), constrain(e.f1, m_s.featureWeight);
+            else constrain(e.f0, m_s.seamWeight), constrain(e.f1, m_s.seamWeight);
         }
     }
 
@@ -188,30 +246,35 @@ private:
     // input: a spine's tip has a defect close to 2 pi.
     void lockTips() {
         if (!(m_s.tipAngleDefect > 0)) return; // 0: no locking at all
-        std::vector<double> angle(m_pos.size(), 0.0);
-        for (const auto& t : m_faces)
-            for (int k = 0; k < 3; ++k) {
-                const glm::dvec3 e1 = m_pos[t[(k + 1) % 3]] - m_pos[t[k]], e2 = m_pos[t[(k + 2) % 3]] - m_pos[t[k]];
-                const double l = glm::length(e1) * glm::length(e2);
-                if (l > 0) angle[t[k]] += std::acos(std::clamp(glm::dot(e1, e2) / l, -1.0, 1.0));
-            }
         // On a boundary the same sum gives the geodesic turning angle pi - sum: a corner of the
         // boundary (turning more than the feature angle) is locked too, so outlines keep their corners.
         const double corner = m_s.featureAngleDeg * M_PI / 180.0;
-        for (size_t i = 0; i < m_pos.size(); ++i) {
-            if (m_vf[i].empty()) continue;
-            const bool lock = m_boundary[i] ? M_PI - angle[i] > corner : 2 * M_PI - angle[i] > m_s.tipAngleDefect;
-            if (lock) m_locked[i] = 1, ++m_r.lockedVertices;
-        }
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, m_pos.size(), 8192), [&](const tbb::blocked_range<size_t>& range) {
+            for (size_t i = range.begin(); i < range.end(); ++i) {
+                if (m_vf[i].empty()) continue;
+                double angle = 0;
+                for (auto f : m_vf[i]) {
+                    const auto& t = m_faces[f];
+                    const int k = t[0] == i ? 0 : t[1] == i ? 1 : 2;
+                    const glm::dvec3 e1 = m_pos[t[(k + 1) % 3]] - m_pos[i], e2 = m_pos[t[(k + 2) % 3]] - m_pos[i];
+                    const double l = glm::length(e1) * glm::length(e2);
+                    if (l > 0) angle += std::acos(std::clamp(glm::dot(e1, e2) / l, -1.0, 1.0));
+                }
+                if (m_boundary[i] ? M_PI - angle > corner : 2 * M_PI - angle > m_s.tipAngleDefect) m_locked[i] = 1;
+            }
+        });
+        for (auto l : m_locked) m_r.lockedVertices += l ? 1 : 0;
     }
 
-    // Where u and v meet; may swap them so that u is the survivor. False: the edge may not collapse.
-    bool place(std::uint32_t& u, std::uint32_t& v, glm::dvec3& p) const {
+    // Where u and v meet; may swap them so that u is the survivor; *cost (when given) is the merged
+    // quadric's error there. False: the edge may not collapse.
+    bool place(std::uint32_t& u, std::uint32_t& v, glm::dvec3& p, double* cost = nullptr) const {
         if (m_locked[u] && m_locked[v]) return false;
-        const Quadric q = m_q[u] + m_q[v];
         if (m_locked[v] || (m_boundary[v] && !m_boundary[u])) std::swap(u, v);
+        const Quadric q = m_q[u] + m_q[v];
         if (m_locked[u] || (m_boundary[u] && !m_boundary[v])) {
             p = m_pos[u];
+            if (cost) *cost = q.eval(p);
             return true;
         }
         const glm::dvec3 a = m_pos[u], b = m_pos[v], mid = 0.5 * (a + b);
@@ -222,76 +285,77 @@ private:
         glm::dvec3 opt;
         // The minimiser only when it stays near the edge (a far optimum of a nearly flat region is
         // numerically meaningless and would stretch the neighbourhood).
-        if (q.minimiser(opt) && glm::length(opt - mid) <= glm::length(b - a) && q.eval(opt) <= bestCost) best = opt;
+        if (q.minimiser(opt) && glm::length(opt - mid) <= glm::length(b - a))
+            if (const double e = q.eval(opt); e <= bestCost) bestCost = e, best = opt;
         p = best;
+        if (cost) *cost = bestCost;
         return true;
     }
 
     double cost(std::uint32_t u, std::uint32_t v) const {
         glm::dvec3 p;
-        if (!place(u, v, p)) return -1;
-        return (m_q[u] + m_q[v]).eval(p);
+        double c;
+        return place(u, v, p, &c) ? c : -1;
     }
 
     void push(std::uint32_t u, std::uint32_t v) {
         const double c = cost(u, v);
         if (c < 0) return;
-        m_heap.push({c, u, v, m_stamp[u], m_stamp[v]});
+        m_heap.push(float(c), {u, v, m_stamp[u], m_stamp[v]});
     }
 
-    bool has(const Face& f, std::uint32_t i) const { return f[0] == i || f[1] == i || f[2] == i; }
+    static bool has(const Face& f, std::uint32_t i) { return f[0] == i || f[1] == i || f[2] == i; }
 
-    void neighbours(std::uint32_t u, std::vector<std::uint32_t>& out) const {
-        out.clear();
+    // Marks the neighbours of u (the vertices of its faces, u excepted) with a fresh epoch: the link
+    // test and the re-queueing after a collapse then need no sorted neighbour lists.
+    std::uint32_t markNeighbours(std::uint32_t u) {
+        if (++m_epoch == 0) std::fill(m_mark.begin(), m_mark.end(), 0), m_epoch = 1;
         for (auto f : m_vf[u])
             for (auto i : m_faces[f])
-                if (i != u) out.push_back(i);
-        std::sort(out.begin(), out.end());
-        out.erase(std::unique(out.begin(), out.end()), out.end());
+                if (i != u) m_mark[i] = m_epoch;
+        return m_epoch;
     }
 
     bool feasible(std::uint32_t u, std::uint32_t v, const glm::dvec3& p) {
         // Faces on the edge and their opposite vertices.
-        std::vector<std::uint32_t>& opp = m_tmpA;
-        opp.clear();
+        std::uint32_t opp[2];
+        size_t nOpp = 0;
         for (auto f : m_vf[u])
             if (has(m_faces[f], v))
                 for (auto i : m_faces[f])
-                    if (i != u && i != v) opp.push_back(i);
-        if (opp.empty() || opp.size() > 2) return ++m_r.refusedLink, false;
-        if (opp.size() == 2 && m_boundary[u] && m_boundary[v]) return ++m_r.refusedLink, false; // would pinch the surface
-        // Link condition.
-        neighbours(u, m_tmpB);
-        neighbours(v, m_tmpC);
-        std::vector<std::uint32_t>& common = m_tmpD;
-        common.clear();
-        std::set_intersection(m_tmpB.begin(), m_tmpB.end(), m_tmpC.begin(), m_tmpC.end(), std::back_inserter(common));
-        std::sort(opp.begin(), opp.end());
-        if (common != opp) return ++m_r.refusedLink, false;
+                    if (i != u && i != v) {
+                        if (nOpp == 2) return ++m_r.refusedLink, false;
+                        opp[nOpp++] = i;
+                    }
+        if (nOpp == 0 || (nOpp == 2 && opp[0] == opp[1])) return ++m_r.refusedLink, false;
+        if (nOpp == 2 && m_boundary[u] && m_boundary[v]) return ++m_r.refusedLink, false; // would pinch the surface
+        // Link condition: every common neighbour of u and v is one of the opposite vertices.
+        const std::uint32_t epoch = markNeighbours(u);
+        for (auto f : m_vf[v])
+            for (auto i : m_faces[f])
+                if (i != u && i != v && m_mark[i] == epoch && i != opp[0] && (nOpp < 2 || i != opp[1])) return ++m_r.refusedLink, false;
         // No vertex may be left with too few faces (a fin or a dangling triangle).
-        for (auto w : opp)
-            if (m_vf[w].size() <= (m_boundary[w] ? 1u : 3u)) return ++m_r.refusedLink, false;
-        const size_t remaining = m_vf[u].size() + m_vf[v].size() - 2 * opp.size();
+        for (size_t k = 0; k < nOpp; ++k)
+            if (m_vf[opp[k]].size() <= (m_boundary[opp[k]] ? 1u : 3u)) return ++m_r.refusedLink, false;
+        const size_t remaining = m_vf[u].size() + m_vf[v].size() - 2 * nOpp;
         if (remaining < (m_boundary[u] || m_boundary[v] ? 1u : 3u)) return ++m_r.refusedLink, false;
         // Normals and slivers (GH97 §6 "mesh inversion").
-        const double cosMax = std::cos(m_s.maxNormalRotationDeg * M_PI / 180.0);
         for (std::uint32_t w : {u, v})
             for (auto f : m_vf[w]) {
                 const Face& t = m_faces[f];
                 if (has(t, u) && has(t, v)) continue;
                 glm::dvec3 a = m_pos[t[0]], b = m_pos[t[1]], c = m_pos[t[2]];
                 const glm::dvec3 n0 = triNormal(a, b, c);
-                const double q0 = quality(a, b, c);
                 (t[0] == w ? a : t[1] == w ? b : c) = p;
                 const glm::dvec3 n1 = triNormal(a, b, c);
                 const double l0 = glm::length(n0), l1 = glm::length(n1);
                 if (!(l1 > 0)) return ++m_r.refusedFlip, false;
-                if (l0 > 0 && glm::dot(n0, n1) < cosMax * l0 * l1) return ++m_r.refusedFlip, false;
+                if (l0 > 0 && glm::dot(n0, n1) < m_cosMax * l0 * l1) return ++m_r.refusedFlip, false;
                 // Faces keep their identity through collapses, so a face may also not turn away from
                 // the input's normal where it started: many small rotations can add up to a flip.
                 if (glm::dot(m_n0[f], n1) <= 0) return ++m_r.refusedFlip, false;
                 const double q1 = quality(a, b, c);
-                if (q1 < m_s.minTriangleQuality && q1 < q0) return ++m_r.refusedFlip, false;
+                if (q1 < m_s.minTriangleQuality && q1 < quality(m_pos[t[0]], m_pos[t[1]], m_pos[t[2]])) return ++m_r.refusedFlip, false;
             }
         return true;
     }
@@ -324,16 +388,19 @@ private:
                 m_vf[u].push_back(f);
             }
         }
-        m_vf[v].clear();
-        m_vf[v].shrink_to_fit();
+        std::vector<std::uint32_t>().swap(m_vf[v]);
         ++m_stamp[u], ++m_stamp[v];
         ++m_r.collapses;
-        neighbours(u, m_tmpB);
-        for (auto w : m_tmpB) push(u, w);
+        // Re-queue every edge of u once (a neighbour appears in two faces; the epoch mark dedups).
+        if (++m_epoch == 0) std::fill(m_mark.begin(), m_mark.end(), 0), m_epoch = 1;
+        for (auto f : m_vf[u])
+            for (auto w : m_faces[f])
+                if (w != u && m_mark[w] != m_epoch) m_mark[w] = m_epoch, push(u, w);
     }
 
     const DecimateSettings& m_s;
     DecimateReport& m_r;
+    const double m_cosMax = std::cos(m_s.maxNormalRotationDeg * M_PI / 180.0);
     std::vector<glm::dvec3> m_pos;
     std::vector<glm::vec4> m_col;
     std::vector<Face> m_faces;
@@ -343,9 +410,10 @@ private:
     std::vector<Quadric> m_q;
     std::vector<glm::dvec3> m_n0; // input face normals
     std::vector<std::uint32_t> m_stamp;
-    std::unordered_map<std::uint64_t, std::uint32_t> m_edgeFaces;
-    std::priority_queue<Candidate> m_heap;
-    std::vector<std::uint32_t> m_tmpA, m_tmpB, m_tmpC, m_tmpD;
+    std::vector<std::uint32_t> m_mark; // neighbour marks (see markNeighbours)
+    std::uint32_t m_epoch = 0;
+    std::vector<std::array<std::uint32_t, 2>> m_edges; // the input's edges, until queued
+    CandidateHeap m_heap;
 };
 
 } // namespace

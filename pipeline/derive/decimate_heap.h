@@ -1,0 +1,98 @@
+#pragma once
+// The decimator's queue of candidate edge collapses (pipeline/derive/decimate.cpp; private).
+// Lazy invalidation: a candidate records the collapse stamps of its two ends when queued; the caller
+// skips a popped candidate whose stamps no longer match (stale) and may purge stale ones in bulk.
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <utility>
+#include <vector>
+
+namespace vitrine::pipeline::derive::detail {
+
+struct Candidate {
+    std::uint32_t u, v; // u survives at `p`, v goes
+    std::uint32_t stampU, stampV;
+};
+
+// A 4-ary min-heap of candidates with lazy invalidation (a popped candidate whose end stamps no longer
+// match is stale and skipped). The heap holds 8-byte keys, the cost's float bits (non-negative floats
+// order as their bit patterns) above a slot in a candidate pool, so four children share a cache line
+// and comparisons are integer ones; equal costs pop in slot order. Pool slots are reused.
+// Precondition: costs are >= 0 and not NaN (quadric errors are clamped at 0).
+class CandidateHeap {
+public:
+    void assign(const std::vector<std::pair<float, Candidate>>& items) {
+        m_pool.clear(), m_free.clear(), m_h.clear();
+        m_pool.reserve(items.size() * 2), m_h.reserve(items.size() * 2);
+        for (const auto& [c, cand] : items) {
+            m_h.push_back(key(c, std::uint32_t(m_pool.size())));
+            m_pool.push_back(cand);
+        }
+        if (m_h.size() > 1)
+            for (size_t i = (m_h.size() - 2) / 4 + 1; i-- > 0;) down(i);
+    }
+    bool empty() const { return m_h.empty(); }
+    size_t size() const { return m_h.size(); }
+    // Drops every queued candidate for which stale(candidate) holds and re-heapifies (O(n)): cheaper
+    // than popping them one by one through the heap's depth.
+    template <class Stale> void compact(const Stale& stale) {
+        size_t n = 0;
+        for (const std::uint64_t k : m_h) {
+            if (stale(m_pool[std::uint32_t(k)])) m_free.push_back(std::uint32_t(k));
+            else m_h[n++] = k;
+        }
+        m_h.resize(n);
+        if (m_h.size() > 1)
+            for (size_t i = (m_h.size() - 2) / 4 + 1; i-- > 0;) down(i);
+    }
+    void push(float cost, const Candidate& c) {
+        std::uint32_t slot;
+        if (!m_free.empty()) slot = m_free.back(), m_free.pop_back(), m_pool[slot] = c;
+        else slot = std::uint32_t(m_pool.size()), m_pool.push_back(c);
+        const std::uint64_t k = key(cost, slot);
+        m_h.push_back(k);
+        size_t i = m_h.size() - 1;
+        while (i > 0) {
+            const size_t p = (i - 1) / 4;
+            if (!(k < m_h[p])) break;
+            m_h[i] = m_h[p], i = p;
+        }
+        m_h[i] = k;
+    }
+    Candidate pop() {
+        const std::uint32_t slot = std::uint32_t(m_h.front());
+        m_h.front() = m_h.back();
+        m_h.pop_back();
+        if (!m_h.empty()) down(0);
+        m_free.push_back(slot);
+        return m_pool[slot];
+    }
+
+private:
+    static std::uint64_t key(float cost, std::uint32_t slot) {
+        std::uint32_t bits;
+        std::memcpy(&bits, &cost, 4);
+        return (std::uint64_t(bits) << 32) | slot;
+    }
+    void down(size_t i) {
+        const std::uint64_t k = m_h[i];
+        const size_t n = m_h.size();
+        for (;;) {
+            const size_t first = 4 * i + 1;
+            if (first >= n) break;
+            size_t best = first;
+            const size_t last = std::min(first + 4, n);
+            for (size_t c = first + 1; c < last; ++c)
+                if (m_h[c] < m_h[best]) best = c;
+            if (!(m_h[best] < k)) break;
+            m_h[i] = m_h[best], i = best;
+        }
+        m_h[i] = k;
+    }
+    std::vector<std::uint64_t> m_h;
+    std::vector<Candidate> m_pool;
+    std::vector<std::uint32_t> m_free;
+};
+
+} // namespace vitrine::pipeline::derive::detail
