@@ -187,6 +187,27 @@ TEST_F(Process, texturedLowPolyReadsBackWithMapsTangentsAndMips) {
     for (const auto& w : s->warnings) ADD_FAILURE() << "warning: " << w;
 }
 
+TEST_F(Process, bakeRunsAloneOnThePackagesModels) {
+    ASSERT_EQ(exitCode, 0) << log;
+    const fs::path out = test::scratchDir("process_bake_alone");
+    std::string text;
+    // The textured low.glb as input: its seams and creases are welded again before the atlas is rebuilt.
+    ASSERT_EQ(vitrine("bake " + q(*dir / "pkg/master.glb") + " " + q(*dir / "pkg/derived/low.glb") + " --out " + q(out) + " --size 256", &text), 0)
+        << text;
+    const json r = readJson(out / "report.json");
+    ASSERT_EQ(r["bake"]["lods"].size(), 1u);
+    EXPECT_EQ(r["bake"]["lods"][0]["atlas"]["texture_size"], 256);
+    EXPECT_EQ(r["bake"]["lods"][0]["triangles"].get<int>() >= 600 * 9 / 10, true);
+    EXPECT_TRUE(fs::is_regular_file(out / "derived/low.glb"));
+    EXPECT_TRUE(fs::is_regular_file(out / "textures/low_normal.ktx2"));
+    for (const char* bad : {"--size 300", "--size 0", "--normal-bits 12", "--max-distance 2", "--max-distance nan"})
+        EXPECT_EQ(vitrine("bake " + q(*dir / "pkg/master.glb") + " " + q(*dir / "pkg/derived/low.glb") + " --out " + q(out) + " " + bad, &text), 2)
+            << bad << text;
+    EXPECT_EQ(vitrine("bake " + q(*dir / "pkg/master.glb") + " --out " + q(out), &text), 2) << text;
+    EXPECT_EQ(vitrine("bake " + q(*dir / "missing.glb") + " " + q(*dir / "pkg/derived/low.glb") + " --out " + q(out), &text), 2);
+    EXPECT_NE(text.find("missing.glb"), std::string::npos) << text;
+}
+
 TEST_F(Process, reportHtmlShowsOnlyExistingPictures) {
     ASSERT_EQ(exitCode, 0) << log;
     std::ifstream in(*dir / "pkg/report.html");
