@@ -278,15 +278,22 @@ private:
             return true;
         }
         const glm::dvec3 a = m_pos[u], b = m_pos[v], mid = 0.5 * (a + b);
+        // The minimiser when it stays near the edge (a far optimum of a nearly flat region is
+        // numerically meaningless and would stretch the neighbourhood); it minimises the quadric, so
+        // the ends and the midpoint need no evaluation then (unless rounding makes one better).
+        glm::dvec3 opt;
+        const bool near = q.minimiser(opt) && glm::length(opt - mid) <= glm::length(b - a);
+        const double optCost = near ? q.eval(opt) : 0.0;
+        if (near && optCost <= 0.0) {
+            p = opt;
+            if (cost) *cost = 0.0;
+            return true;
+        }
         glm::dvec3 best = a;
         double bestCost = q.eval(a);
         for (const glm::dvec3& c : {b, mid})
             if (double e = q.eval(c); e < bestCost) bestCost = e, best = c;
-        glm::dvec3 opt;
-        // The minimiser only when it stays near the edge (a far optimum of a nearly flat region is
-        // numerically meaningless and would stretch the neighbourhood).
-        if (q.minimiser(opt) && glm::length(opt - mid) <= glm::length(b - a))
-            if (const double e = q.eval(opt); e <= bestCost) bestCost = e, best = opt;
+        if (near && optCost <= bestCost) bestCost = optCost, best = opt;
         p = best;
         if (cost) *cost = bestCost;
         return true;
