@@ -45,7 +45,9 @@ UvFrame uvFrame(vec3 pMm, vec2 uv, vec3 interpolatedNormal) {
     f.dpdu = (f.gradY.y * dpx - f.gradX.y * dpy) * inv;
     f.dpdv = (-f.gradY.x * dpx + f.gradX.x * dpy) * inv;
     vec3 n = cross(f.dpdu, f.dpdv);
-    f.valid = f.valid && dot(n, n) > 1e-30;
+    // Guard: a nearly singular uv Jacobian (edge-on triangles) can overflow dp/du x dp/dv to inf, whose
+    // normalisation would be NaN; such pixels get no parallax.
+    f.valid = f.valid && dot(n, n) > 1e-30 && !any(isinf(n)) && !isinf(dot(n, n));
     n = f.valid ? normalize(n) : interpolatedNormal;
     f.N = dot(n, interpolatedNormal) < 0.0 ? -n : n;
     return f;
@@ -57,7 +59,9 @@ vec2 uvPerMm(UvFrame f, vec3 W) {
     float uu = dot(f.dpdu, f.dpdu), uv = dot(f.dpdu, f.dpdv), vv = dot(f.dpdv, f.dpdv);
     vec2 rhs = vec2(dot(W, f.dpdu), dot(W, f.dpdv));
     float det = uu * vv - uv * uv;
-    return det > 0.0 ? vec2(vv * rhs.x - uv * rhs.y, uu * rhs.y - uv * rhs.x) / det : vec2(0.0);
+    vec2 r = det > 0.0 ? vec2(vv * rhs.x - uv * rhs.y, uu * rhs.y - uv * rhs.x) / det : vec2(0.0);
+    // Guard: an overflowing Gram matrix (nearly singular frames) would give inf / inf = NaN; no shift.
+    return any(isnan(r)) || any(isinf(r)) ? vec2(0.0) : r;
 }
 
 float heightMm(sampler2D map, vec2 uv, UvFrame f, vec2 scaleOffset) {
