@@ -88,10 +88,9 @@ public:
         buildQuadrics();
         lockTips();
         {
-            // Equal costs (flat regions: many exact zeros) pop in pool-slot order; the edges are
-            // shuffled first (fixed seed: deterministic) so ties do not sweep the mesh in vertex order.
-            std::mt19937_64 rng(0x5eed);
-            for (size_t e = m_edges.size(); e > 1; --e) std::swap(m_edges[e - 1], m_edges[rng() % e]);
+            // Costs in vertex order (cache-friendly); then shuffled (fixed seed: deterministic), since
+            // equal costs (flat regions: many exact zeros) pop in pool-slot order and must not sweep
+            // the mesh in vertex order.
             std::vector<std::pair<float, Candidate>> initial(m_edges.size());
             tbb::parallel_for(tbb::blocked_range<size_t>(0, m_edges.size(), 4096), [&](const tbb::blocked_range<size_t>& range) {
                 for (size_t e = range.begin(); e < range.end(); ++e) {
@@ -100,6 +99,8 @@ public:
                 }
             });
             initial.erase(std::remove_if(initial.begin(), initial.end(), [](const auto& c) { return c.first < 0; }), initial.end());
+            std::mt19937_64 rng(0x5eed);
+            for (size_t e = initial.size(); e > 1; --e) std::swap(initial[e - 1], initial[rng() % e]);
             m_heap.assign(initial);
         }
         std::vector<std::array<std::uint32_t, 2>>().swap(m_edges);
