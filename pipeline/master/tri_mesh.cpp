@@ -9,17 +9,18 @@ namespace vitrine::pipeline::master {
 
 Result<TriMesh> meshFromScene(const asset::Scene& scene) {
     TriMesh m;
-    bool allColours = true;
-    size_t prims = 0;
+    std::vector<std::vector<glm::vec4>> colours; // per primitive visited, in order
+    bool anyColour = false;
     for (const asset::Instance& inst : asset::flatten(scene)) {
         const int mi = scene.nodes[inst.node].mesh;
         if (mi < 0) continue;
         for (const asset::Primitive& p : scene.meshes[mi].primitives) {
             if (p.indices.empty()) continue;
-            ++prims;
-            allColours &= p.colors.size() == p.positions.size();
+            colours.push_back(primitiveColours(scene, p));
+            anyColour |= !colours.back().empty();
         }
     }
+    size_t prim = 0;
     for (const asset::Instance& inst : asset::flatten(scene)) {
         const int mi = scene.nodes[inst.node].mesh;
         if (mi < 0) continue;
@@ -28,7 +29,18 @@ Result<TriMesh> meshFromScene(const asset::Scene& scene) {
             if (p.indices.empty()) continue;
             const auto base = std::uint32_t(m.positions.size());
             for (const auto& q : p.positions) m.positions.push_back(glm::dvec3(world * glm::dvec4(glm::dvec3(q), 1.0)));
-            if (allColours) m.colors.insert(m.colors.end(), p.colors.begin(), p.colors.end());
+            if (anyColour) {
+                const auto& c = colours[prim];
+                if (!c.empty()) {
+                    m.colors.insert(m.colors.end(), c.begin(), c.end());
+                } else {
+                    const asset::Material* mat = p.material >= 0 && size_t(p.material) < scene.materials.size() ? &scene.materials[size_t(p.material)] : nullptr;
+                    const glm::vec4 f = !mat ? glm::vec4(glm::vec3(kScanAlbedo), 1.0f)
+                                             : mat->workflow == asset::Workflow::SpecularGlossiness ? mat->diffuseFactor : mat->baseColorFactor;
+                    m.colors.insert(m.colors.end(), p.positions.size(), f);
+                }
+            }
+            ++prim;
             for (size_t t = 0; t + 2 < p.indices.size(); t += 3) {
                 std::array<std::uint32_t, 3> f{p.indices[t] + base, p.indices[t + 1] + base, p.indices[t + 2] + base};
                 if (glm::determinant(glm::dmat3(world)) < 0) std::swap(f[1], f[2]); // mirrored instance
@@ -40,8 +52,6 @@ Result<TriMesh> meshFromScene(const asset::Scene& scene) {
     for (const auto& p : m.positions)
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
             return makeError(scene.sourcePath + ": NaN or infinite vertex position");
-    if (!allColours) m.colors.clear();
-    (void)prims;
     return m;
 }
 

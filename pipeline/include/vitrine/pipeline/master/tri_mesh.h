@@ -26,11 +26,19 @@ struct Box {
     double diagonal() const { return min.x > max.x ? 0.0 : glm::length(max - min); }
 };
 
-// Every mesh instance of the scene, in world coordinates (mm), merged into one TriMesh. Primitives'
-// colours are kept when every primitive has them; texture coordinates are dropped (the master is a
-// geometry + vertex colour model; a textured scan's texture is re-baked downstream).
-// Error when the scene has no triangles.
+// Every mesh instance of the scene, in world coordinates (mm), merged into one TriMesh. The master is a
+// geometry + vertex colour model: when any primitive carries colour (COLOR_0 or a base colour texture),
+// every vertex gets primitiveColours' value (a primitive without either gets its material's base colour),
+// so a textured photogrammetry scan keeps its colours at the mesh's resolution (texture detail finer than
+// the vertex spacing is lost; the baker re-bakes the diffuse map from these colours). Texture coordinates
+// are dropped. Error when the scene has no triangles.
 Result<TriMesh> meshFromScene(const asset::Scene& scene);
+
+// Linear RGBA per vertex: COLOR_0 x the base colour factor x the base colour texture (diffuse texture and
+// factor for specular-glossiness) sampled bilinearly, in linear light, at the vertex's UV (with its
+// KHR_texture_transform and sampler wrap). Empty when the primitive has neither COLOR_0 nor a texture it
+// can sample (no UVs of that set).
+std::vector<glm::vec4> primitiveColours(const asset::Scene& scene, const asset::Primitive& p);
 
 // One primitive (float positions, smooth normals, colours) and a scene holding it.
 // creaseAngleDeg > 0: normals are split where faces meet at more than that angle (vertices duplicated
