@@ -3,7 +3,9 @@
 // Rule: the brightest directional light (lux); without one, the brightest spot light (cd). A
 // directional light gets an orthographic map around the scene's bounding sphere; a spot light a
 // perspective map from its position spanning its outer cone (clamped to 170 degrees), near and far
-// planes bracketing the bounding sphere. Point lights cast no shadow (see docs/notes/issue2-3.md).
+// planes bracketing the bounding sphere. Without either, the brightest point light outside the
+// bounding sphere casts, through a perspective map over the cone holding the sphere; a point light
+// inside the sphere casts no shadow (that would need a cube map; see docs/notes/issue2-3.md).
 // Units: world space in metres; bounds in mm (SceneFraming).
 #include "vitrine/renderer/camera.h"
 
