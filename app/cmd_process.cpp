@@ -15,6 +15,7 @@
 #include "vitrine/pipeline/report/image_metrics.h"
 #include "vitrine/pipeline/report/report_html.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <unistd.h>
@@ -223,13 +224,15 @@ int run(std::span<const std::string> args) {
         const bool closer = with->psnrDb > without->psnrDb && with->meanDeltaE00 <= without->meanDeltaE00;
         // A quality check: maps that make the model look worse than no maps at all (1 dB) mean a bad bake. A
         // low-poly model that already matches (a machined part whose flat faces it keeps) may gain nothing.
-        const bool hurt = with->psnrDb < without->psnrDb - 1.0;
+        // Above 45 dB both renders are indistinguishable: no loss counts there.
+        const bool hurt = with->psnrDb < std::min(without->psnrDb, 45.0) - 1.0;
         checksPassed &= !hurt;
         auto entry = [&](const std::string& model, const std::string& image, const pipeline::report::ImageComparison& c) {
             char b[512];
+            // Identical images have an infinite PSNR, which JSON cannot hold: it is written as 999.
             std::snprintf(b, sizeof b,
                           R"({"model": "%s", "image": "%s", "reference": "pictures/master.png", "psnr_db": %.3f, "mean_delta_e00": %.4f, "p95_delta_e00": %.4f, "pixels": %zu})",
-                          model.c_str(), image.c_str(), c.psnrDb, c.meanDeltaE00, c.p95DeltaE00, c.pixels);
+                          model.c_str(), image.c_str(), std::min(c.psnrDb, 999.0), c.meanDeltaE00, c.p95DeltaE00, c.pixels);
             return std::string(b);
         };
         char cam[256];

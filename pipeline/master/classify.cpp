@@ -59,6 +59,7 @@ Classification classify(const TriMesh& m, const ClassifySettings& s) {
     // the master would be a copy, not a derived model).
     c.midTriangles = std::min(c.midTriangles, std::max<size_t>(c.faces / 2, 4));
     c.lowTriangles = std::max<size_t>(c.midTriangles / 10, std::min<size_t>(c.faces, 1000));
+    c.lowTriangles = std::min(c.lowTriangles, c.midTriangles); // never heavier than the mid level (tiny models)
     c.normalMapExponent = 13;
     for (int n = 8; n <= 13; ++n)
         if (double(c.faces) <= std::ldexp(1.0, 2 * n) / 100.0 * s.fillRatePercent) { c.normalMapExponent = n; break; }
