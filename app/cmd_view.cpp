@@ -31,7 +31,8 @@ holds the bytes of `vitrine render --format png8`.
   --test-script STEPS     with --frames, comma-separated: resize, minimise (the window), drag (a 100 px
                           left drag), wheel (two notches at the centre), dblclick (frame the
                           centre's surface point), twist (two synthetic touches turn 30 deg),
-                          panelshot (the panel's screenshot button at 2x, FILE_panel.png), esc,
+                          panelshot (the panel's screenshot button at 2x, FILE_panel.png),
+                          studio (the panel's environment choice: the built-in studio), esc,
                           chord (Escape or Ctrl+Alt+Q typed at frame 1);
                           see viewer.h
   --kiosk-idle S[,H]      kiosk: turntable after S s idle (default 20), home after H s (default 4.5 S)
@@ -118,9 +119,9 @@ int run(std::span<const std::string> args) {
         if (o.frames == 0) return fail("--test-script needs --frames N");
         for (const auto& step : split(*t, ','))
             if (step != "resize" && step != "minimise" && step != "drag" && step != "wheel" && step != "dblclick" && step != "twist" &&
-                step != "panelshot" && step != "esc" && step != "chord")
+                step != "panelshot" && step != "studio" && step != "esc" && step != "chord")
                 return fail("--test-script: unknown step '" + step +
-                            "' (resize, minimise, drag, wheel, dblclick, twist, panelshot, esc, chord)");
+                            "' (resize, minimise, drag, wheel, dblclick, twist, panelshot, studio, esc, chord)");
         o.testScript = *t;
     }
     if (auto k = a.get("--kiosk-idle")) {

@@ -194,6 +194,8 @@ void UiPanel::build(PanelState& s, const glm::mat3& camToWorld) {
             }
         }
         if (ImGui::CollapsingHeader("Environment", ImGuiTreeNodeFlags_DefaultOpen)) {
+            const char* envs[] = {"as started", "studio (built-in)", "uniform grey", "none (black)"};
+            ImGui::Combo("environment", &s.environment, envs, 4);
             ImGui::SliderFloat("intensity", &s.envIntensity, 0.0f, 4.0f);
             ImGui::SliderFloat("rotation (deg)", &s.envRotationDeg, -180.0f, 180.0f);
         }

@@ -68,6 +68,7 @@ private:
     Lod m_lod = Lod::Master;
     bool m_deviation = false;
     bool m_customLightLoaded = false; // the renderer was created with the panel's light
+    int m_environmentLoaded = 0;      // the panel's environment choice the renderer was created with
 
     std::unique_ptr<Window> m_window;
     std::unique_ptr<vk::Context> m_ctx;
@@ -211,6 +212,12 @@ Result<void> Viewer::init() {
 
 RenderSettings Viewer::rendererSettings() const {
     RenderSettings s = m_settings;
+    switch (m_panel.environment) {
+    case 1: s.environment.kind = EnvironmentSpec::Kind::Studio; break;
+    case 2: s.environment.kind = EnvironmentSpec::Kind::Uniform, s.environment.radiance = glm::vec3(kDefaultAmbient); break;
+    case 3: s.environment.kind = EnvironmentSpec::Kind::None; break;
+    default: break;
+    }
     if (m_panel.customLight) {
         // The panel's key light replaces the camera-relative default; keep the default's dim
         // uniform environment so that switching to a custom light changes only the light.
@@ -240,6 +247,7 @@ Result<void> Viewer::loadLevel(Lod lod, bool deviation) {
     if (!renderer) return makeError(file.string() + ": " + renderer.message());
     m_renderer = std::move(*renderer);
     m_customLightLoaded = m_panel.customLight;
+    m_environmentLoaded = m_panel.environment;
     m_renderer->setEnvironmentTransform(m_panel.envIntensity, m_panel.envRotationDeg);
     if (!m_renderer->setChannelView(ChannelView(m_panel.channel))) m_panel.channel = 0;
     m_picker = std::make_unique<ScenePicker>(*scene);
@@ -382,7 +390,8 @@ void Viewer::applyGestures(double now, double dt) {
 void Viewer::applyPanel() {
     PanelState& p = m_panel;
     if (p.lod != m_applied.lod) m_autoLod = false; // the operator's choice wins over the automatic switch
-    const bool reload = p.lod != int(m_lod) || p.deviation != m_deviation || p.customLight != m_customLightLoaded;
+    const bool reload = p.lod != int(m_lod) || p.deviation != m_deviation || p.customLight != m_customLightLoaded ||
+                        p.environment != m_environmentLoaded;
     if (reload) {
         const Lod lod = Lod(p.lod);
         const bool dev = p.deviation && !m_lods.deviation[size_t(lod)].empty();
@@ -391,6 +400,7 @@ void Viewer::applyPanel() {
             p.lod = int(m_lod);
             p.deviation = m_deviation;
             p.customLight = m_customLightLoaded;
+            p.environment = m_environmentLoaded;
         }
     }
     if (p.envIntensity != m_applied.envIntensity || p.envRotationDeg != m_applied.envRotationDeg)
@@ -467,6 +477,7 @@ void Viewer::scriptStep() {
             m_panel.shotHeight = int(2 * e.height);
             m_panel.shotPath = (m_o.screenshot.parent_path() / (m_o.screenshot.stem().string() + "_panel.png")).string();
         }
+        if (m_o.testScript.find("studio") != std::string::npos) m_panel.environment = 1; // the panel's environment choice
         if (m_o.testScript.find("esc") != std::string::npos) m_window->injectKey({GLFW_KEY_ESCAPE, 0});
         if (m_o.testScript.find("chord") != std::string::npos) m_window->injectKey({GLFW_KEY_Q, GLFW_MOD_CONTROL | GLFW_MOD_ALT});
         if (m_o.testScript.find("dblclick") != std::string::npos)

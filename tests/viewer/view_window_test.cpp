@@ -402,6 +402,16 @@ TEST(ViewerWindow, panelScreenshotButtonRendersAtAnySizeThroughTheHeadlessPath) 
     expectSameImage(dir / "view_panel.png", dir / "render.png");
 }
 
+TEST(ViewerWindow, panelEnvironmentChoiceReloadsAndMatchesTheRenderOfThatEnvironment) {
+    REQUIRE_X();
+    const fs::path dir = test::scratchDir("viewer_envchoice");
+    const CliRun v = view(q(kBox) + " --size 240x180 --no-ui --frames 4 --test-script studio --screenshot " + q(dir / "view.png"));
+    ASSERT_EQ(v.code, 0) << v.output;
+    const CliRun r = render(q(kBox) + " --size 240x180 --env studio --out " + q(dir / "render.png"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    expectSameImage(dir / "view.png", dir / "render.png");
+}
+
 TEST(ViewerWindow, iconifyUnderAWindowManagerPausesRenderingAndRestores) {
     REQUIRE_X();
     const fs::path dir = test::scratchDir("viewer_iconify");

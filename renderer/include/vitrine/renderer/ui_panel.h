@@ -26,7 +26,9 @@ struct PanelState {
     float lux = 3.14159265f;
     bool useKelvin = false;                        // white (1,1,1) unless a colour temperature is chosen
     float kelvin = 5000.0f;                        // colour via vitrine::colour::cctToLinearSrgb
-    // Environment (the map is fixed at load; intensity and rotation apply at once).
+    // Environment: the choice reloads the renderer (the map is prefiltered at load); intensity and rotation
+    // apply at once. 0: as started (--env), 1: the built-in studio, 2: uniform grey (radiance 0.25), 3: none.
+    int environment = 0;
     float envIntensity = 1.0f;
     float envRotationDeg = 0.0f;
     // Output.
