@@ -78,25 +78,17 @@ json readJson(const fs::path& path) {
     return json::parse(ss.str());
 }
 
-class Process : public ::testing::Test {
-protected:
-    static void SetUpTestSuite() {
-        dir = new fs::path(test::scratchDir("process"));
-        ASSERT_TRUE(writePly(*dir / "scan.ply", bumpyColouredSphere(5)));
-        exitCode = vitrine("process " + q(*dir / "scan.ply") + " --out " + q(*dir / "pkg") + " --lod mid:3000,low:600 --picture-size 256", &log);
-    }
-    static void TearDownTestSuite() { delete dir; }
-    static fs::path* dir;
-    static int exitCode;
-    static std::string log;
+// One `vitrine process` run, checked from several sides. ctest runs every TEST in its own process, so the
+// checks share one TEST (the run takes about a minute) and are the functions below.
+struct ProcessRun {
+    fs::path dir;
+    int exitCode = -1;
+    std::string log;
 };
-fs::path* Process::dir = nullptr;
-int Process::exitCode = -1;
-std::string Process::log;
 
-TEST_F(Process, writesTheWholePackage) {
-    ASSERT_EQ(exitCode, 0) << log;
-    const fs::path pkg = *dir / "pkg";
+void writesTheWholePackage(const ProcessRun& run) {
+    ASSERT_EQ(run.exitCode, 0) << run.log;
+    const fs::path pkg = run.dir / "pkg";
     for (const char* f : {"master.glb", "master.ply", "report.json", "report.html", "derived/mid.glb", "derived/low.glb",
                           "derived/low_deviation.glb", "pictures/master.png", "pictures/low_nomaps.png", "pictures/low_maps.png"})
         EXPECT_TRUE(fs::is_regular_file(pkg / f)) << f;
@@ -105,12 +97,12 @@ TEST_F(Process, writesTheWholePackage) {
             for (const char* ext : {".png", ".ktx2"})
                 EXPECT_TRUE(fs::is_regular_file(pkg / "textures" / (std::string(lod) + "_" + map + ext))) << lod << map << ext;
     // No staging folder is left beside the package.
-    for (const auto& e : fs::directory_iterator(*dir)) EXPECT_EQ(e.path().filename().string().find(".pkg.partial"), std::string::npos);
+    for (const auto& e : fs::directory_iterator(run.dir)) EXPECT_EQ(e.path().filename().string().find(".pkg.partial"), std::string::npos);
 }
 
-TEST_F(Process, reportsAtlasBakeAndEvidence) {
-    ASSERT_EQ(exitCode, 0) << log;
-    const json r = readJson(*dir / "pkg/report.json");
+void reportsAtlasBakeAndEvidence(const ProcessRun& run) {
+    ASSERT_EQ(run.exitCode, 0) << run.log;
+    const json r = readJson(run.dir / "pkg/report.json");
     ASSERT_TRUE(r.contains("bake") && r["bake"]["lods"].size() == 2) << r.dump(1);
     for (const json& l : r["bake"]["lods"]) {
         const int size = l["atlas"]["texture_size"];
@@ -126,14 +118,14 @@ TEST_F(Process, reportsAtlasBakeAndEvidence) {
     ASSERT_EQ(c.size(), 2u);
     const double psnrWithout = c[0]["psnr_db"], psnrWith = c[1]["psnr_db"];
     const double deWithout = c[0]["mean_delta_e00"], deWith = c[1]["mean_delta_e00"];
-    EXPECT_GT(psnrWith, psnrWithout + 1.0) << log;
-    EXPECT_LT(deWith, 0.8 * deWithout) << log;
+    EXPECT_GT(psnrWith, psnrWithout + 1.0) << run.log;
+    EXPECT_LT(deWith, 0.8 * deWithout) << run.log;
     EXPECT_TRUE(r["evidence"]["maps_bring_closer"].get<bool>());
 }
 
-TEST_F(Process, texturedModelsPassTheKhronosValidatorAndKtx2FilesOpenInKtxParse) {
-    ASSERT_EQ(exitCode, 0) << log;
-    const fs::path pkg = *dir / "pkg";
+void texturedModelsPassTheKhronosValidatorAndKtx2FilesOpenInKtxParse(const ProcessRun& run) {
+    ASSERT_EQ(run.exitCode, 0) << run.log;
+    const fs::path pkg = run.dir / "pkg";
     for (const char* glb : {"derived/mid.glb", "derived/low.glb", "master.glb"}) {
         std::string out;
         EXPECT_EQ(node("tests/master/validate_gltf.js", q(pkg / glb), &out), 0)
@@ -165,9 +157,9 @@ TEST_F(Process, texturedModelsPassTheKhronosValidatorAndKtx2FilesOpenInKtxParse)
     }
 }
 
-TEST_F(Process, texturedLowPolyReadsBackWithMapsTangentsAndMips) {
-    ASSERT_EQ(exitCode, 0) << log;
-    auto s = readScene(*dir / "pkg/derived/low.glb");
+void texturedLowPolyReadsBackWithMapsTangentsAndMips(const ProcessRun& run) {
+    ASSERT_EQ(run.exitCode, 0) << run.log;
+    auto s = readScene(run.dir / "pkg/derived/low.glb");
     ASSERT_TRUE(s) << s.message();
     const auto& p = s->meshes.at(0).primitives.at(0);
     EXPECT_EQ(p.uv0.size(), p.positions.size());
@@ -187,12 +179,12 @@ TEST_F(Process, texturedLowPolyReadsBackWithMapsTangentsAndMips) {
     for (const auto& w : s->warnings) ADD_FAILURE() << "warning: " << w;
 }
 
-TEST_F(Process, bakeRunsAloneOnThePackagesModels) {
-    ASSERT_EQ(exitCode, 0) << log;
+void bakeRunsAloneOnThePackagesModels(const ProcessRun& run) {
+    ASSERT_EQ(run.exitCode, 0) << run.log;
     const fs::path out = test::scratchDir("process_bake_alone");
     std::string text;
     // The textured low.glb as input: its seams and creases are welded again before the atlas is rebuilt.
-    ASSERT_EQ(vitrine("bake " + q(*dir / "pkg/master.glb") + " " + q(*dir / "pkg/derived/low.glb") + " --out " + q(out) + " --size 256", &text), 0)
+    ASSERT_EQ(vitrine("bake " + q(run.dir / "pkg/master.glb") + " " + q(run.dir / "pkg/derived/low.glb") + " --out " + q(out) + " --size 256", &text), 0)
         << text;
     const json r = readJson(out / "report.json");
     ASSERT_EQ(r["bake"]["lods"].size(), 1u);
@@ -201,27 +193,59 @@ TEST_F(Process, bakeRunsAloneOnThePackagesModels) {
     EXPECT_TRUE(fs::is_regular_file(out / "derived/low.glb"));
     EXPECT_TRUE(fs::is_regular_file(out / "textures/low_normal.ktx2"));
     for (const char* bad : {"--size 300", "--size 0", "--normal-bits 12", "--max-distance 2", "--max-distance nan"})
-        EXPECT_EQ(vitrine("bake " + q(*dir / "pkg/master.glb") + " " + q(*dir / "pkg/derived/low.glb") + " --out " + q(out) + " " + bad, &text), 2)
+        EXPECT_EQ(vitrine("bake " + q(run.dir / "pkg/master.glb") + " " + q(run.dir / "pkg/derived/low.glb") + " --out " + q(out) + " " + bad, &text), 2)
             << bad << text;
-    EXPECT_EQ(vitrine("bake " + q(*dir / "pkg/master.glb") + " --out " + q(out), &text), 2) << text;
-    EXPECT_EQ(vitrine("bake " + q(*dir / "missing.glb") + " " + q(*dir / "pkg/derived/low.glb") + " --out " + q(out), &text), 2);
+    EXPECT_EQ(vitrine("bake " + q(run.dir / "pkg/master.glb") + " --out " + q(out), &text), 2) << text;
+    EXPECT_EQ(vitrine("bake " + q(run.dir / "missing.glb") + " " + q(run.dir / "pkg/derived/low.glb") + " --out " + q(out), &text), 2);
     EXPECT_NE(text.find("missing.glb"), std::string::npos) << text;
 }
 
-TEST_F(Process, reportHtmlShowsOnlyExistingPictures) {
-    ASSERT_EQ(exitCode, 0) << log;
-    std::ifstream in(*dir / "pkg/report.html");
+void reportHtmlShowsOnlyExistingPictures(const ProcessRun& run) {
+    ASSERT_EQ(run.exitCode, 0) << run.log;
+    std::ifstream in(run.dir / "pkg/report.html");
     std::stringstream ss;
     ss << in.rdbuf();
     const std::string html = ss.str();
     size_t images = 0;
     for (size_t at = html.find("<img src=\""); at != std::string::npos; at = html.find("<img src=\"", at + 1)) {
         const size_t b = at + 10, e = html.find('"', b);
-        EXPECT_TRUE(fs::is_regular_file(*dir / "pkg" / html.substr(b, e - b))) << html.substr(b, e - b);
+        EXPECT_TRUE(fs::is_regular_file(run.dir / "pkg" / html.substr(b, e - b))) << html.substr(b, e - b);
         ++images;
     }
     EXPECT_GE(images, 12u);
     EXPECT_NE(html.find("Hausdorff"), std::string::npos);
+}
+
+TEST(Process, coloredBumpySphereEndToEnd) {
+    ProcessRun run;
+    run.dir = test::scratchDir("process");
+    ASSERT_TRUE(writePly(run.dir / "scan.ply", bumpyColouredSphere(5)));
+    run.exitCode = vitrine("process " + q(run.dir / "scan.ply") + " --out " + q(run.dir / "pkg") + " --lod mid:3000,low:600 --picture-size 256", &run.log);
+    ASSERT_EQ(run.exitCode, 0) << run.log;
+    {
+        SCOPED_TRACE("writesTheWholePackage");
+        writesTheWholePackage(run);
+    }
+    {
+        SCOPED_TRACE("reportsAtlasBakeAndEvidence");
+        reportsAtlasBakeAndEvidence(run);
+    }
+    {
+        SCOPED_TRACE("texturedModelsPassTheKhronosValidatorAndKtx2FilesOpenInKtxParse");
+        texturedModelsPassTheKhronosValidatorAndKtx2FilesOpenInKtxParse(run);
+    }
+    {
+        SCOPED_TRACE("texturedLowPolyReadsBackWithMapsTangentsAndMips");
+        texturedLowPolyReadsBackWithMapsTangentsAndMips(run);
+    }
+    {
+        SCOPED_TRACE("bakeRunsAloneOnThePackagesModels");
+        bakeRunsAloneOnThePackagesModels(run);
+    }
+    {
+        SCOPED_TRACE("reportHtmlShowsOnlyExistingPictures");
+        reportHtmlShowsOnlyExistingPictures(run);
+    }
 }
 
 // A man-made part, the gear wheel of the npm stl-models package (mm): geometric charts, and a low-poly model
