@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <queue>
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
@@ -277,21 +278,37 @@ size_t splitPinchedVertices(std::vector<std::array<std::uint32_t, 4>>& faces, st
     return copies;
 }
 
-// Principal curvature direction per vertex (the shape operator S fitted by least squares to the
-// normal differences along the one-ring, S e_ij ~ n_j - n_i in the tangent plane; Rusinkiewicz 2004
-// §3 uses the same relation per face), and its weight: the anisotropy |k1 - k2| times h, scaled by
-// `scale` and capped at 2 (a strongly anisotropic vertex counts like two neighbours).
+// Principal curvature directions per vertex and the confidence in them, as the weight of the
+// curvature term in the orientation smoothing (field.cpp).
+//  1. Shape operator per vertex, fitted by least squares to the normal differences along the one-ring
+//     (S e_ij ~ n_j - n_i in the tangent plane; Rusinkiewicz 2004 §3 uses the same relation per face),
+//     kept as a 3D tensor a uu^T + b (uw^T + wu^T) + c ww^T.
+//  2. The tensors are averaged over neighbourhoods of radius ~h (area-weighted Jacobi sweeps, as many
+//     as graph rings fit in h, at most 12), so curvature and noise below the lattice's scale do not
+//     show, then projected back onto each tangent plane (Rusinkiewicz 2004 §4 re-expresses tensors
+//     the same way).
+//  3. Confidence = anisotropy |k1 - k2| / (|k1| + |k2| + 0.1 / h): 0 on umbilic points (a sphere) and
+//     on flat parts (curvature radius >> h), near 1 on a cylinder or a saddle.
+//  4. Fade near constraints: 0 within 8 h of a boundary or sharp-feature vertex (graph distance),
+//     ramping to 1 at 12 h. The smoothing is stiff only at short wavelengths, so even a weak curvature
+//     pull turns the field over a whole region against the hard boundary alignment (the open wavy grid,
+//     saddles at 45 degrees to its border: 87.6 % quads and 1.47 % Hausdorff with a 3 h fade, 98.5 % /
+//     0.12 % with weights below 0.02; docs/quad.md). Constraints win where both are present.
+// weight = min(2, scale x confidence x fade); scale <= 0 turns the term off.
 void principalDirections(Level& l, double h, double scale) {
     const size_t n = l.size();
     l.kDir.clear(), l.kWeight.clear();
-    if (scale <= 0) return; // off: no curvature term on any level
-    l.kDir.assign(n, glm::dvec3(0.0));
-    l.kWeight.assign(n, 0.0);
-    tbb::parallel_for(size_t(0), n, [&](size_t i) {
+    if (scale <= 0 || n == 0) return; // off: no curvature term on any level
+    auto basis = [&](size_t i, glm::dvec3& u, glm::dvec3& w) {
         const glm::dvec3 nn = l.n[i];
-        const glm::dvec3 u = std::abs(nn.x) < 0.9 ? glm::normalize(glm::cross(nn, glm::dvec3(1, 0, 0)))
-                                                  : glm::normalize(glm::cross(nn, glm::dvec3(0, 1, 0)));
-        const glm::dvec3 w = glm::cross(nn, u);
+        u = std::abs(nn.x) < 0.9 ? glm::normalize(glm::cross(nn, glm::dvec3(1, 0, 0))) : glm::normalize(glm::cross(nn, glm::dvec3(0, 1, 0)));
+        w = glm::cross(nn, u);
+    };
+    std::vector<glm::dmat3> T(n, glm::dmat3(0.0));
+    tbb::parallel_for(size_t(0), n, [&](size_t i) {
+        glm::dvec3 u, w;
+        basis(i, u, w);
+        const glm::dvec3 nn = l.n[i];
         // Unknowns (a, b, c) of S = [[a, b], [b, c]]: rows (ex, ey, 0) . = dnx and (0, ex, ey) . = dny.
         double A[3][3] = {{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, r[3] = {0, 0, 0};
         for (std::uint32_t k = l.adjStart[i]; k < l.adjStart[i + 1]; ++k) {
@@ -318,11 +335,60 @@ void principalDirections(Level& l, double h, double scale) {
                 for (int b = 0; b < 3; ++b) M[a][b] = b == c ? r[a] : A[a][b];
             x[c] = det3(M) / d;
         }
-        const double a = x[0], b = x[1], c = x[2];
+        if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2])) return;
+        T[i] = x[0] * glm::outerProduct(u, u) + x[1] * (glm::outerProduct(u, w) + glm::outerProduct(w, u)) + x[2] * glm::outerProduct(w, w);
+    });
+    // 2. Averaging over ~h: one sweep per graph ring inside h.
+    double edgeSum = 0;
+    for (size_t i = 0; i < n; ++i)
+        for (std::uint32_t k = l.adjStart[i]; k < l.adjStart[i + 1]; ++k) edgeSum += glm::length(l.p[l.adj[k]] - l.p[i]);
+    const double meanEdge = l.adj.empty() ? h : edgeSum / double(l.adj.size());
+    const int sweeps = std::clamp(int(std::ceil(h / std::max(meanEdge, 1e-12))), 1, 12);
+    std::vector<glm::dmat3> next(n);
+    for (int it = 0; it < sweeps; ++it) {
+        tbb::parallel_for(size_t(0), n, [&](size_t i) {
+            glm::dmat3 s = T[i] * l.area[i];
+            double wsum = l.area[i];
+            for (std::uint32_t k = l.adjStart[i]; k < l.adjStart[i + 1]; ++k) s += T[l.adj[k]] * l.area[l.adj[k]], wsum += l.area[l.adj[k]];
+            next[i] = wsum > 0 ? s / wsum : T[i];
+        });
+        T.swap(next);
+    }
+    // 4. Graph distance to the nearest constrained vertex, up to 12 h (Dijkstra from all of them).
+    const double fadeStart = 8.0 * h, fadeDist = 12.0 * h;
+    std::vector<double> dist(n, fadeDist);
+    {
+        using Item = std::pair<double, std::uint32_t>;
+        std::priority_queue<Item, std::vector<Item>, std::greater<Item>> pq;
+        for (std::uint32_t i = 0; i < n; ++i)
+            if (l.kind[i] != Constraint::None) dist[i] = 0, pq.push({0.0, i});
+        while (!pq.empty()) {
+            const auto [d, i] = pq.top();
+            pq.pop();
+            if (d > dist[i]) continue;
+            for (std::uint32_t k = l.adjStart[i]; k < l.adjStart[i + 1]; ++k) {
+                const std::uint32_t j = l.adj[k];
+                const double dj = d + glm::length(l.p[j] - l.p[i]);
+                if (dj < dist[j]) dist[j] = dj, pq.push({dj, j});
+            }
+        }
+    }
+    // 3. Directions and weights.
+    l.kDir.assign(n, glm::dvec3(0.0));
+    l.kWeight.assign(n, 0.0);
+    const double eps = 0.1 / h;
+    tbb::parallel_for(size_t(0), n, [&](size_t i) {
+        glm::dvec3 u, w;
+        basis(i, u, w);
+        const double a = glm::dot(u, T[i] * u), b = glm::dot(u, T[i] * w), c = glm::dot(w, T[i] * w);
         const double half = 0.5 * (a - c), root = std::sqrt(half * half + b * b); // k1 - k2 = 2 root
-        const double theta = 0.5 * std::atan2(2 * b, a - c);                     // eigenvector of k1
+        const double mean = 0.5 * (a + c), k1 = mean + root, k2 = mean - root;
+        const double confidence = 2 * root / (std::abs(k1) + std::abs(k2) + eps);
+        const double theta = 0.5 * std::atan2(2 * b, a - c); // eigenvector of k1
         l.kDir[i] = u * std::cos(theta) + w * std::sin(theta);
-        l.kWeight[i] = std::min(2.0, scale * 2.0 * root * h);
+        const double fade = std::clamp((dist[i] - fadeStart) / (fadeDist - fadeStart), 0.0, 1.0);
+        const double weight = std::min(2.0, scale * confidence * fade);
+        l.kWeight[i] = std::isfinite(weight) ? weight : 0.0;
     });
 }
 

@@ -25,11 +25,12 @@ struct Figures {
 };
 
 // Deviation with 200,000 random samples per surface plus every vertex (as `vitrine derive`).
-Figures remesh(const TriMesh& input, size_t faces, const char* name, double curvatureWeight = 0) {
+// curvatureWeight < 0: the default setting.
+Figures remesh(const TriMesh& input, size_t faces, const char* name, double curvatureWeight = -1) {
     Figures f;
     QuadRemeshSettings s;
     s.targetFaces = faces;
-    s.curvatureWeight = curvatureWeight;
+    if (curvatureWeight >= 0) s.curvatureWeight = curvatureWeight;
     auto r = quadRemesh(input, s, &f.report);
     EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.message());
     if (!r) return f;
@@ -125,15 +126,16 @@ double torusPrincipalFraction(const QuadMesh& q) {
     return double(aligned) / double(edges.size());
 }
 
-// No boundary, no sharp edge: with the principal-curvature term on (curvatureWeight 4) the field
-// follows the principal directions (measured 78.5 % of the edges within 10 degrees); without it the
-// extrinsic smoothness alone leaves the field free to turn (measured 21 %, about chance).
-TEST(QuadRemesh, torusFollowsPrincipalCurvatureWhenAsked) {
+// No boundary, no sharp edge: by default (principal-curvature term on, weighted by the confidence in
+// the directions) the field follows the principal directions (measured 77.7 % of the edges within 10
+// degrees); with the term off the extrinsic smoothness alone leaves the field free to turn (measured
+// 21.4 %, about chance).
+TEST(QuadRemesh, torusFollowsPrincipalCurvatureByDefault) {
     const TriMesh t = torus(40.0, 15.0, 160, 64);
-    const Figures off = remesh(t, 1500, "torus, curvature off");
-    const Figures on = remesh(t, 1500, "torus, curvature weight 4", 4.0);
+    const Figures off = remesh(t, 1500, "torus, curvature off", 0.0);
+    const Figures on = remesh(t, 1500, "torus, default");
     const double fOff = torusPrincipalFraction(off.quads), fOn = torusPrincipalFraction(on.quads);
-    std::printf("torus: %.1f %% (off) / %.1f %% (on) of edges within 10 deg of a principal direction\n", 100 * fOff, 100 * fOn);
+    std::printf("torus: %.1f %% (off) / %.1f %% (default) of edges within 10 deg of a principal direction\n", 100 * fOff, 100 * fOn);
     EXPECT_GE(fOn, 0.7);
     EXPECT_GT(fOn, fOff + 0.3);
     EXPECT_GE(on.quads.quadFraction(), 0.90);
@@ -161,7 +163,8 @@ TEST(QuadRemesh, bunnyIsQuadDominantAndClose) {
 
 // A cylinder's principal directions are its axis and its circles. The input grid is twisted (its
 // axial edges lean 45 degrees), so its edges do not show the way; the field (and the boundary circles)
-// must put the quads' edges along the principal directions.
+// must put the quads' edges along the principal directions. Default settings (curvature term on; here
+// it acts only in the tube's middle band, more than 8 h from both boundary circles).
 TEST(QuadRemesh, cylinderQuadsFollowPrincipalCurvature) {
     const TriMesh tube = twistedTube(20.0, 100.0, 120, 100, 0.05); // 24000 triangles
     const Figures f = remesh(tube, 1200, "twisted tube");
@@ -179,6 +182,7 @@ TEST(QuadRemesh, cylinderQuadsFollowPrincipalCurvature) {
     const double fraction = double(aligned) / double(edges.size());
     std::printf("twisted tube: %.1f %% of edges within 10 deg of the axis or a circle\n", 100 * fraction);
     EXPECT_GE(fraction, 0.9);
+    EXPECT_LT(f.hausdorffPercent, 0.48);
 }
 
 // An open height field: the boundary is kept (aligned with the field and lattice lines on it), not

@@ -9,10 +9,12 @@
 //      Gauss-Seidel smoothing on every level, coarse to fine, on a greedy colouring of the graph so
 //      that each colour is updated in parallel (TBB). Vertices on sharp edges (dihedral angle above
 //      featureAngleDeg) and on the boundary are constrained to the feature's direction, so the field
-//      follows creases and outlines. With curvatureWeight > 0 each vertex's principal curvature
-//      direction (shape operator fitted to the one-ring's normal differences) joins the smoothing as one
-//      more neighbour, weighted by its anisotropy |k1 - k2| h; off by default, because it fights the
-//      boundary alignment on open saddle-shaped surfaces (docs/quad.md has the measurements).
+//      follows creases and outlines. Elsewhere each vertex's principal curvature direction joins the
+//      smoothing as one more neighbour, weighted by the confidence in it: the shape operator (fitted to
+//      the one-ring's normal differences, Rusinkiewicz 2004 §3) averaged over a radius ~h, its
+//      anisotropy |k1 - k2| / (|k1| + |k2| + 0.1/h) (0 on umbilic and flat parts), 0 within 8 h of a
+//      boundary or sharp feature and ramping to full at 12 h (so the two do not fight), times
+//      curvatureWeight, capped at 2.
 //   3. Position field (IM15 §3.2, 4-PoSy): the same smoothing of per-vertex lattice origins, each
 //      rounded back to the lattice point nearest its vertex (IM15 eq. 8); vertices on features keep
 //      their origin on the feature line (corners on the corner), so creases become lattice lines.
@@ -56,7 +58,7 @@ struct QuadRemeshSettings {
     size_t targetFaces = 0;          // face budget (quads + triangles); sets the edge length h
     double targetEdgeLength = 0;     // mm; > 0 overrides targetFaces
     double featureAngleDeg = 60.0;   // dihedral angle above which an input edge is a sharp feature
-    double curvatureWeight = 0.0;    // pull towards principal curvature: weight = this x |k1 - k2| x h (cap 2); 0: off (see docs/quad.md)
+    double curvatureWeight = 2.0;    // pull towards principal curvature: weight = this x confidence x fade (cap 2); 0: off (docs/quad.md)
     int orientationIterations = 8;   // Gauss-Seidel sweeps per hierarchy level
     int positionIterations = 8;
     double budgetTolerance = 0.1;    // rerun steps 3-4 once with a rescaled h beyond this relative miss
