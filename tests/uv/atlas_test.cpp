@@ -207,7 +207,9 @@ TEST(UvAtlas, decimatedBunnyAtlasIsValid) {
     expectSmallestSize(m, s, *a);
 }
 
-TEST(UvAtlas, twentyThousandTrianglesTakeUnderFiveSeconds) {
+// The size rule at two master sizes on a 20k-triangle LoD. (Its time is printed, not asserted: speed is
+// measured in benchmarks, never in tests.)
+TEST(UvAtlas, twentyThousandTrianglesFollowTheSizeRuleForTwoMasters) {
     const TriMesh m = decimatedBunny(20000);
     ASSERT_GT(m.faces.size(), 19000u);
     // A 1M-triangle master asks for a 2048^2 map (1M <= 2048^2 * F_r): the packer's largest grid.
@@ -218,7 +220,8 @@ TEST(UvAtlas, twentyThousandTrianglesTakeUnderFiveSeconds) {
         ASSERT_TRUE(a) << a.message();
         std::printf("[uv] bunny 20k, master %zu: %zu charts, %d^2, fill %.3f, %.3f s\n", master, a->report.charts, a->report.textureSize,
                     a->report.fillRate, a->report.seconds);
-        EXPECT_LT(a->report.seconds, 5.0);
+        EXPECT_EQ(a->report.textureSize, master > 100000 ? 2048 : 512);
+        expectSmallestSize(m, s, *a);
     }
 }
 
