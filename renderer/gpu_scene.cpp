@@ -3,6 +3,7 @@
 #include "scene_renderer_impl.h"
 
 #include "cube_map.h"
+#include "shadow_caster.h"
 
 #include "vitrine/colour.h"
 #include "vitrine/renderer/vk_check.h"
@@ -213,8 +214,11 @@ void SceneRenderer::Impl::upload(const asset::Scene& scene) {
         VK_CHECK(vkCreateSampler(ctx.device(), &ci, nullptr, &sampler));
         shadowSampler = vk::UniqueSampler(ctx.device(), sampler);
     }
-    shadowMap = vk::createImage(ctx, gpu::kShadowMapSize, gpu::kShadowMapSize, kDepthFormat,
-                                VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT, 1, VK_IMAGE_ASPECT_DEPTH_BIT);
+    {
+        ShadowArray shadows = createShadowArray(ctx, kDepthFormat); // shadow_caster.h
+        shadowMap = std::move(shadows.array);
+        shadowLayers = std::move(shadows.layers);
+    }
     for (const auto& s : scene.samplers) samplers.push_back(createSampler(ctx, s, uploadSettings.maxAnisotropy));
     samplers.push_back(createSampler(ctx, asset::Sampler{}, uploadSettings.maxAnisotropy));
 

@@ -244,8 +244,10 @@ gpu::FrameUniforms SceneRenderer::Impl::frameUniformsFor(const RenderSettings& s
     return u;
 }
 
-void SceneRenderer::Impl::recordDraw(VkCommandBuffer cmd, const Draw& draw) const {
-    vkCmdPushConstants(cmd, sceneLayout, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof draw.push, &draw.push);
+void SceneRenderer::Impl::recordDraw(VkCommandBuffer cmd, const Draw& draw, int shadowLayer) const {
+    gpu::DrawPush push = draw.push;
+    push.shadowLayer = glm::ivec4(shadowLayer, 0, 0, 0);
+    vkCmdPushConstants(cmd, sceneLayout, VK_SHADER_STAGE_VERTEX_BIT, 0, sizeof push, &push);
     VkDeviceSize offset = 0;
     VkBuffer vb = draw.primitive->vertices.buffer;
     vkCmdBindVertexBuffers(cmd, 0, 1, &vb, &offset);
@@ -253,36 +255,39 @@ void SceneRenderer::Impl::recordDraw(VkCommandBuffer cmd, const Draw& draw) cons
     vkCmdDrawIndexed(cmd, draw.primitive->indexCount, 1, 0, 0, 0);
 }
 
-void SceneRenderer::Impl::recordShadows(VkCommandBuffer cmd) const {
-    vk::imageBarrier(cmd, shadowMap.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
-                     VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
-                     VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
-                     VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT,
-                     VK_IMAGE_ASPECT_DEPTH_BIT);
-    VkRenderingAttachmentInfo dep{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    dep.imageView = shadowMap.view;
-    dep.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
-    dep.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    dep.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-    dep.clearValue.depthStencil = {1.0f, 0};
-    const VkExtent2D extent{uint32_t(gpu::kShadowMapSize), uint32_t(gpu::kShadowMapSize)};
-    VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-    ri.renderArea = {{0, 0}, extent};
-    ri.layerCount = 1;
-    ri.pDepthAttachment = &dep;
-    vkCmdBeginRendering(cmd, &ri);
-    setViewport(cmd, extent);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, shadow);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sceneLayout, 0, 1, &frameSet, 0, nullptr);
-    vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE); // scans are often open: both sides cast
-    for (const Draw& draw : draws) {
-        if (materials[size_t(draw.primitive->material)].blend) continue; // blended surfaces cast no shadow
-        recordDraw(cmd, draw);
+void SceneRenderer::Impl::recordShadows(VkCommandBuffer cmd, const gpu::FrameUniforms& u) const {
+    shadowArrayBarrier(cmd, shadowMap.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL,
+                       VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT,
+                       VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
+                       VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT);
+    // Layers no caster uses are never sampled (mesh.frag reads only the casters' layers).
+    const int layers = shadowLayersUsed(u);
+    for (int layer = 0; layer < layers; ++layer) {
+        VkRenderingAttachmentInfo dep{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+        dep.imageView = shadowLayers[size_t(layer)];
+        dep.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
+        dep.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+        dep.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+        dep.clearValue.depthStencil = {1.0f, 0};
+        const VkExtent2D extent{uint32_t(gpu::kShadowMapSize), uint32_t(gpu::kShadowMapSize)};
+        VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
+        ri.renderArea = {{0, 0}, extent};
+        ri.layerCount = 1;
+        ri.pDepthAttachment = &dep;
+        vkCmdBeginRendering(cmd, &ri);
+        setViewport(cmd, extent);
+        vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, shadow);
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sceneLayout, 0, 1, &frameSet, 0, nullptr);
+        vkCmdSetCullMode(cmd, VK_CULL_MODE_NONE); // scans are often open: both sides cast
+        for (const Draw& draw : draws) {
+            if (materials[size_t(draw.primitive->material)].blend) continue; // blended surfaces cast no shadow
+            recordDraw(cmd, draw, layer);
+        }
+        vkCmdEndRendering(cmd);
     }
-    vkCmdEndRendering(cmd);
-    vk::imageBarrier(cmd, shadowMap.image, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL,
-                     VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT, VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
-                     VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT, VK_IMAGE_ASPECT_DEPTH_BIT);
+    shadowArrayBarrier(cmd, shadowMap.image, VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL,
+                       VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT, VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
+                       VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
 }
 
 void SceneRenderer::Impl::recordScene(VkCommandBuffer cmd, VkImageView colorView, VkImageView resolve, VkImageView depth,
@@ -537,7 +542,7 @@ Result<void> SceneRenderer::recordFrame(VkCommandBuffer cmd, FrameResources& fra
                 imageBarrier(cmd, img->image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
                              VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_NONE,
                              VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
-        r.recordShadows(cmd);
+        r.recordShadows(cmd, uniforms);
         stamp(1);
         r.recordScene(cmd, f.msaa.image ? f.msaa.view.get() : f.hdr.view.get(), f.hdr.view, f.depth.view, extent, stats,
                       f.sssMsaa.image ? f.sssMsaa.view.get() : f.sssDiffuse.view.get(), f.sssDiffuse.view);

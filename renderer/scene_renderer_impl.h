@@ -61,6 +61,7 @@ struct SceneRenderer::Impl {
     std::vector<vk::UniqueSampler> samplers;            // one per asset sampler, then the default
     vk::Image white, flatNormal, envMap, envCube, dfgLut, shadowMap; // envMap: lat-long background; envCube: GGX-prefiltered
     vk::UniqueSampler clampSampler, envSampler, shadowSampler;
+    std::vector<vk::UniqueImageView> shadowLayers; // shadowMap is a depth array (shadow_caster.h); one view per layer
     std::vector<Draw> draws;
     std::vector<gpu::GpuLight> sceneLights;
     EnvironmentData environment;
@@ -91,9 +92,10 @@ struct SceneRenderer::Impl {
     VkPipeline tonemapPipeline(VkFormat format);
     gpu::FrameUniforms frameUniformsFor(const RenderSettings& settings, const CameraState& cam) const;
     // Pushes the draw's transforms, binds its buffers and draws it.
-    void recordDraw(VkCommandBuffer cmd, const Draw& draw) const;
-    // Renders the shadow map (cleared when no light casts) and leaves it ready for sampling.
-    void recordShadows(VkCommandBuffer cmd) const;
+    // shadowLayer: the shadow-array layer (DrawPush::shadowLayer.x) in the shadow pass.
+    void recordDraw(VkCommandBuffer cmd, const Draw& draw, int shadowLayer = 0) const;
+    // Renders the layers of the shadow array that u's casters use and leaves the array ready for sampling.
+    void recordShadows(VkCommandBuffer cmd, const gpu::FrameUniforms& u) const;
     // Records sky + meshes into `color`/`depth` (multisampled when samples > 1, then resolved into
     // `resolve`; all in attachment layouts).
     void recordScene(VkCommandBuffer cmd, VkImageView color, VkImageView resolve, VkImageView depth, VkExtent2D extent,

@@ -29,7 +29,7 @@
 layout(set = 0, binding = 0) uniform Frame { FrameUniforms frame; };
 layout(set = 0, binding = 1) uniform sampler2D envMap;
 layout(set = 0, binding = 2) uniform sampler2D dfgLut; // (NoV, perceptual roughness) -> (A, B)
-layout(set = 0, binding = 3) uniform sampler2DShadow shadowMap;
+layout(set = 0, binding = 3) uniform sampler2DArrayShadow shadowMap; // kMaxShadowLayers layers (shadows.glsl)
 layout(set = 0, binding = 4) uniform samplerCube envCube; // GGX-prefiltered (environment.glsl)
 layout(set = 1, binding = 0) uniform Material { MaterialUniforms material; };
 layout(set = 1, binding = 1) uniform sampler2D textures[kTextureSlots];
@@ -103,6 +103,19 @@ vec3 shadingNormal(bool frontFacing) {
         N = normalize(mat3(T, B, N) * t);
     }
     return frontFacing ? N : -N;
+}
+
+// Visibility (0..1) of light i at this fragment: 1 unless i casts a shadow (frame.shadows, shadows.glsl).
+// N: the side of the geometric normal the light arrives from.
+float lightShadow(int i, vec3 N, vec3 L) {
+    for (int c = 0; c < frame.counts.w; ++c) {
+        if (frame.shadows[c].index.x != i) continue;
+        GpuShadow sh = frame.shadows[c];
+        vec3 p = shadowLookupPoint(sh, inWorldPos, N, L);
+        int layer = shadowLayer(sh, p);
+        return shadowPcf(shadowMap, frame.shadowViewProj[layer], layer, sh.params, p);
+    }
+    return 1.0;
 }
 
 void main() {
@@ -191,11 +204,11 @@ void main() {
         if (transmitFraction > 0.0 && NoLg < 0.0) {
             // [DT]: light reaching the back. The shadow lookup offsets towards the light (the back side).
             vec3 Et = E;
-            if (i == frame.counts.y) Et *= shadowVisibility(shadowMap, frame.shadowViewProj, frame.shadowParams, frame.shadowLight, inWorldPos, -geomN, L);
+            Et *= lightShadow(i, -geomN, L);
             vec3 t = transmitWeight * (max(-dot(s.N, L), 0.0) / PI) * Et;
             if (sss) diffuse += t; else color += t;
         }
-        if (i == frame.counts.y) E *= shadowVisibility(shadowMap, frame.shadowViewProj, frame.shadowParams, frame.shadowLight, inWorldPos, geomN, L);
+        E *= lightShadow(i, geomN, L);
         if (gParallax && i == keyLight) E *= parallaxShadow(textures[kSlotHeight], heightUv, hitHeight, pf, L, heightSO);
         if (sss) {
             diffuse += evaluateDiffuseLobe(s, L) * E;

@@ -59,6 +59,23 @@ struct GpuLight {
     vec4 spot;            // x angle scale, y angle offset (KHR_lights_punctual spot attenuation)
 };
 
+// Shadow maps (shadows.glsl, renderer/shadow_caster.h): up to kMaxShadowCasters lights cast, each into
+// its own layers of one depth array: one layer for a directional (orthographic) or spot / outside point
+// light (perspective), six for a point light inside the scene's bounds (a cube of perspective faces).
+VITRINE_CONST kMaxShadowCasters = 4;
+VITRINE_CONST kMaxShadowLayers = 12;
+VITRINE_CONST kShadowMapSize = 2048;
+VITRINE_CONST kShadowOrtho = 0;       // one orthographic layer
+VITRINE_CONST kShadowPerspective = 1; // one perspective layer
+VITRINE_CONST kShadowCube = 2;        // six perspective layers: +X, -X, +Y, -Y, +Z, -Z from the light
+
+struct GpuShadow {
+    vec4 params; // x texel size (m; perspective/cube: at 1 m from the light), y filter radius (texels),
+                 // z normal offset (texels), w 1/size
+    vec4 light;  // xyz the light's position (m; perspective and cube), w kShadow* projection
+    ivec4 index; // x the light's index into lights, y its first layer in the array
+};
+
 struct FrameUniforms {
     mat4 viewProj;
     mat4 invViewProj;
@@ -68,11 +85,10 @@ struct FrameUniforms {
     vec4 envColor;        // uniform environment radiance (rgb)
     vec4 sh[9];           // diffuse irradiance / pi as 9 SH coefficients (Ramamoorthi & Hanrahan 2001)
     vec4 outputParams;    // x exposure scale 2^EV, y tone mapping mode
-    ivec4 counts;         // x light count, y index of the shadow-casting light (-1: none), z channel view (kView*)
-    mat4 shadowViewProj;  // world (m) -> the shadow map's clip space
-    vec4 shadowParams;    // x texel size (m; perspective: at 1 m from the light), y filter radius (texels),
-                          // z normal offset (texels), w 1/size
-    vec4 shadowLight;     // xyz position of a spot light casting the shadow (m), w 1 = perspective map
+    ivec4 counts;         // x light count, y index of the brightest shadow-casting light (-1: none), z channel
+                          // view (kView*), w number of shadow casters (shadows[0..w-1])
+    GpuShadow shadows[kMaxShadowCasters];
+    mat4 shadowViewProj[kMaxShadowLayers]; // per layer: world (m) -> that layer's clip space
     vec4 subsurface;      // screen-space subsurface scattering (sss.frag.glsl): x 1 = on, y pixels per metre
                           // across the view at 1 m view depth (orthographic: at any depth), z w unused
     GpuLight lights[kMaxLights];
@@ -94,11 +110,10 @@ struct MaterialUniforms {
     vec4 uvTransform[2 * kTextureSlots];
 };
 
-VITRINE_CONST kShadowMapSize = 2048;
-
 struct DrawPush {
     mat4 model;         // object -> world (m)
     vec4 normalCol[3];  // inverse-transpose of the model's 3x3, as three columns
+    ivec4 shadowLayer;  // x the shadow-array layer the shadow pass renders into (shadow.vert), else unused
 };
 
 #ifdef __cplusplus

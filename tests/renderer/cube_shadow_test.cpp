@@ -1,0 +1,190 @@
+// Point lights inside the scene's bounds cast through a cube of six perspective faces, and up to four
+// lights cast at once, each into its own layers of the shadow array (renderer/shadow_caster.h).
+// Radiance checks read the linear EXR output: a white Lambertian surface lit head-on by pi lux has
+// radiance 1, so the grey floor (albedo 0.5, roughness 1, no specular) shows 0.5 E / pi times Burley's
+// retro-reflection factor (brdf.glsl; 1 + (F_D90 - 1)(1 - cos)^5 for the top view, below 0.5 % here).
+#include "golden.h"
+#include "render_fixture.h"
+#include "scenes.h"
+
+#include "vitrine/colour.h"
+
+#include <gtest/gtest.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+using namespace vitrine;
+using namespace vitrine::render;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979;
+
+class CubeShadow : public test::RenderFixture {};
+
+void addLight(asset::Scene& s, const asset::Light& l, glm::vec3 posMm) {
+    s.lights.push_back(l);
+    asset::Node n;
+    n.light = int(s.lights.size()) - 1;
+    n.local = glm::translate(glm::mat4(1.0f), posMm); // spot lights shine along local -Z (down)
+    s.nodes.push_back(n);
+    s.roots.push_back(int(s.nodes.size()) - 1);
+}
+
+// A 400 mm grey floor (z = 0) and a 40 mm occluder quad 40 mm above it centred at the origin.
+asset::Scene floorAndOccluder(float occluderZ) {
+    asset::Scene s;
+    test::addObject(s, test::quad(400.0f, glm::vec3(0)), test::lambertian(glm::vec3(0.5f)));
+    test::addObject(s, test::quad(40.0f, glm::vec3(0, 0, occluderZ)), test::lambertian(glm::vec3(0.9f)));
+    test::addOrthoCamera(s, 100.0f);
+    return s;
+}
+
+RenderSettings topView(bool linear) {
+    RenderSettings r;
+    r.width = r.height = 200; // 1 px per mm, x from -100 to 100, y from 100 (top) to -100
+    r.camera.kind = CameraSpec::Kind::Gltf;
+    r.environment.kind = EnvironmentSpec::Kind::None;
+    if (linear) r.format = OutputFormat::Exr;
+    return r;
+}
+
+// Pixel of the floor point (x, y) mm in the top view (pixel centres at half-millimetres).
+int px(double xMm) { return int(std::floor(xMm + 100.0)); }
+int py(double yMm) { return int(std::floor(100.0 - yMm)); }
+double radiance(const ImageData& img, double xMm, double yMm) { return img.get(px(xMm), py(yMm), 1); }
+// The floor point at pixel centre: the analytic radiance under a point light of cd candela at lightMm.
+double pointRadiance(double xMm, double yMm, glm::dvec3 lightMm, double cd) {
+    const glm::dvec3 p((px(xMm) - 99.5) * 1e-3, (99.5 - py(yMm)) * 1e-3, 0.0);
+    const glm::dvec3 d = lightMm * 1e-3 - p;
+    const double cosT = d.z / glm::length(d), E = cd * cosT / glm::dot(d, d);
+    const double LoH2 = 0.5 * (1.0 + cosT), fd90 = 0.5 + 2.0 * LoH2; // V = +Z, roughness 1
+    return 0.5 * E / kPi * (1.0 + (fd90 - 1.0) * std::pow(1.0 - cosT, 5.0));
+}
+double directionalRadiance(glm::dvec3 dir, double lux) {
+    const double cosT = -dir.z / glm::length(dir);
+    const double LoH2 = 0.5 * (1.0 + cosT), fd90 = 0.5 + 2.0 * LoH2;
+    return 0.5 * lux * cosT / kPi * (1.0 + (fd90 - 1.0) * std::pow(1.0 - cosT, 5.0));
+}
+// Display value (0..255) of a linear radiance with the calibrated sRGB output.
+double display(double L) { return colour::srgbEncode(std::clamp(L, 0.0, 1.0)) * 255.0; }
+
+// The point light at (40, 0, 80) mm: inside the bounding sphere (radius about 283 mm around z = 20 mm).
+// The occluder x in [-20, 20] at z = 40 projects onto the floor as 40 + 2 (x - 40): x in [-80, 0],
+// y in [-40, 40]. The shadow spans the cube's -Z face (|x - 40| < 80) and its -X face (x < -40).
+constexpr glm::dvec3 kInsideLight(40.0, 0.0, 80.0);
+
+asset::Scene insideScene(float cd) {
+    asset::Scene s = floorAndOccluder(40.0f);
+    asset::Light l;
+    l.type = asset::Light::Type::Point;
+    l.intensity = cd;
+    addLight(s, l, glm::vec3(kInsideLight));
+    return s;
+}
+
+} // namespace
+
+TEST_F(CubeShadow, pointLightInsideTheBoundsShadowsTheFloorUnderTheOccluder) {
+    const double cd = 0.02;
+    const ImageData img = render(insideScene(float(cd)), topView(true));
+    ASSERT_FALSE(img.empty());
+    // Shadow: every pixel along y = 0 and y = +-30 from x = -75 to -25 mm (across the -X / -Z face seam at
+    // x = -40), at most 2/255 displayed.
+    double worst = 0.0;
+    for (double y : {0.0, 30.0, -30.0})
+        for (double x = -75.0; x <= -25.0; x += 1.0) worst = std::max(worst, display(radiance(img, x, y)));
+    std::printf("shadow under the occluder: brightest of 153 pixels %.2f / 255 (bound 2)\n", worst);
+    EXPECT_LE(worst, 2.0);
+    // Lit floor on the -Z, +X, +Y, -Y and -X faces: I cos(theta) / d^2 within 1 %.
+    const glm::dvec2 lit[] = {{60, 0}, {40, 50}, {95, -30}, {40, 90}, {10, -85}, {-60, 60}, {-85, -50}};
+    for (glm::dvec2 p : lit) {
+        const double got = radiance(img, p.x, p.y), want = pointRadiance(p.x, p.y, kInsideLight, cd);
+        std::printf("lit floor at (%+4.0f, %+4.0f) mm: radiance %.5f, analytic %.5f (%+.2f %%)\n", p.x, p.y, got, want,
+                    100.0 * (got / want - 1.0));
+        EXPECT_NEAR(got / want, 1.0, 0.01) << "at " << p.x << ", " << p.y;
+    }
+    // Every floor pixel away from the shadow and its penumbra (4 mm margin) and from the occluder: no
+    // acne and no seam between the cube's faces (their edges cross the floor at |x - 40| = 80 and |y| = 80).
+    double worstRatio = 0.0;
+    int off = 0;
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x) {
+            const double xm = x - 99.5, ym = 99.5 - y;
+            if (xm > -84 && xm < 4 && std::abs(ym) < 44) continue;
+            if (std::abs(xm) < 22 && std::abs(ym) < 22) continue; // the occluder
+            const double r = img.get(x, y, 1) / pointRadiance(xm, ym, kInsideLight, cd);
+            worstRatio = std::max(worstRatio, std::abs(r - 1.0));
+            off += std::abs(r - 1.0) > 0.01;
+        }
+    std::printf("lit floor, all pixels outside the shadow: largest deviation %.3f %%, %d pixels beyond 1 %%\n", 100.0 * worstRatio, off);
+    EXPECT_EQ(off, 0);
+}
+
+TEST_F(CubeShadow, pointShadowInsideMatchesGolden) {
+    RenderSettings r = topView(false);
+    r.width = r.height = 160;
+    r.environment.kind = EnvironmentSpec::Kind::Uniform;
+    r.environment.radiance = glm::vec3(0.02f);
+    EXPECT_TRUE(test::matchesGolden("point_shadow_inside", render(insideScene(0.012f), r)));
+}
+
+namespace {
+
+// Two casters: a directional key travelling along kKeyDir (its shadow of the occluder at z = 100 mm
+// falls 50 mm towards +x: x in [30, 70]) and a spot straight down from (100, 0, 500) mm (the shadow x in
+// [-50, 0], visible beyond the occluder for x < -20).
+const glm::dvec3 kKeyDir(1.0, 0.0, -2.0);
+constexpr glm::dvec3 kSpotPos(100.0, 0.0, 500.0);
+
+asset::Scene twoLightScene(float spotCd) {
+    asset::Scene s = floorAndOccluder(100.0f);
+    asset::Light l;
+    l.type = asset::Light::Type::Spot;
+    l.intensity = spotCd;
+    l.innerConeAngle = glm::radians(30.0f);
+    l.outerConeAngle = glm::radians(40.0f);
+    addLight(s, l, glm::vec3(kSpotPos));
+    return s;
+}
+
+RenderSettings withKey(RenderSettings r, float lux) {
+    r.lights.push_back({glm::normalize(glm::vec3(kKeyDir)), lux, glm::vec3(1)});
+    return r;
+}
+
+} // namespace
+
+TEST_F(CubeShadow, directionalKeyAndSpotBothCast) {
+    const double lux = 1.0, cd = 0.1;
+    const ImageData img = render(twoLightScene(float(cd)), withKey(topView(true), float(lux)));
+    ASSERT_FALSE(img.empty());
+    const double key = directionalRadiance(kKeyDir, lux);
+    struct Probe {
+        double x, y;
+        bool keyLit, spotLit;
+        const char* what;
+    };
+    const Probe probes[] = {{50, 0, false, true, "key's shadow"},     {35, 10, false, true, "key's shadow"},
+                            {-35, 0, true, false, "spot's shadow"},   {-45, -10, true, false, "spot's shadow"},
+                            {-70, 50, true, true, "lit by both"},     {80, -60, true, true, "lit by both"}};
+    for (const Probe& p : probes) {
+        const double want = (p.keyLit ? key : 0.0) + (p.spotLit ? pointRadiance(p.x, p.y, kSpotPos, cd) : 0.0);
+        const double got = radiance(img, p.x, p.y);
+        std::printf("%-14s at (%+4.0f, %+4.0f) mm: radiance %.5f, analytic %.5f (%+.2f %%)\n", p.what, p.x, p.y, got, want,
+                    100.0 * (got / want - 1.0));
+        EXPECT_NEAR(got / want, 1.0, 0.01) << p.what << " at " << p.x << ", " << p.y;
+    }
+}
+
+TEST_F(CubeShadow, twoLightShadowsMatchGolden) {
+    RenderSettings r = withKey(topView(false), 1.2f);
+    r.width = r.height = 160;
+    r.environment.kind = EnvironmentSpec::Kind::Uniform;
+    r.environment.radiance = glm::vec3(0.02f);
+    EXPECT_TRUE(test::matchesGolden("two_light_shadows", render(twoLightScene(0.1f), r)));
+}
