@@ -53,7 +53,8 @@ std::vector<glm::vec4> primitiveColours(const asset::Scene& scene, const asset::
     const std::vector<glm::vec2>& uvs = set == 1 ? p.uv1 : p.uv0;
     const bool sampled = textured && uvs.size() == n;
     if (!hasColours && !sampled) return {};
-    const glm::vec4 factor = m ? (specGloss ? m->diffuseFactor : m->baseColorFactor) : glm::vec4(glm::vec3(kScanAlbedo), 1.0f);
+    // Without a material the vertex colours are the scan's own (PLY, OBJ and STL colours): taken as they are.
+    const glm::vec4 factor = m ? (specGloss ? m->diffuseFactor : m->baseColorFactor) : glm::vec4(1.0f);
     std::vector<glm::vec4> out(n, factor);
     if (hasColours)
         for (size_t i = 0; i < n; ++i) out[i] *= p.colors[i];

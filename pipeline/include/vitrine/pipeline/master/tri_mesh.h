@@ -37,7 +37,7 @@ Result<TriMesh> meshFromScene(const asset::Scene& scene);
 // Linear RGBA per vertex: COLOR_0 x the base colour factor x the base colour texture (diffuse texture and
 // factor for specular-glossiness) sampled bilinearly, in linear light, at the vertex's UV (with its
 // KHR_texture_transform and sampler wrap). Empty when the primitive has neither COLOR_0 nor a texture it
-// can sample (no UVs of that set).
+// can sample (no UVs of that set). Without a material, COLOR_0 is taken as it is (a coloured PLY scan).
 std::vector<glm::vec4> primitiveColours(const asset::Scene& scene, const asset::Primitive& p);
 
 // One primitive (float positions, smooth normals, colours) and a scene holding it.
