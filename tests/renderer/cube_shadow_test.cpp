@@ -58,12 +58,15 @@ int px(double xMm) { return int(std::floor(xMm + 100.0)); }
 int py(double yMm) { return int(std::floor(100.0 - yMm)); }
 double radiance(const ImageData& img, double xMm, double yMm) { return img.get(px(xMm), py(yMm), 1); }
 // The floor point at pixel centre: the analytic radiance under a point light of cd candela at lightMm.
-double pointRadiance(double xMm, double yMm, glm::dvec3 lightMm, double cd) {
-    const glm::dvec3 p((px(xMm) - 99.5) * 1e-3, (99.5 - py(yMm)) * 1e-3, 0.0);
+double pointRadianceAt(double xMm, double yMm, glm::dvec3 lightMm, double cd) {
+    const glm::dvec3 p(xMm * 1e-3, yMm * 1e-3, 0.0);
     const glm::dvec3 d = lightMm * 1e-3 - p;
     const double cosT = d.z / glm::length(d), E = cd * cosT / glm::dot(d, d);
     const double LoH2 = 0.5 * (1.0 + cosT), fd90 = 0.5 + 2.0 * LoH2; // V = +Z, roughness 1
     return 0.5 * E / kPi * (1.0 + (fd90 - 1.0) * std::pow(1.0 - cosT, 5.0));
+}
+double pointRadiance(double xMm, double yMm, glm::dvec3 lightMm, double cd) {
+    return pointRadianceAt(px(xMm) - 99.5, 99.5 - py(yMm), lightMm, cd);
 }
 double directionalRadiance(glm::dvec3 dir, double lux) {
     const double cosT = -dir.z / glm::length(dir);
@@ -187,4 +190,41 @@ TEST_F(CubeShadow, twoLightShadowsMatchGolden) {
     r.environment.kind = EnvironmentSpec::Kind::Uniform;
     r.environment.radiance = glm::vec3(0.02f);
     EXPECT_TRUE(test::matchesGolden("two_light_shadows", render(twoLightScene(0.1f), r)));
+}
+
+TEST_F(CubeShadow, cubeShadowEdgeIsSoft) {
+    // A close-up (8 mm across, 50 px/mm) of the shadow's far edge, geometrically at x = -80 mm on y = 0
+    // (the cube's -X face). The PCF disc (radius 2.5 texels; a texel is 2 tan(half) / 2048 at 1 m, times
+    // the light distance 144 mm) seen from the light is stretched on the floor by 1 / sin(elevation),
+    // elevation atan(80 / 120): diameter D about 1.28 mm there. Hardware 2x2 PCF alone would give about
+    // 0.2 mm (10-90 %); the Poisson disc must widen it, but not beyond D.
+    const double cd = 0.02;
+    asset::Scene s = insideScene(float(cd));
+    for (asset::Node& n : s.nodes)
+        if (n.camera >= 0) n.local[3] = glm::vec4(-80.0f, 0.0f, 1000.0f, 1.0f);
+    s.cameras[0].xmag = s.cameras[0].ymag = 4.0f;
+    RenderSettings r = topView(true);
+    r.width = r.height = 400;
+    const ImageData img = render(s, r);
+    ASSERT_FALSE(img.empty());
+    double x10 = 0, x50 = 0, x90 = 0;
+    for (int x = 399; x >= 0; --x) { // from the shadow (right, x > -80) towards the lit floor (left)
+        const double xm = -80.0 + (x + 0.5 - 200.0) / 50.0;
+        const double f = img.get(x, 200, 1) / pointRadianceAt(xm, -0.01, kInsideLight, cd);
+        if (f < 0.1) x10 = xm;
+        if (f < 0.5) x50 = xm;
+        if (f < 0.9) x90 = xm;
+    }
+    const double texel = 2.0 / (1.0 - 16.0 / 2048.0) / 2048.0 * 144.2; // mm across the light's view
+    const double disc = 2.0 * 2.5 * texel / std::sin(std::atan(80.0 / 120.0));
+    std::printf("cube shadow edge: 50 %% at x = %.2f mm (geometric -80), 10-90 %% width %.3f mm (PCF disc on the floor %.3f mm)\n",
+                x50, x10 - x90, disc);
+    EXPECT_GT(x10 - x90, 0.4) << "soft, wider than bilinear PCF alone";
+    EXPECT_LT(x10 - x90, disc);
+    // The normal offset (shadows.glsl, shadowLookupPoint) raises the lookup by d = texel (3.5 sin / cos^2
+    // + 0.5); a point raised by d sees the occluder's edge 1.5 d further towards the light (120 / 80).
+    const double cosT = 80.0 / std::hypot(120.0, 80.0), sinT = std::sqrt(1.0 - cosT * cosT);
+    const double expected = -80.0 + 1.5 * texel * (3.5 * sinT / (cosT * cosT) + 0.5);
+    std::printf("edge expected at %.2f mm with the normal offset\n", expected);
+    EXPECT_NEAR(x50, expected, 0.3) << "edge where the geometry and the normal offset put it";
 }
