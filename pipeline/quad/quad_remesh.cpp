@@ -283,12 +283,13 @@ size_t splitPinchedVertices(std::vector<std::array<std::uint32_t, 4>>& faces, st
 //  1. Shape operator per vertex, fitted by least squares to the normal differences along the one-ring
 //     (S e_ij ~ n_j - n_i in the tangent plane; Rusinkiewicz 2004 §3 uses the same relation per face),
 //     kept as a 3D tensor a uu^T + b (uw^T + wu^T) + c ww^T.
-//  2. The tensors are averaged over neighbourhoods of radius ~h (area-weighted Jacobi sweeps, as many
-//     as graph rings fit in h, at most 12), so curvature and noise below the lattice's scale do not
-//     show, then projected back onto each tangent plane (Rusinkiewicz 2004 §4 re-expresses tensors
+//  2. The tensors are averaged over neighbourhoods of radius ~h (area-weighted Jacobi sweeps, a
+//     diffusion: (h / mean edge)^2 / 2 of them, at most 24), so curvature and noise below the
+//     lattice's scale do not show, then projected back onto each tangent plane (Rusinkiewicz 2004 §4 re-expresses tensors
 //     the same way).
 //  3. Confidence = anisotropy |k1 - k2| / (|k1| + |k2| + 0.1 / h): 0 on umbilic points (a sphere) and
-//     on flat parts (curvature radius >> h), near 1 on a cylinder or a saddle.
+//     on flat parts (curvature radius >> 10 h), near 1 on a cylinder or a saddle. Measured with a larger
+//     term: 0.3-0.5 / h flips 3-6 torus triangles at singularities, 1 / h leaves the torus 68.6 % aligned.
 //  4. Fade near constraints: 0 within 8 h of a boundary or sharp-feature vertex (graph distance),
 //     ramping to 1 at 12 h. The smoothing is stiff only at short wavelengths, so even a weak curvature
 //     pull turns the field over a whole region against the hard boundary alignment (the open wavy grid,
@@ -343,7 +344,8 @@ void principalDirections(Level& l, double h, double scale) {
     for (size_t i = 0; i < n; ++i)
         for (std::uint32_t k = l.adjStart[i]; k < l.adjStart[i + 1]; ++k) edgeSum += glm::length(l.p[l.adj[k]] - l.p[i]);
     const double meanEdge = l.adj.empty() ? h : edgeSum / double(l.adj.size());
-    const int sweeps = std::clamp(int(std::ceil(h / std::max(meanEdge, 1e-12))), 1, 12);
+    const double rings = h / std::max(meanEdge, 1e-12);
+    const int sweeps = std::clamp(int(std::ceil(0.5 * rings * rings)), 1, 24); // diffusion: radius ~ sqrt(2 sweeps) rings
     std::vector<glm::dmat3> next(n);
     for (int it = 0; it < sweeps; ++it) {
         tbb::parallel_for(size_t(0), n, [&](size_t i) {
