@@ -128,6 +128,37 @@ TEST_F(CubeShadow, pointLightInsideTheBoundsShadowsTheFloorUnderTheOccluder) {
     EXPECT_EQ(off, 0);
 }
 
+TEST_F(CubeShadow, upsideDownSceneGivesTheMirroredImage) {
+    // The whole scene (floor, occluder, lamp, camera) turned by 180 degrees about x: the floor becomes a
+    // ceiling lit from below, the shadow moves from the cube's -Z face to +Z (and +Y and -Y swap), and the
+    // image must be the first one mirrored top to bottom (outside the penumbra, whose pixels see the
+    // faces' texel grids mirrored).
+    const double cd = 0.02;
+    const ImageData a = render(insideScene(float(cd)), topView(true));
+    asset::Scene s = insideScene(float(cd));
+    const glm::mat4 turn = glm::rotate(glm::mat4(1.0f), 3.14159265f, glm::vec3(1, 0, 0));
+    for (int root : s.roots) s.nodes[size_t(root)].local = turn * s.nodes[size_t(root)].local;
+    const ImageData b = render(s, topView(true));
+    ASSERT_FALSE(a.empty());
+    ASSERT_FALSE(b.empty());
+    double worst = 0.0, darkest = 0.0;
+    for (int y = 0; y < a.height; ++y)
+        for (int x = 0; x < a.width; ++x) {
+            // Penumbra pixels (within 2 mm of the shadow's outline) differ by the faces' texel grids, mirrored.
+            const double xm = x - 99.5, ym = 99.5 - y;
+            const bool nearSide = std::abs(std::abs(ym) - 40.0) < 2.0 && xm > -82.0 && xm < 2.0;
+            const bool nearEnd = std::abs(xm + 79.0) < 3.0 && std::abs(ym) < 42.0; // moved ~2 mm by the normal offset
+            if (nearSide || nearEnd) continue;
+            const double va = a.get(x, y, 1), vb = b.get(x, a.height - 1 - y, 1);
+            const double d = std::abs(va - vb) / std::max(va, 1e-3);
+            worst = std::max(worst, d);
+        }
+    for (double x = -75.0; x <= -25.0; x += 1.0) darkest = std::max(darkest, display(b.get(px(x), py(0.0), 1)));
+    std::printf("upside down: largest relative difference to the mirrored image %.4f; shadow at most %.2f / 255\n", worst, darkest);
+    EXPECT_LE(darkest, 2.0);
+    EXPECT_LT(worst, 0.01);
+}
+
 TEST_F(CubeShadow, pointShadowInsideMatchesGolden) {
     RenderSettings r = topView(false);
     r.width = r.height = 160;
