@@ -30,7 +30,7 @@ void expectManifold(const TriMesh& m, size_t boundaryEdges) {
 }
 
 TEST(DeriveDecimate, sphereHitsBudgetWithinOnePercentClosedAndUnflipped) {
-    const TriMesh sphere = icosphere(20.0, 5); // 20480 triangles
+    const TriMesh sphere = icosphereMesh(20.0, 5); // 20480 triangles
     for (size_t target : {2048u, 200u}) {
         DecimateReport rep;
         auto r = decimate(sphere, budget(target), &rep);
@@ -88,7 +88,7 @@ TEST(DeriveDecimate, boundaryLoopLengthIsKept) {
 
 TEST(DeriveDecimate, colourSeamStaysSharp) {
     // A sphere, red above z = 0 and blue below: the seam at the equator must stay near z = 0.
-    TriMesh s = icosphere(10.0, 4);
+    TriMesh s = icosphereMesh(10.0, 4);
     for (const auto& p : s.positions) s.colors.push_back(p.z > 1e-9 ? glm::vec4(0.8f, 0.05f, 0.05f, 1) : glm::vec4(0.05f, 0.05f, 0.8f, 1));
     DecimateReport rep;
     auto r = decimate(s, budget(500), &rep);
@@ -142,7 +142,7 @@ TEST(DeriveDecimate, bunnyLodsAreManifoldUnflippedAndClose) {
 
 TEST(DeriveDecimate, rejectsBadInput) {
     EXPECT_FALSE(decimate(TriMesh{}, budget(10)).ok());
-    TriMesh m = icosphere(1.0, 1);
+    TriMesh m = icosphereMesh(1.0, 1);
     m.faces[0][1] = 999;
     auto r = decimate(m, budget(10));
     ASSERT_FALSE(r.ok());

@@ -20,7 +20,7 @@ std::string slurp(const std::filesystem::path& p) {
 }
 
 std::filesystem::path writeSphere(const std::filesystem::path& dir, const std::string& name, double offset = 0) {
-    TriMesh m = icosphere(20.0, 4); // 5120 triangles
+    TriMesh m = icosphereMesh(20.0, 4); // 5120 triangles
     for (auto& p : m.positions) p += glm::normalize(p) * offset;
     const auto path = dir / name;
     EXPECT_TRUE(writePly(path, pipeline::master::toPrimitive(m)).ok());

@@ -12,46 +12,18 @@
 #include <set>
 #include <utility>
 
+#include "meshes.h"
 #include "testsupport.h"
 
 namespace vitrine::test {
 
 using pipeline::master::TriMesh;
 
-// Icosphere, 20 * 4^levels outward triangles.
-inline TriMesh icosphere(double radius, int levels) {
-    const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-    TriMesh m;
-    m.positions = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                   {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-    const std::uint32_t f[] = {0, 11, 5, 0, 5, 1, 0, 1, 7, 0, 7, 10, 0, 10, 11, 1, 5, 9, 5, 11, 4, 11, 10, 2, 10, 7, 6, 7, 1, 8,
-                               3, 9, 4, 3, 4, 2, 3, 2, 6, 3, 6, 8, 3, 8, 9, 4, 9, 5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8, 1};
-    for (int i = 0; i < 60; i += 3) m.faces.push_back({f[i], f[i + 1], f[i + 2]});
-    for (auto& p : m.positions) p = glm::normalize(p);
-    for (int l = 0; l < levels; ++l) {
-        std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> mid;
-        auto mp = [&](std::uint32_t a, std::uint32_t b) {
-            auto key = std::minmax(a, b);
-            auto it = mid.find(key);
-            if (it != mid.end()) return it->second;
-            m.positions.push_back(glm::normalize(m.positions[a] + m.positions[b]));
-            return mid[key] = std::uint32_t(m.positions.size() - 1);
-        };
-        std::vector<std::array<std::uint32_t, 3>> g;
-        for (auto [a, b, c] : m.faces) {
-            const auto ab = mp(a, b), bc = mp(b, c), ca = mp(c, a);
-            g.push_back({a, ab, ca}), g.push_back({b, bc, ab}), g.push_back({c, ca, bc}), g.push_back({ab, bc, ca});
-        }
-        m.faces = std::move(g);
-    }
-    for (auto& p : m.positions) p *= radius;
-    return m;
-}
 
 // A "porcupinefish": a sphere with `count` spines, each made by pulling one vertex out radially to
 // radius + length (a thin cone over its one-ring). Returns the tip positions through `tips`.
 inline TriMesh spikySphere(double radius, int levels, int count, double length, std::vector<glm::dvec3>* tips) {
-    TriMesh m = icosphere(radius, levels);
+    TriMesh m = icosphereMesh(radius, levels);
     // Spread the spines with a farthest-point choice among the vertices.
     std::vector<std::uint32_t> chosen{0};
     std::vector<double> dist(m.positions.size(), 1e300);

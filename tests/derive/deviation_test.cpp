@@ -22,7 +22,7 @@ DeviationSettings fast() {
 }
 
 TEST(DeriveDeviation, identicalMeshesGiveZero) {
-    const TriMesh a = icosphere(10.0, 3);
+    const TriMesh a = icosphereMesh(10.0, 3);
     auto r = measureDeviation(a, a, fast());
     ASSERT_TRUE(r.ok()) << r.message();
     EXPECT_LT(std::abs(r->mean), 1e-9);
@@ -32,7 +32,7 @@ TEST(DeriveDeviation, identicalMeshesGiveZero) {
 }
 
 TEST(DeriveDeviation, outwardOffsetSphereHasPositiveMeanWithinOnePercent) {
-    const TriMesh ref = icosphere(10.0, 4);
+    const TriMesh ref = icosphereMesh(10.0, 4);
     auto out = measureDeviation(ref, offsetAlongNormals(ref, 0.1), fast());
     ASSERT_TRUE(out.ok()) << out.message();
     EXPECT_NEAR(out->mean, 0.1, 0.001);
@@ -71,7 +71,7 @@ TEST(DeriveDeviation, colourMapIsDivergingAndClamped) {
     EXPECT_EQ(deviationColour(1.0, 1.0), glm::vec4(1, 0, 0, 1));
     EXPECT_EQ(deviationColour(-5.0, 1.0), glm::vec4(0, 0, 1, 1));
     EXPECT_NEAR(deviationColour(0.5, 1.0).g, 0.5f, 1e-6f);
-    const TriMesh ref = icosphere(10.0, 2);
+    const TriMesh ref = icosphereMesh(10.0, 2);
     auto r = measureDeviation(ref, offsetAlongNormals(ref, 0.1), fast());
     ASSERT_TRUE(r.ok());
     const TriMesh c = pipeline::derive::deviationColourMesh(offsetAlongNormals(ref, 0.1), *r, 0.2);
@@ -80,7 +80,7 @@ TEST(DeriveDeviation, colourMapIsDivergingAndClamped) {
 }
 
 TEST(DeriveDeviation, rejectsEmptyAndNonFiniteMeshes) {
-    const TriMesh a = icosphere(10.0, 1);
+    const TriMesh a = icosphereMesh(10.0, 1);
     auto r = measureDeviation(a, TriMesh{}, fast());
     ASSERT_FALSE(r.ok());
     EXPECT_NE(r.message().find("test mesh"), std::string::npos);

@@ -3,6 +3,8 @@
 #include "vitrine/asset.h"
 #include "vitrine/pipeline/master/tri_mesh.h"
 
+#include "meshes.h"
+
 #include <algorithm>
 #include <cmath>
 #include <tuple>
@@ -13,31 +15,10 @@ namespace vitrine::test {
 
 // Icosphere of the given radius, subdivided `levels` times (20 * 4^levels triangles), outward faces.
 inline asset::Primitive icosphere(float radius, int levels, glm::vec3 centre = glm::vec3(0)) {
-    const float t = (1.0f + std::sqrt(5.0f)) / 2.0f;
-    std::vector<glm::vec3> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                                {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-    std::vector<std::uint32_t> f = {0, 11, 5, 0, 5, 1, 0, 1, 7, 0, 7, 10, 0, 10, 11, 1, 5, 9, 5, 11, 4, 11, 10, 2, 10, 7, 6, 7, 1, 8,
-                                    3, 9, 4, 3, 4, 2, 3, 2, 6, 3, 6, 8, 3, 8, 9, 4, 9, 5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8, 1};
-    for (auto& p : v) p = glm::normalize(p);
-    for (int l = 0; l < levels; ++l) {
-        std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> mid;
-        auto m = [&](std::uint32_t a, std::uint32_t b) {
-            auto key = std::minmax(a, b);
-            auto it = mid.find(key);
-            if (it != mid.end()) return it->second;
-            v.push_back(glm::normalize(v[a] + v[b]));
-            return mid[key] = std::uint32_t(v.size() - 1);
-        };
-        std::vector<std::uint32_t> g;
-        for (size_t i = 0; i < f.size(); i += 3) {
-            const auto a = f[i], b = f[i + 1], c = f[i + 2], ab = m(a, b), bc = m(b, c), ca = m(c, a);
-            g.insert(g.end(), {a, ab, ca, b, bc, ab, c, ca, bc, ab, bc, ca});
-        }
-        f = std::move(g);
-    }
+    const pipeline::master::TriMesh m = icosphereMesh(radius, levels);
     asset::Primitive p;
-    for (auto& q : v) p.positions.push_back(centre + q * radius);
-    p.indices = f;
+    for (const auto& q : m.positions) p.positions.push_back(centre + glm::vec3(q));
+    for (const auto& f : m.faces) p.indices.insert(p.indices.end(), f.begin(), f.end());
     return p;
 }
 

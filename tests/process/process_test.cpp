@@ -1,5 +1,6 @@
 // `vitrine process` end to end on a generated scan: a coloured sphere with fine bumps that the low-poly
 // model cannot carry in its geometry, so that its maps must bring it measurably closer to the master.
+#include "meshes.h"
 #include "testsupport.h"
 
 #include "vitrine/gltf_reader.h"
@@ -38,28 +39,12 @@ int node(const std::string& script, const std::string& args, std::string* out) {
 // An icosphere of radius 40 mm, subdivided `levels` times, displaced by 0.6 mm bumps (a product of
 // sines, about 6 mm wavelength) and painted with colour bands: the detail the maps have to carry.
 asset::Primitive bumpyColouredSphere(int levels) {
+    const pipeline::master::TriMesh sphere = test::icosphereMesh(1.0, levels);
     asset::Primitive p;
-    const float t = (1.0f + std::sqrt(5.0f)) / 2.0f;
-    std::vector<glm::vec3> v{{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                             {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-    std::vector<std::uint32_t> f{0, 11, 5, 0, 5, 1, 0, 1, 7, 0, 7, 10, 0, 10, 11, 1, 5, 9, 5, 11, 4, 11, 10, 2, 10, 7, 6, 7, 1, 8,
-                                 3, 9, 4, 3, 4, 2, 3, 2, 6, 3, 6, 8, 3, 8, 9, 4, 9, 5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8, 1};
-    for (int l = 0; l < levels; ++l) {
-        std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> mid;
-        auto middle = [&](std::uint32_t a, std::uint32_t b) {
-            auto key = std::minmax(a, b);
-            auto it = mid.find(key);
-            if (it != mid.end()) return it->second;
-            v.push_back(0.5f * (v[a] + v[b]));
-            return mid[key] = std::uint32_t(v.size() - 1);
-        };
-        std::vector<std::uint32_t> g;
-        for (size_t i = 0; i < f.size(); i += 3) {
-            const std::uint32_t a = f[i], b = f[i + 1], c = f[i + 2], ab = middle(a, b), bc = middle(b, c), ca = middle(c, a);
-            g.insert(g.end(), {a, ab, ca, b, bc, ab, c, ca, bc, ab, bc, ca});
-        }
-        f = g;
-    }
+    std::vector<glm::vec3> v;
+    for (const auto& q : sphere.positions) v.push_back(glm::vec3(q));
+    std::vector<std::uint32_t> f;
+    for (const auto& t : sphere.faces) f.insert(f.end(), t.begin(), t.end());
     for (const glm::vec3& q : v) {
         const glm::vec3 n = glm::normalize(q);
         const float bump = 0.6f * std::sin(60.0f * n.x) * std::sin(60.0f * n.y) * std::sin(60.0f * n.z + 0.5f);

@@ -41,7 +41,7 @@ size_t triangles(const std::filesystem::path& file) {
 
 TEST(QuadCli, deriveWritesQuadObjAndTriangulatedGlb) {
     const auto dir = scratchDir("quad_cli");
-    ASSERT_TRUE(writePly(dir / "cube.ply", pipeline::master::toPrimitive(gridCube(100.0, 20))).ok());
+    ASSERT_TRUE(writePly(dir / "cube.ply", pipeline::master::toPrimitive(subdividedCube(100.0, 20))).ok());
     std::string out;
     const int rc = runCommand(vitrineBinary().string() + " derive " + (dir / "cube.ply").string() + " --out " + dir.string() +
                                   " --method quad --lod mid:600,low:150 --samples 5000 2>&1",

@@ -14,49 +14,7 @@ namespace vitrine::test {
 using pipeline::quad::kNoVertex;
 using pipeline::quad::QuadMesh;
 
-// An axis-aligned cube of side `side` centred at the origin, each face an n x n grid of split squares,
-// outward, welded along the edges: a closed 2-manifold with 12 sharp edges.
-inline TriMesh gridCube(double side, int n) {
-    TriMesh m;
-    std::map<std::array<long, 3>, std::uint32_t> index;
-    auto vid = [&](glm::dvec3 p) {
-        const std::array<long, 3> key{std::lround(p.x * 1e6), std::lround(p.y * 1e6), std::lround(p.z * 1e6)};
-        auto [it, fresh] = index.try_emplace(key, std::uint32_t(m.positions.size()));
-        if (fresh) m.positions.push_back(p);
-        return it->second;
-    };
-    for (int axis = 0; axis < 3; ++axis)
-        for (int sign = -1; sign <= 1; sign += 2) {
-            glm::dvec3 nrm(0.0), u(0.0), v(0.0);
-            nrm[axis] = sign;
-            u[(axis + 1) % 3] = 1, v[(axis + 2) % 3] = 1;
-            if (sign < 0) std::swap(u, v); // keep u x v = outward normal
-            for (int j = 0; j < n; ++j)
-                for (int i = 0; i < n; ++i) {
-                    auto at = [&](int a, int b) { return vid(0.5 * side * (nrm + u * (2.0 * a / n - 1) + v * (2.0 * b / n - 1))); };
-                    const auto a = at(i, j), b = at(i + 1, j), c = at(i + 1, j + 1), d = at(i, j + 1);
-                    m.faces.push_back({a, b, c}), m.faces.push_back({a, c, d});
-                }
-        }
-    return m;
-}
-
-// A torus (major radius R, minor r) about +Z, nu x nv grid, outward.
-inline TriMesh torus(double R, double r, int nu, int nv) {
-    TriMesh m;
-    for (int j = 0; j < nv; ++j)
-        for (int i = 0; i < nu; ++i) {
-            const double u = 2 * M_PI * i / nu, v = 2 * M_PI * j / nv;
-            m.positions.push_back({(R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u), r * std::sin(v)});
-        }
-    auto id = [&](int i, int j) { return std::uint32_t((j % nv) * nu + (i % nu)); };
-    for (int j = 0; j < nv; ++j)
-        for (int i = 0; i < nu; ++i) {
-            m.faces.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
-            m.faces.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
-        }
-    return m;
-}
+// Cubes, tori and icospheres come from tests/support/meshes.h (through derive_fixtures.h).
 
 // An open cylinder (tube) of radius r and length len along +Z, nu x nv grid, outward; the grid is
 // turned by `twist` radians per unit length so that its edges are NOT along the principal directions.

@@ -61,7 +61,7 @@ void expectClosedManifold(const Figures& f) {
 }
 
 TEST(QuadRemesh, sphereIsQuadDominantWatertightAndClose) {
-    const TriMesh sphere = icosphere(50.0, 5); // 20480 triangles
+    const TriMesh sphere = icosphereMesh(50.0, 5); // 20480 triangles
     const Figures f = remesh(sphere, 2000, "sphere");
     EXPECT_GE(f.quads.quadFraction(), 0.90);
     EXPECT_NEAR(double(f.quads.faces.size()), 2000.0, 400.0);
@@ -86,7 +86,7 @@ double axisAlignedFraction(const QuadMesh& q) {
 // 600 faces: h = 10 mm divides the 100 mm side. 500 faces: h = 10.95 mm does not (9.1 cells per side);
 // the lattice, held on the sharp edges and corners, settles on whole cells (measured: 9 x 9 per side).
 TEST(QuadRemesh, cubeQuadsFollowTheEdges) {
-    const TriMesh cube = gridCube(100.0, 20); // 4800 triangles
+    const TriMesh cube = subdividedCube(100.0, 20); // 4800 triangles
     for (size_t target : {600, 500}) {
         const Figures f = remesh(cube, target, target == 600 ? "cube 600" : "cube 500");
         EXPECT_GE(f.quads.quadFraction(), 0.95);
@@ -206,16 +206,16 @@ TEST(QuadRemesh, rejectsBadInput) {
     QuadRemeshSettings s;
     s.targetFaces = 100;
     EXPECT_FALSE(quadRemesh(TriMesh{}, s).ok());
-    TriMesh m = icosphere(10.0, 1);
+    TriMesh m = icosphereMesh(10.0, 1);
     m.faces[3][1] = 999;
     auto r = quadRemesh(m, s);
     ASSERT_FALSE(r.ok());
     EXPECT_NE(r.message().find("out of range"), std::string::npos);
-    m = icosphere(10.0, 1);
+    m = icosphereMesh(10.0, 1);
     m.positions[2].y = std::nan("");
     EXPECT_FALSE(quadRemesh(m, s).ok());
     s.targetFaces = 2;
-    EXPECT_FALSE(quadRemesh(icosphere(10.0, 1), s).ok());
+    EXPECT_FALSE(quadRemesh(icosphereMesh(10.0, 1), s).ok());
 }
 
 } // namespace
