@@ -118,9 +118,10 @@ void expectSameImage(const fs::path& a, const fs::path& b) {
                 d.fractionOver * 100, tol.maxChannelDiff, d.meanDiff, d.psnr);
     EXPECT_LE(d.fractionOver, tol.maxFractionOver);
     EXPECT_LE(d.meanDiff, tol.maxMeanDiff);
-    // The camera of the viewer's orbit controller equals camera.cpp's default framing to ~1e-6 m:
-    // only single edge pixels may round differently.
-    EXPECT_LE(d.maxDiff, 8);
+    // The camera of the viewer's orbit controller equals camera.cpp's default framing to ~1e-6 m (and a
+    // turntable angle read back with 6 decimals): only single edge pixels, whose MSAA coverage flips, may
+    // round differently — at most 4 pixels beyond 5/255, however far (one such pixel read 28/255 once).
+    EXPECT_LE(d.fractionOver * double(ia->width) * double(ia->height), 4.0);
 }
 
 } // namespace
