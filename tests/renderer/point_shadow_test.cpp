@@ -1,6 +1,7 @@
 // Point lights outside the scene's bounding sphere cast a shadow through a perspective map over the
 // cone that holds the sphere (renderer/shadow_caster.h).
 #include "golden.h"
+#include "floor_shadow.h"
 #include "render_fixture.h"
 #include "scenes.h"
 
@@ -40,16 +41,6 @@ asset::Scene pointScene(float cd, float heightMm, float occluderX = 0.0f) {
     return s;
 }
 
-RenderSettings topView() {
-    RenderSettings r;
-    r.width = r.height = 200; // 1 px per mm, x from -100 to 100, y from 100 (top) to -100
-    r.camera.kind = CameraSpec::Kind::Gltf;
-    r.environment.kind = EnvironmentSpec::Kind::None;
-    return r;
-}
-
-int u8(const ImageData& img, int x, int y) { return img.bytes[(size_t(y) * img.width + x) * img.channels + 1]; }
-
 } // namespace
 
 TEST_F(PointShadow, pointLightOutsideTheBoundsCastsTheOccludersShadow) {
@@ -57,25 +48,13 @@ TEST_F(PointShadow, pointLightOutsideTheBoundsCastsTheOccludersShadow) {
     // light 500 mm up is outside it. The occluder's span x in [-20, 20] mm projects from (100, 0, 500)
     // onto the floor as 100 + (x - 100) * 500 / 400: [-50, 0]. Lit floor: I cos(theta) / d^2.
     const float cd = 0.5f;
-    const ImageData img = render(pointScene(cd, 500.0f), topView());
+    const ImageData img = render(pointScene(cd, 500.0f), test::floorTopView());
     ASSERT_FALSE(img.empty());
-    auto litFloor = [&](float xMm, float yMm) {
-        const glm::vec3 p(xMm * 1e-3f, yMm * 1e-3f, 0.0f), light(0.1f, 0.0f, 0.5f);
-        const glm::vec3 d = light - p;
-        const double E = cd * (d.z / glm::length(d)) / glm::dot(d, d);
-        return int(std::lround(colour::srgbEncode(std::clamp(0.5 * E / 3.14159265, 0.0, 1.0)) * 255.0));
-    };
-    const int shadowed = u8(img, 100 - 35, 100), lit = u8(img, 100 + 70, 100), litFar = u8(img, 100 - 70, 100);
-    std::printf("floor at x = -35 mm (shadow) %d, x = +70 mm %d (analytic %d), x = -70 mm %d (analytic %d)\n", shadowed, lit,
-                litFloor(70, 0), litFar, litFloor(-70, 0));
-    EXPECT_LE(shadowed, 2) << "inside the shadow";
-    EXPECT_NEAR(lit, litFloor(70, 0), 1);
-    EXPECT_NEAR(litFar, litFloor(-70, 0), 1) << "lit floor beyond the shadow";
-    EXPECT_NEAR(u8(img, 100 - 35, 100 - 40), litFloor(-35, 40), 1) << "beside the shadow";
+    test::expectOccluderShadow(img, cd);
 }
 
 TEST_F(PointShadow, pointShadowMatchesGolden) {
-    RenderSettings r = topView();
+    RenderSettings r = test::floorTopView();
     r.width = r.height = 160;
     r.environment.kind = EnvironmentSpec::Kind::Uniform;
     r.environment.radiance = glm::vec3(0.02f);

@@ -1,5 +1,6 @@
 // Spot lights cast soft shadows through a perspective shadow map (renderer/shadow_caster.h).
 #include "golden.h"
+#include "floor_shadow.h"
 #include "render_fixture.h"
 #include "scenes.h"
 
@@ -40,16 +41,6 @@ asset::Scene spotScene(float cd, float heightMm = 500.0f, float innerDeg = 30.0f
     return s;
 }
 
-RenderSettings topView() {
-    RenderSettings r;
-    r.width = r.height = 200; // 1 px per mm, x from -100 to 100, y from 100 (top) to -100
-    r.camera.kind = CameraSpec::Kind::Gltf;
-    r.environment.kind = EnvironmentSpec::Kind::None;
-    return r;
-}
-
-int u8(const ImageData& img, int x, int y) { return img.bytes[(size_t(y) * img.width + x) * img.channels + 1]; }
-
 } // namespace
 
 TEST_F(SpotShadow, spotLightCastsTheOccludersPerspectiveShadow) {
@@ -57,25 +48,13 @@ TEST_F(SpotShadow, spotLightCastsTheOccludersPerspectiveShadow) {
     // the floor as 100 + (x - 100) * 500 / 400: [-50, 0]. Beyond the occluder's own edge, x in
     // [-50, -20] is shadowed floor; the floor outside is lit by I cos(theta) / d^2 (inverse square).
     const float cd = 0.5f;
-    const ImageData img = render(spotScene(cd), topView());
+    const ImageData img = render(spotScene(cd), test::floorTopView());
     ASSERT_FALSE(img.empty());
-    auto litFloor = [&](float xMm, float yMm) {
-        const glm::vec3 p(xMm * 1e-3f, yMm * 1e-3f, 0.0f), light(0.1f, 0.0f, 0.5f);
-        const glm::vec3 d = light - p;
-        const double E = cd * (d.z / glm::length(d)) / glm::dot(d, d);
-        return int(std::lround(colour::srgbEncode(std::clamp(0.5 * E / 3.14159265, 0.0, 1.0)) * 255.0));
-    };
-    const int shadowed = u8(img, 100 - 35, 100), lit = u8(img, 100 + 70, 100), litFar = u8(img, 100 - 70, 100);
-    std::printf("floor at x = -35 mm (shadow) %d, x = +70 mm %d (analytic %d), x = -70 mm %d (analytic %d)\n", shadowed, lit,
-                litFloor(70, 0), litFar, litFloor(-70, 0));
-    EXPECT_LE(shadowed, 2) << "inside the shadow";
-    EXPECT_NEAR(lit, litFloor(70, 0), 1);
-    EXPECT_NEAR(litFar, litFloor(-70, 0), 1) << "lit floor beyond the shadow";
-    EXPECT_NEAR(u8(img, 100 - 35, 100 - 40), litFloor(-35, 40), 1) << "beside the shadow";
+    test::expectOccluderShadow(img, cd);
 }
 
 TEST_F(SpotShadow, spotShadowMatchesGolden) {
-    RenderSettings r = topView();
+    RenderSettings r = test::floorTopView();
     r.width = r.height = 160;
     r.environment.kind = EnvironmentSpec::Kind::Uniform;
     r.environment.radiance = glm::vec3(0.02f);
