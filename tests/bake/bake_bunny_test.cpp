@@ -1,8 +1,7 @@
 // The baker on a real scan, end to end with the other stages: the Stanford bunny (npm stl-models, 69k
 // triangles) decimated to 7k (pipeline/derive), parameterised (pipeline/uv) and baked at 1024^2. It checks
 // the figures a real model must meet (almost no misses, every map defined) and leaves the maps for looking
-// at. Disabled by default (the atlas is another stage's work in progress and the run takes ~30 s on two
-// shared cores): --gtest_also_run_disabled_tests --gtest_filter=*bunny*
+// at (about 15 s).
 #include "testsupport.h"
 #include "vitrine/mesh_readers.h"
 #include "vitrine/pipeline/bake/bake.h"
@@ -16,7 +15,7 @@
 using namespace vitrine;
 using namespace vitrine::pipeline;
 
-TEST(BakeBunny, DISABLED_decimatedAtlasedBunnyBakesWithUnderOnePercentMisses) {
+TEST(BakeBunny, decimatedAtlasedBunnyBakesWithUnderOnePercentMisses) {
     auto scene = readStl(vitrine::test::sourceDir() / "tests/node_modules/stl-models/objects/bunny.bin.stl");
     ASSERT_TRUE(scene.ok()) << scene.message();
     auto master = master::meshFromScene(*scene);

@@ -135,9 +135,9 @@ TEST(BakeSphere, seamedSphereBakesWithoutMissesAndMatchesDisplacement) {
     checkSphere(*maps, s.size);
 }
 
-// The figure in docs/bake.md: a 140k-triangle master onto a 7k-triangle derived model at 1024^2 with the
-// default settings. Slow on a shared machine; run with --gtest_also_run_disabled_tests.
-TEST(BakeSphere, DISABLED_timing140kTo7kAt1024) {
+// A 140k-triangle master onto a 7k-triangle derived model at 1024^2 with the default settings: the same
+// checks at full size. It prints the time docs/bake.md quotes (printed, never asserted).
+TEST(BakeSphere, largeMasterAt1024MeetsTheSphereChecks) {
     const auto master = bumpySphere(187, 374);
     const auto derived = latLongSphere(kDerivedLat, kDerivedLon);
     std::printf("master %zu triangles, derived %zu triangles\n", master.faces.size(),
