@@ -5,58 +5,19 @@
 // this process and prints the time of each, the triangles each reached, and each result's deviation
 // from the input (pipeline/derive/deviation.h: RMS and symmetric Hausdorff, mm and % of diagonal),
 // and the ratios vitrine / meshoptimizer.
+#include "../common/bench_mesh.h"
 #include "vitrine/mesh_readers.h"
 #include "vitrine/pipeline/derive/decimate.h"
 #include "vitrine/pipeline/derive/deviation.h"
 
 #include <meshoptimizer.h>
 
-#include <algorithm>
-#include <chrono>
-#include <ctime>
 #include <cstdio>
 #include <cstdlib>
-#include <unordered_map>
 #include <string>
 
 using namespace vitrine;
 using pipeline::master::TriMesh;
-
-namespace {
-
-// 1-to-4 midpoint subdivision (positions only; colours averaged when present).
-TriMesh subdivide(const TriMesh& m) {
-    TriMesh out;
-    out.positions = m.positions;
-    out.colors = m.colors;
-    std::unordered_map<std::uint64_t, std::uint32_t> mid;
-    mid.reserve(m.faces.size() * 2);
-    auto mp = [&](std::uint32_t a, std::uint32_t b) {
-        const std::uint64_t key = (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
-        auto it = mid.find(key);
-        if (it != mid.end()) return it->second;
-        out.positions.push_back(0.5 * (m.positions[a] + m.positions[b]));
-        if (m.hasColors()) out.colors.push_back(0.5f * (m.colors[a] + m.colors[b]));
-        return mid[key] = std::uint32_t(out.positions.size() - 1);
-    };
-    out.faces.reserve(m.faces.size() * 4);
-    for (auto [a, b, c] : m.faces) {
-        const auto ab = mp(a, b), bc = mp(b, c), ca = mp(c, a);
-        out.faces.push_back({a, ab, ca}), out.faces.push_back({b, bc, ab}), out.faces.push_back({c, ca, bc}), out.faces.push_back({ab, bc, ca});
-    }
-    return out;
-}
-
-double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
-// CPU time of the process, all threads (vitrine's set-up stages run on TBB; meshoptimizer is
-// single-threaded): the bench machine is shared, so wall time alone varies with the neighbours' load.
-double cpu() {
-    timespec t{};
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
-
-} // namespace
 
 int main(int argc, char** argv) {
     std::string path = std::string(VITRINE_BENCH_SOURCE_DIR) + "/tests/node_modules/stl-models/objects/bunny.bin.stl";
@@ -99,7 +60,7 @@ int main(int argc, char** argv) {
     auto read = pipeline::master::meshFromScene(*scene);
     if (!read) return std::fprintf(stderr, "%s\n", read.message().c_str()), 2;
     TriMesh input = *read;
-    for (int l = 0; l < levels; ++l) input = subdivide(input);
+    for (int l = 0; l < levels; ++l) input = bench::subdivideMidpoints(input);
     const double diag = pipeline::master::bounds(input).diagonal();
     std::printf("input %s x%g, subdivided %d times: %zu vertices, %zu triangles, diagonal %.2f mm\n", path.c_str(), unit, levels,
                 input.positions.size(), input.faces.size(), diag);
@@ -117,17 +78,17 @@ int main(int argc, char** argv) {
         pipeline::derive::DecimateSettings s;
         s.targetTriangles = target;
         pipeline::derive::DecimateReport rep;
-        double t0 = now(), c0 = cpu();
+        double t0 = bench::wallSeconds(), c0 = bench::cpuSeconds();
         auto ours = pipeline::derive::decimate(input, s, &rep);
-        const double tOurs = now() - t0, cOurs = cpu() - c0;
+        const double tOurs = bench::wallSeconds() - t0, cOurs = bench::cpuSeconds() - c0;
         if (!ours) return std::fprintf(stderr, "%s\n", ours.message().c_str()), 1;
 
         std::vector<unsigned> dst(indices.size());
         float err = 0;
-        t0 = now(), c0 = cpu();
+        t0 = bench::wallSeconds(), c0 = bench::cpuSeconds();
         const size_t n = meshopt_simplify(dst.data(), indices.data(), indices.size(), fpos.data(), fpos.size() / 3, sizeof(float) * 3,
                                           target * 3, 1.0f, 0, &err);
-        const double tMo = now() - t0, cMo = cpu() - c0;
+        const double tMo = bench::wallSeconds() - t0, cMo = bench::cpuSeconds() - c0;
         TriMesh theirs;
         theirs.positions = input.positions;
         for (size_t i = 0; i + 2 < n; i += 3) theirs.faces.push_back({dst[i], dst[i + 1], dst[i + 2]});

@@ -7,20 +7,19 @@
 // Peer: Instant Meshes (Jakob et al. 2015) is not packaged in Debian, so it cannot run in this process;
 // its published figures for this kind of run (9.6 s on 2 threads, max deviation 0.48 % of the
 // diagonal) are printed next to ours with the ratios. They come from a different machine and input.
+#include "../common/bench_mesh.h"
 #include "vitrine/mesh_readers.h"
 #include "vitrine/pipeline/derive/deviation.h"
 #include "vitrine/pipeline/quad/quad_remesh.h"
 
 #include <tbb/global_control.h>
 
-#include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 #include <set>
 #include <string>
-#include <unordered_map>
 
 using namespace vitrine;
 using pipeline::master::TriMesh;
@@ -29,33 +28,6 @@ namespace {
 
 constexpr double kImSeconds = 9.6;          // Instant Meshes, published: 1.1M -> 21k, 2 threads
 constexpr double kImMaxDeviationPct = 0.48; // ... max deviation, % of the bounding-box diagonal
-
-TriMesh subdivide(const TriMesh& m) {
-    TriMesh out;
-    out.positions = m.positions;
-    std::unordered_map<std::uint64_t, std::uint32_t> mid;
-    mid.reserve(m.faces.size() * 2);
-    auto mp = [&](std::uint32_t a, std::uint32_t b) {
-        const std::uint64_t key = (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
-        auto [it, fresh] = mid.try_emplace(key, std::uint32_t(out.positions.size()));
-        if (fresh) out.positions.push_back(0.5 * (m.positions[a] + m.positions[b]));
-        return it->second;
-    };
-    out.faces.reserve(m.faces.size() * 4);
-    for (auto [a, b, c] : m.faces) {
-        const auto ab = mp(a, b), bc = mp(b, c), ca = mp(c, a);
-        out.faces.push_back({a, ab, ca}), out.faces.push_back({b, bc, ab}), out.faces.push_back({c, ca, bc}), out.faces.push_back({ab, bc, ca});
-    }
-    return out;
-}
-
-double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
-// CPU time of the whole process (all threads): the remesher is parallel and the machine is shared.
-double cpu() {
-    timespec t{};
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
 
 } // namespace
 
@@ -96,7 +68,7 @@ int main(int argc, char** argv) {
     auto read = pipeline::master::meshFromScene(*scene);
     if (!read) return std::fprintf(stderr, "%s\n", read.message().c_str()), 2;
     TriMesh input = *read;
-    for (int l = 0; l < levels; ++l) input = subdivide(input);
+    for (int l = 0; l < levels; ++l) input = bench::subdivideMidpoints(input);
     const double diag = pipeline::master::bounds(input).diagonal();
     std::printf("input %s x%g, subdivided %d times: %zu vertices, %zu triangles, diagonal %.2f mm; %d threads\n", path.c_str(), unit, levels,
                 input.positions.size(), input.faces.size(), diag, threads);
@@ -104,9 +76,9 @@ int main(int argc, char** argv) {
     pipeline::quad::QuadRemeshSettings s;
     s.targetFaces = faces;
     pipeline::quad::QuadRemeshReport rep;
-    const double t0 = now(), c0 = cpu();
+    const double t0 = bench::wallSeconds(), c0 = bench::cpuSeconds();
     auto q = pipeline::quad::quadRemesh(input, s, &rep);
-    const double wall = now() - t0, cpuS = cpu() - c0;
+    const double wall = bench::wallSeconds() - t0, cpuS = bench::cpuSeconds() - c0;
     if (!q) return std::fprintf(stderr, "%s\n", q.message().c_str()), 1;
     const TriMesh tris = pipeline::quad::triangulate(*q);
     pipeline::derive::DeviationSettings ds;
