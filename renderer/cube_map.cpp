@@ -12,41 +12,10 @@ namespace vitrine::render {
 vk::Image uploadCubeMap(vk::Context& ctx, const std::vector<std::array<ImageData, 6>>& levels) {
     if (levels.empty()) throw vk::VulkanError(VK_ERROR_INITIALIZATION_FAILED, "cube map without levels");
     const uint32_t side = uint32_t(levels[0][0].width), mips = uint32_t(levels.size());
-    const VkDevice d = ctx.device();
-    vk::Image img;
-    img.format = VK_FORMAT_R16G16B16A16_SFLOAT;
-    img.extent = {side, side};
-    img.mipLevels = mips;
-    VkImageCreateInfo ici{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
-    ici.flags = VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT;
-    ici.imageType = VK_IMAGE_TYPE_2D;
-    ici.format = img.format;
-    ici.extent = {side, side, 1};
-    ici.mipLevels = mips;
-    ici.arrayLayers = 6;
-    ici.samples = VK_SAMPLE_COUNT_1_BIT;
-    ici.tiling = VK_IMAGE_TILING_OPTIMAL;
-    ici.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-    VkImage image;
-    VK_CHECK(vkCreateImage(d, &ici, nullptr, &image));
-    img.image = vk::UniqueImage(d, image);
-    VkMemoryRequirements req;
-    vkGetImageMemoryRequirements(d, image, &req);
-    VkMemoryAllocateInfo mai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-    mai.allocationSize = req.size;
-    mai.memoryTypeIndex = ctx.memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-    VkDeviceMemory mem;
-    VK_CHECK(vkAllocateMemory(d, &mai, nullptr, &mem));
-    img.memory = vk::UniqueMemory(d, mem);
-    VK_CHECK(vkBindImageMemory(d, image, mem, 0));
-    VkImageViewCreateInfo vci{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
-    vci.image = image;
-    vci.viewType = VK_IMAGE_VIEW_TYPE_CUBE;
-    vci.format = img.format;
-    vci.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, mips, 0, 6};
-    VkImageView view;
-    VK_CHECK(vkCreateImageView(d, &vci, nullptr, &view));
-    img.view = vk::UniqueImageView(d, view);
+    vk::Image img = vk::createImage(ctx, side, side, VK_FORMAT_R16G16B16A16_SFLOAT, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                                    mips, VK_IMAGE_ASPECT_COLOR_BIT, VK_SAMPLE_COUNT_1_BIT,
+                                    {6, VK_IMAGE_CREATE_CUBE_COMPATIBLE_BIT, VK_IMAGE_VIEW_TYPE_CUBE});
+    const VkImage image = img.image;
 
     // Half floats, level by level, face by face, into one staging buffer.
     size_t total = 0;
@@ -78,28 +47,11 @@ vk::Image uploadCubeMap(vk::Context& ctx, const std::vector<std::array<ImageData
             copies.push_back(c);
             offset += count * 2;
         }
-    auto barrier = [&](VkCommandBuffer cmd, VkImageLayout from, VkImageLayout to, VkPipelineStageFlags2 srcStage,
-                       VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dstStage, VkAccessFlags2 dstAccess) {
-        VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-        b.srcStageMask = srcStage;
-        b.srcAccessMask = srcAccess;
-        b.dstStageMask = dstStage;
-        b.dstAccessMask = dstAccess;
-        b.oldLayout = from;
-        b.newLayout = to;
-        b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-        b.image = image;
-        b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, mips, 0, 6};
-        VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-        dep.imageMemoryBarrierCount = 1;
-        dep.pImageMemoryBarriers = &b;
-        vkCmdPipelineBarrier2(cmd, &dep);
-    };
     ctx.submitAndWait([&](VkCommandBuffer cmd) {
-        barrier(cmd, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
+        vk::imageBarrier(cmd, image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE,
                 VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
         vkCmdCopyBufferToImage(cmd, staging.buffer, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, uint32_t(copies.size()), copies.data());
-        barrier(cmd, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+        vk::imageBarrier(cmd, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
                 VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
     });
     return img;

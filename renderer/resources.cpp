@@ -57,18 +57,19 @@ uint32_t mipCount(uint32_t w, uint32_t h) {
 }
 
 Image createImage(Context& ctx, uint32_t width, uint32_t height, VkFormat format, VkImageUsageFlags usage,
-                  uint32_t mipLevels, VkImageAspectFlags aspect, VkSampleCountFlagBits samples) {
+                  uint32_t mipLevels, VkImageAspectFlags aspect, VkSampleCountFlagBits samples, const ImageLayers& layers) {
     Image img;
     img.format = format;
     img.extent = {width, height};
     img.mipLevels = mipLevels;
     img.aspect = aspect;
     VkImageCreateInfo ici{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+    ici.flags = layers.flags;
     ici.imageType = VK_IMAGE_TYPE_2D;
     ici.format = format;
     ici.extent = {width, height, 1};
     ici.mipLevels = mipLevels;
-    ici.arrayLayers = 1;
+    ici.arrayLayers = layers.count;
     ici.samples = samples;
     ici.tiling = VK_IMAGE_TILING_OPTIMAL;
     ici.usage = usage;
@@ -82,9 +83,9 @@ Image createImage(Context& ctx, uint32_t width, uint32_t height, VkFormat format
     VK_CHECK(vkBindImageMemory(ctx.device(), image, img.memory, 0));
     VkImageViewCreateInfo vci{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     vci.image = image;
-    vci.viewType = VK_IMAGE_VIEW_TYPE_2D;
+    vci.viewType = layers.viewType;
     vci.format = format;
-    vci.subresourceRange = {aspect, 0, mipLevels, 0, 1};
+    vci.subresourceRange = {aspect, 0, mipLevels, 0, layers.count};
     VkImageView view;
     VK_CHECK(vkCreateImageView(ctx.device(), &vci, nullptr, &view));
     img.view = UniqueImageView(ctx.device(), view);
@@ -104,7 +105,7 @@ void imageBarrier(VkCommandBuffer cmd, VkImage image, VkImageLayout oldLayout, V
     b.srcQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
     b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
     b.image = image;
-    b.subresourceRange = {aspect, baseMip, mipLevels, 0, 1};
+    b.subresourceRange = {aspect, baseMip, mipLevels, 0, VK_REMAINING_ARRAY_LAYERS};
     VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
     dep.imageMemoryBarrierCount = 1;
     dep.pImageMemoryBarriers = &b;

@@ -128,63 +128,21 @@ ShadowArray createShadowArray(vk::Context& ctx, VkFormat format) {
     const VkDevice d = ctx.device();
     const uint32_t side = uint32_t(gpu::kShadowMapSize), count = uint32_t(gpu::kMaxShadowLayers);
     ShadowArray out;
-    vk::Image& img = out.array;
-    img.format = format;
-    img.extent = {side, side};
-    img.aspect = VK_IMAGE_ASPECT_DEPTH_BIT;
-    VkImageCreateInfo ici{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
-    ici.imageType = VK_IMAGE_TYPE_2D;
-    ici.format = format;
-    ici.extent = {side, side, 1};
-    ici.mipLevels = 1;
-    ici.arrayLayers = count;
-    ici.samples = VK_SAMPLE_COUNT_1_BIT;
-    ici.tiling = VK_IMAGE_TILING_OPTIMAL;
-    ici.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
-    VkImage image;
-    VK_CHECK(vkCreateImage(d, &ici, nullptr, &image));
-    img.image = vk::UniqueImage(d, image);
-    VkMemoryRequirements req;
-    vkGetImageMemoryRequirements(d, image, &req);
-    VkMemoryAllocateInfo mai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-    mai.allocationSize = req.size;
-    mai.memoryTypeIndex = ctx.memoryType(req.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-    VkDeviceMemory mem;
-    VK_CHECK(vkAllocateMemory(d, &mai, nullptr, &mem));
-    img.memory = vk::UniqueMemory(d, mem);
-    VK_CHECK(vkBindImageMemory(d, image, mem, 0));
-    auto makeView = [&](VkImageViewType type, uint32_t base, uint32_t layers) {
+    out.array = vk::createImage(ctx, side, side, format, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT, 1,
+                                VK_IMAGE_ASPECT_DEPTH_BIT, VK_SAMPLE_COUNT_1_BIT, {count, 0, VK_IMAGE_VIEW_TYPE_2D_ARRAY});
+    const VkImage image = out.array.image;
+    // One 2D view per layer, for rendering into it (the array view above is what the shader samples).
+    for (uint32_t k = 0; k < count; ++k) {
         VkImageViewCreateInfo vci{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
         vci.image = image;
-        vci.viewType = type;
+        vci.viewType = VK_IMAGE_VIEW_TYPE_2D;
         vci.format = format;
-        vci.subresourceRange = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, base, layers};
+        vci.subresourceRange = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, k, 1};
         VkImageView view;
         VK_CHECK(vkCreateImageView(d, &vci, nullptr, &view));
-        return vk::UniqueImageView(d, view);
-    };
-    img.view = makeView(VK_IMAGE_VIEW_TYPE_2D_ARRAY, 0, count);
-    for (uint32_t k = 0; k < count; ++k) out.layers.push_back(makeView(VK_IMAGE_VIEW_TYPE_2D, k, 1));
+        out.layers.emplace_back(d, view);
+    }
     return out;
-}
-
-void shadowArrayBarrier(VkCommandBuffer cmd, VkImage image, VkImageLayout oldLayout, VkImageLayout newLayout,
-                        VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dstStage,
-                        VkAccessFlags2 dstAccess) {
-    VkImageMemoryBarrier2 b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER_2};
-    b.srcStageMask = srcStage;
-    b.srcAccessMask = srcAccess;
-    b.dstStageMask = dstStage;
-    b.dstAccessMask = dstAccess;
-    b.oldLayout = oldLayout;
-    b.newLayout = newLayout;
-    b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-    b.image = image;
-    b.subresourceRange = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, VK_REMAINING_ARRAY_LAYERS};
-    VkDependencyInfo dep{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
-    dep.imageMemoryBarrierCount = 1;
-    dep.pImageMemoryBarriers = &b;
-    vkCmdPipelineBarrier2(cmd, &dep);
 }
 
 } // namespace vitrine::render

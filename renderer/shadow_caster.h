@@ -39,9 +39,5 @@ struct ShadowArray {
 };
 ShadowArray createShadowArray(vk::Context& ctx, VkFormat format);
 
-// Layout transition of all layers of the array (the depth aspect).
-void shadowArrayBarrier(VkCommandBuffer cmd, VkImage image, VkImageLayout oldLayout, VkImageLayout newLayout,
-                        VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dstStage,
-                        VkAccessFlags2 dstAccess);
 
 } // namespace vitrine::render

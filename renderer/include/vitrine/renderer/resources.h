@@ -31,15 +31,26 @@ struct Image {
 };
 
 uint32_t mipCount(uint32_t width, uint32_t height);
+
+// Array layers of an image (cube maps, shadow-map arrays): how many, the image's create flags (e.g.
+// CUBE_COMPATIBLE) and the type of the view over all of them.
+struct ImageLayers {
+    uint32_t count = 1;
+    VkImageCreateFlags flags = 0;
+    VkImageViewType viewType = VK_IMAGE_VIEW_TYPE_2D;
+};
+
+// A device-local 2D image, its memory and one view over every mip level and layer.
 Image createImage(Context& ctx, uint32_t width, uint32_t height, VkFormat format, VkImageUsageFlags usage,
                   uint32_t mipLevels = 1, VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT,
-                  VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT);
+                  VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT, const ImageLayers& layers = {});
 
 // Uploads level 0 from tightly packed `pixels`, then fills the other levels with linear blits (a box-like
 // filter; for sRGB formats the blit filters in linear light, Vulkan spec §20.5 "Image Copies with
 // Scaling"). Leaves the image in SHADER_READ_ONLY_OPTIMAL.
 void uploadImage(Context& ctx, Image& image, const void* pixels, size_t bytes);
 
+// A layout transition of the given mip levels, over every array layer.
 void imageBarrier(VkCommandBuffer cmd, VkImage image, VkImageLayout oldLayout, VkImageLayout newLayout,
                   VkPipelineStageFlags2 srcStage, VkAccessFlags2 srcAccess, VkPipelineStageFlags2 dstStage,
                   VkAccessFlags2 dstAccess, VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT,
