@@ -79,18 +79,8 @@ Footprint footprint(const Chart& c, const Edges& boundary, int r, double s, int 
         const double x0 = std::min(a.x, b.x) - eps, x1 = std::max(a.x, b.x) + eps;
         for (int col = std::max(0, int(std::floor(x0 / ct))); col <= std::min(w - 1, int(std::floor(x1 / ct))); ++col) {
             const double sa = col * ct - eps, sb = (col + 1) * ct + eps;
-            // Clip segment ab to the slab sa <= x <= sb.
-            double t0 = 0, t1 = 1;
-            const double dx = b.x - a.x;
-            if (std::abs(dx) < 1e-300) {
-                if (a.x < sa || a.x > sb) continue;
-            } else {
-                double ta = (sa - a.x) / dx, tb = (sb - a.x) / dx;
-                if (ta > tb) std::swap(ta, tb);
-                t0 = std::max(t0, ta), t1 = std::min(t1, tb);
-                if (t0 > t1) continue;
-            }
-            const double ya = a.y + (b.y - a.y) * t0, yb = a.y + (b.y - a.y) * t1;
+            double ya, yb;
+            if (!clipToSlab(a, b, sa, sb, ya, yb)) continue;
             bot[col] = std::min(bot[col], int(std::floor((std::min(ya, yb) - eps) / ct)));
             top[col] = std::max(top[col], int(std::floor((std::max(ya, yb) + eps) / ct)));
         }

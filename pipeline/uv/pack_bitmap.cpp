@@ -46,18 +46,8 @@ Mask makeMask(const Chart& c, int r, double s, const PackGrid& g) {
             const double sa = col * ct - eps, sb = (col + 1) * ct + eps;
             double ymin = 1e300, ymax = -1e300;
             for (int e = 0; e < 3; ++e) {
-                const glm::dvec2 a = v[e], b = v[(e + 1) % 3];
-                double t0 = 0, t1 = 1;
-                const double dx = b.x - a.x;
-                if (std::abs(dx) < 1e-300) {
-                    if (a.x < sa || a.x > sb) continue;
-                } else {
-                    double ta = (sa - a.x) / dx, tb = (sb - a.x) / dx;
-                    if (ta > tb) std::swap(ta, tb);
-                    t0 = std::max(t0, ta), t1 = std::min(t1, tb);
-                    if (t0 > t1) continue;
-                }
-                const double ya = a.y + (b.y - a.y) * t0, yb = a.y + (b.y - a.y) * t1;
+                double ya, yb;
+                if (!clipToSlab(v[e], v[(e + 1) % 3], sa, sb, ya, yb)) continue;
                 ymin = std::min({ymin, ya, yb}), ymax = std::max({ymax, ya, yb});
             }
             if (ymin > ymax) continue;

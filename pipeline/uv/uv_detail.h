@@ -3,7 +3,10 @@
 // harden.cpp, metrics.cpp and atlas.cpp. Not a public interface.
 #include "vitrine/pipeline/uv/atlas.h"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
+#include <utility>
 #include <cstdint>
 #include <vector>
 
@@ -91,6 +94,23 @@ struct Packed {
 };
 void orientToMinimalBox(Chart& chart); // rotates uv to its minimal-area bounding box, min corner at 0
 Packed packToSize(const std::vector<Chart>& charts, int size, int paddingPx, bool refine = true);
+
+// The part of segment ab inside the vertical slab sa <= x <= sb, as the y values at its two ends (ya, yb).
+// False when the segment misses the slab. Used by both packers' column profiles.
+inline bool clipToSlab(const glm::dvec2& a, const glm::dvec2& b, double sa, double sb, double& ya, double& yb) {
+    double t0 = 0, t1 = 1;
+    const double dx = b.x - a.x;
+    if (std::abs(dx) < 1e-300) {
+        if (a.x < sa || a.x > sb) return false;
+    } else {
+        double ta = (sa - a.x) / dx, tb = (sb - a.x) / dx;
+        if (ta > tb) std::swap(ta, tb);
+        t0 = std::max(t0, ta), t1 = std::min(t1, tb);
+        if (t0 > t1) return false;
+    }
+    ya = a.y + (b.y - a.y) * t0, yb = a.y + (b.y - a.y) * t1;
+    return true;
+}
 
 inline glm::dvec2 rotate90(const glm::dvec2& p, int r) {
     switch (r & 3) {
