@@ -26,6 +26,8 @@ a "derived" section in DIR/report.json (kept otherwise as it was) or, without on
   --method decimate|quad  quad: quad-dominant remeshing (Instant Field-Aligned Meshes, Jakob et al.
                         2015); N counts faces; also writes DIR/derived/NAME.obj with the quads
   --feature-angle DEG   dihedral angle of sharp edges (default 60)
+  --curvature-weight W  quad only: extra pull of the orientation field towards principal curvature,
+                        0 to 2 (default 0: the extrinsic smoothing alone follows curvature; docs/quad.md)
   --samples N           deviation samples per surface (default 200000)
   --range MM            deviation colour map range (default 2 sigma of each level)
   --units mm|cm|m|in    unit of a PLY/OBJ/STL master (default mm)
@@ -34,7 +36,7 @@ Exit codes: 0 written, 1 written but a budget could not be reached, 2 bad argume
 )";
 
 int run(std::span<const std::string> args) {
-    const std::vector<OptionSpec> spec{{"--out"}, {"--lod"}, {"--method"}, {"--feature-angle"}, {"--samples"}, {"--range"}, {"--units"}};
+    const std::vector<OptionSpec> spec{{"--out"}, {"--lod"}, {"--method"}, {"--feature-angle"}, {"--curvature-weight"}, {"--samples"}, {"--range"}, {"--units"}};
     auto parsed = parseArgs(args, spec);
     auto fail = [](const std::string& m) {
         std::fprintf(stderr, "vitrine derive: %s\n", m.c_str());
@@ -61,6 +63,13 @@ int run(std::span<const std::string> args) {
         if (!(*v > 0 && *v < 180)) return fail("--feature-angle must be in (0, 180) degrees");
         s.decimate.featureAngleDeg = *v;
         s.quad.featureAngleDeg = *v;
+    }
+    if (auto a = parsed->get("--curvature-weight")) {
+        auto v = parseNumber(*a, "--curvature-weight");
+        if (!v) return fail(v.message());
+        if (!(*v >= 0 && *v <= 2)) return fail("--curvature-weight must be in [0, 2]");
+        if (s.method != pipeline::derive::Method::Quad) return fail("--curvature-weight applies to --method quad only");
+        s.quad.curvatureWeight = *v;
     }
     if (auto n = parsed->get("--samples")) {
         auto v = parseInt(*n, "--samples");

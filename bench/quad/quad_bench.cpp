@@ -1,4 +1,4 @@
-// quad_bench [MESH] [--units U] [--faces N] [--samples N] [--subdivide L]
+// quad_bench [MESH] [--units U] [--faces N] [--samples N] [--subdivide L] [--threads T] [--curvature W]
 // Input: as bench/decimate: the Stanford bunny from tests/node_modules (metres -> mm), subdivided 1-to-4
 // at edge midpoints twice (69,451 -> 1,111,216 triangles; the same surface, denser). It runs
 // pipeline/quad's quadRemesh() to N faces (default 21,000) and prints the wall and process CPU time,
@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
     double unit = 1000.0; // the bunny file is in metres
     size_t faces = 21000, samples = 200000;
     int levels = 2, threads = 2;
+    double curvature = pipeline::quad::QuadRemeshSettings{}.curvatureWeight;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         auto next = [&]() -> std::string {
@@ -52,12 +53,14 @@ int main(int argc, char** argv) {
             samples = std::stoul(next());
         } else if (a == "--subdivide") {
             levels = std::stoi(next());
+        } else if (a == "--curvature") {
+            curvature = std::stod(next());
         } else if (a == "--threads") {
             threads = std::stoi(next());
         } else if (!a.empty() && a[0] != '-') {
             path = a;
         } else {
-            return std::fprintf(stderr, "usage: quad_bench [MESH] [--units U] [--faces N] [--samples N] [--subdivide L] [--threads T]\n"), 2;
+            return std::fprintf(stderr, "usage: quad_bench [MESH] [--units U] [--faces N] [--samples N] [--subdivide L] [--threads T] [--curvature W]\n"), 2;
         }
     }
     tbb::global_control threadLimit(tbb::global_control::max_allowed_parallelism, size_t(std::max(1, threads)));
@@ -75,6 +78,7 @@ int main(int argc, char** argv) {
 
     pipeline::quad::QuadRemeshSettings s;
     s.targetFaces = faces;
+    s.curvatureWeight = curvature;
     pipeline::quad::QuadRemeshReport rep;
     const double t0 = bench::wallSeconds(), c0 = bench::cpuSeconds();
     auto q = pipeline::quad::quadRemesh(input, s, &rep);

@@ -118,7 +118,8 @@ std::string derivedReportJson(const DeriveResult& r, const DeriveSettings& s) {
     json lods = json::array();
     if (s.method == Method::Quad)
         j["settings"]["quad"] = {{"feature_angle_deg", s.quad.featureAngleDeg}, {"orientation_iterations", s.quad.orientationIterations},
-                                 {"position_iterations", s.quad.positionIterations}, {"max_hole_edges", s.quad.maxHoleEdges}};
+                                 {"position_iterations", s.quad.positionIterations}, {"fine_iterations", s.quad.fineIterations},
+                                 {"curvature_weight", s.quad.curvatureWeight}, {"max_hole_edges", s.quad.maxHoleEdges}};
     for (const LodResult& l : r.lods) {
         const DecimateReport& d = l.decimate;
         json lod = {{"name", l.spec.name},

@@ -5,6 +5,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace vitrine::pipeline::quad::detail {
@@ -57,7 +58,17 @@ glm::dvec3 constrainAndRound(const Level& l, std::uint32_t i, glm::dvec3 o, doub
 
 } // namespace
 
-void solveOrientation(std::vector<Level>& levels, int iterations) {
+double meanSpacing(const Level& l) {
+    double a = 0;
+    for (double x : l.area) a += x;
+    return l.size() ? std::sqrt(a / (0.8660254037844386 * double(l.size()))) : 0.0;
+}
+
+int sweepsFor(const Level& l, double h, int iterations, int fineIterations) {
+    return 3.0 * meanSpacing(l) < h ? std::min(iterations, fineIterations) : iterations;
+}
+
+void solveOrientation(std::vector<Level>& levels, double h, int iterations, int fineIterations) {
     for (size_t li = levels.size(); li-- > 0;) {
         Level& l = levels[li];
         l.q.resize(l.size());
@@ -69,7 +80,7 @@ void solveOrientation(std::vector<Level>& levels, int iterations) {
         });
         // Small coarse levels (up to 100k vertices) are cheap: sweep them 4x longer, which removes
         // spurious singularity pairs (on the test torus: 91.5 % quads instead of 89.8 %).
-        const int sweeps = li > 0 && l.size() <= 100000 ? 4 * iterations : iterations;
+        const int sweeps = li > 0 && l.size() <= 20000 ? 4 * iterations : sweepsFor(l, h, iterations, fineIterations);
         sweep(l, sweeps, [&](std::uint32_t i) {
             if (hasDirection(l, i)) return;
             const glm::dvec3 ni = l.n[i];
@@ -108,7 +119,7 @@ void solveOrientation(std::vector<Level>& levels, int iterations) {
     }
 }
 
-void solvePosition(std::vector<Level>& levels, double h, int iterations) {
+void solvePosition(std::vector<Level>& levels, double h, int iterations, int fineIterations) {
     for (size_t li = levels.size(); li-- > 0;) {
         Level& l = levels[li];
         l.o.resize(l.size());
@@ -119,7 +130,7 @@ void solvePosition(std::vector<Level>& levels, double h, int iterations) {
             o -= l.n[i] * glm::dot(l.n[i], o - l.p[i]);
             l.o[i] = constrainAndRound(l, i, o, h);
         });
-        sweep(l, iterations, [&](std::uint32_t i) {
+        sweep(l, sweepsFor(l, h, iterations, fineIterations), [&](std::uint32_t i) {
             if (l.kind[i] == Constraint::Point) return;
             const glm::dvec3 &pi = l.p[i], &ni = l.n[i], &qi = l.q[i];
             glm::dvec3 sum = l.o[i];

@@ -35,8 +35,13 @@ void colour(Level& l) {
     for (std::uint32_t i = 0; i < n; ++i) l.phases[c[i]].push_back(i);
 }
 
-// One coarsening step: pairs of neighbours with similar normals and similar dual areas are merged,
-// best pairs first (IM15 §5: the score favours flat, balanced merges); the rest are carried over.
+// One coarsening step: pairs of neighbours are merged, best pairs first, the rest carried over.
+// The score is IM15 §5's: normal agreement times the ratio of the larger to the smaller dual area, so
+// a vertex carried over unpaired (half the area of its neighbours) pairs first on the next level.
+// Preferring balanced pairs instead (the ratio inverted) leaves the carried-over vertices unpaired
+// again and again: on the 1.1M-triangle bench bunny the levels then shrank by only 12 % at 37k
+// vertices, their mean degree fell from 6 to 3.6 and the hierarchy stopped at 8 levels; with this
+// order each level halves, the degree stays near 6 and it reaches 56 vertices in 16 levels.
 Level coarsen(Level& f) {
     const size_t n = f.size();
     struct Cand {
@@ -50,7 +55,7 @@ Level coarsen(Level& f) {
             const std::uint32_t j = f.adj[k];
             if (j <= i) continue;
             const double a = std::min(f.area[i], f.area[j]), b = std::max(f.area[i], f.area[j]);
-            cand.push_back({float(glm::dot(f.n[i], f.n[j]) * (b > 0 ? a / b : 1.0)), i, j});
+            cand.push_back({float(glm::dot(f.n[i], f.n[j]) * (a > 0 ? b / a : 1.0)), i, j});
         }
     tbb::parallel_sort(cand.begin(), cand.end(), [](const Cand& x, const Cand& y) {
         return x.score != y.score ? x.score > y.score : (x.i != y.i ? x.i < y.i : x.j < y.j);

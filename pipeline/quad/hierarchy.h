@@ -35,11 +35,20 @@ struct Level {
 // cPoint, cDir), then coarsens until at most `minVertices` vertices are left (or 30 levels).
 void buildHierarchy(std::vector<Level>& levels, size_t minVertices = 64);
 
-// Orientation field, coarse to fine, `iterations` sweeps per level; q of every level is set on return
+// The mean edge length of a level, estimated from its area and vertex count (a regular triangulation
+// with N vertices has about 2N equilateral triangles: A = 2N (sqrt(3)/4) e^2).
+double meanSpacing(const Level& l);
+
+// Sweeps for a level: `iterations`, or `fineIterations` on levels whose spacing is under h / 3. Such
+// levels are finer than the lattice needs: the field prolonged from the coarser level is already
+// smooth at the scale of h, and a few sweeps remove what the prolongation left (docs/quad.md).
+int sweepsFor(const Level& l, double h, int iterations, int fineIterations);
+
+// Orientation field, coarse to fine (sweepsFor per level); q of every level is set on return
 // (coarse levels hold the restriction of the fine solution).
-void solveOrientation(std::vector<Level>& levels, int iterations);
+void solveOrientation(std::vector<Level>& levels, double h, int iterations, int fineIterations);
 
 // Position field for lattice spacing h (mm), coarse to fine; o of every level is set on return.
-void solvePosition(std::vector<Level>& levels, double h, int iterations);
+void solvePosition(std::vector<Level>& levels, double h, int iterations, int fineIterations);
 
 } // namespace vitrine::pipeline::quad::detail

@@ -8,10 +8,12 @@
 
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
+#include <tbb/task_group.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <queue>
 #include <string>
 #include <unordered_map>
@@ -409,6 +411,11 @@ Result<QuadMesh> quadRemesh(const TriMesh& input, const QuadRemeshSettings& s, Q
     if (!(area > 0)) return makeError("quad remesh: the input has zero area");
     double h = s.targetEdgeLength > 0 ? s.targetEdgeLength : std::sqrt(area / double(s.targetFaces));
 
+    // The projection's search tree is built alongside the fields (a serial build: it takes a core
+    // the hierarchy's serial parts leave idle; 0.65 s of the 1.1M-triangle bench).
+    std::optional<master::AabbTree> treeSlot;
+    tbb::task_group treeTask;
+    treeTask.run([&] { treeSlot.emplace(input); });
     QuadRemeshReport rep;
     rep.inputVertices = input.positions.size(), rep.inputTriangles = input.faces.size();
     // Density (IM15 §6): uniform 1-to-4 subdivision while the mean edge is longer than h / 2, then the
@@ -430,15 +437,16 @@ Result<QuadMesh> quadRemesh(const TriMesh& input, const QuadRemeshSettings& s, Q
     rep.hierarchySeconds = seconds(t);
     if (progress) progress("quad", 0.1);
     t = std::chrono::steady_clock::now();
-    detail::solveOrientation(levels, s.orientationIterations);
+    detail::solveOrientation(levels, h, s.orientationIterations, s.fineIterations);
     rep.orientationSeconds = seconds(t);
     if (progress) progress("quad", 0.3);
 
-    const master::AabbTree tree(input);
+    treeTask.wait();
+    const master::AabbTree& tree = *treeSlot;
     QuadMesh out;
     for (int pass = 0; pass < 2; ++pass) {
         t = std::chrono::steady_clock::now();
-        detail::solvePosition(levels, h, s.positionIterations);
+        detail::solvePosition(levels, h, s.positionIterations, s.fineIterations);
         rep.positionSeconds += seconds(t);
         if (progress) progress("quad", pass == 0 ? 0.5 : 0.8);
         t = std::chrono::steady_clock::now();

@@ -77,6 +77,20 @@ TEST(QuadCli, quadMethodRejectsMissingMaster) {
     EXPECT_FALSE(std::filesystem::exists(dir / "derived"));
 }
 
+TEST(QuadCli, curvatureWeightIsCheckedAndRecorded) {
+    const auto dir = scratchDir("quad_cli_curvature");
+    ASSERT_TRUE(writePly(dir / "cube.ply", pipeline::master::toPrimitive(subdividedCube(100.0, 10))).ok());
+    const std::string base = vitrineBinary().string() + " derive " + (dir / "cube.ply").string() + " --out " + dir.string();
+    std::string out;
+    EXPECT_EQ(runCommand(base + " --method quad --curvature-weight 3 2>&1", &out), 2);
+    EXPECT_NE(out.find("--curvature-weight must be in [0, 2]"), std::string::npos) << out;
+    EXPECT_EQ(runCommand(base + " --curvature-weight 1 2>&1", &out), 2); // decimation has no orientation field
+    EXPECT_NE(out.find("--method quad only"), std::string::npos) << out;
+    EXPECT_FALSE(std::filesystem::exists(dir / "derived"));
+    ASSERT_EQ(runCommand(base + " --method quad --curvature-weight 1.5 --lod low:150 --samples 2000 2>&1", &out), 0) << out;
+    EXPECT_NE(slurp(dir / "derived/report.json").find("\"curvature_weight\": 1.5"), std::string::npos);
+}
+
 TEST(ObjWriter, quadsRoundTripThroughTheReader) {
     const auto dir = scratchDir("obj_writer");
     // Two quads and a triangle: a 2 x 1 strip plus a roof.

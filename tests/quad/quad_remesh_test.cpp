@@ -126,22 +126,25 @@ double torusPrincipalFraction(const QuadMesh& q) {
     return double(aligned) / double(edges.size());
 }
 
-// No boundary, no sharp edge: by default (principal-curvature term on, weighted by the confidence in
-// the directions) the field follows the principal directions (measured 77.7 % of the edges within 10
-// degrees); with the term off the extrinsic smoothness alone leaves the field free to turn (measured
-// 21.4 %, about chance).
-TEST(QuadRemesh, torusFollowsPrincipalCurvatureByDefault) {
+// No boundary, no sharp edge: the extrinsic smoothness (IM15 §3.1) aligns the field with the
+// principal directions by itself (measured 91.8 % of the edges within 10 degrees; a field free to turn
+// scores about chance, 21 %, which the former hierarchy's poorly smoothed coarse levels gave), and the
+// optional curvature term (weight 2, its cap) keeps it aligned.
+TEST(QuadRemesh, torusFollowsPrincipalCurvature) {
     const TriMesh t = torus(40.0, 15.0, 160, 64);
-    const Figures off = remesh(t, 1500, "torus, curvature off", 0.0);
-    const Figures on = remesh(t, 1500, "torus, default");
-    const double fOff = torusPrincipalFraction(off.quads), fOn = torusPrincipalFraction(on.quads);
-    std::printf("torus: %.1f %% (off) / %.1f %% (default) of edges within 10 deg of a principal direction\n", 100 * fOff, 100 * fOn);
-    EXPECT_GE(fOn, 0.7);
-    EXPECT_GT(fOn, fOff + 0.3);
-    EXPECT_GE(on.quads.quadFraction(), 0.90);
-    expectClosedManifold(on);
-    EXPECT_EQ(euler(on.quads), 0);
-    EXPECT_LT(on.hausdorffPercent, 0.48);
+    const Figures byDefault = remesh(t, 1500, "torus, default");
+    const Figures pulled = remesh(t, 1500, "torus, curvature weight 2", 2.0);
+    const double fDefault = torusPrincipalFraction(byDefault.quads), fPulled = torusPrincipalFraction(pulled.quads);
+    std::printf("torus: %.1f %% (default) / %.1f %% (curvature weight 2) of edges within 10 deg of a principal direction\n", 100 * fDefault,
+                100 * fPulled);
+    for (const Figures* f : {&byDefault, &pulled}) {
+        EXPECT_GE(f->quads.quadFraction(), 0.90);
+        expectClosedManifold(*f);
+        EXPECT_EQ(euler(f->quads), 0);
+        EXPECT_LT(f->hausdorffPercent, 0.48);
+    }
+    EXPECT_GE(fDefault, 0.85);
+    EXPECT_GE(fPulled, 0.85);
 }
 
 TEST(QuadRemesh, bunnyIsQuadDominantAndClose) {
@@ -150,9 +153,9 @@ TEST(QuadRemesh, bunnyIsQuadDominantAndClose) {
     for (auto& p : bunny.positions) p *= 1000.0; // the file is in metres
     const size_t inputHoles = pipeline::master::boundaryLoops(bunny).size();
     const Figures f = remesh(bunny, 21000, "bunny");
-    EXPECT_GE(f.quads.quadFraction(), 0.90);
-    EXPECT_NEAR(double(f.quads.faces.size()), 21000.0, 4200.0);
-    EXPECT_LT(f.cv, 0.2);
+    EXPECT_GE(f.quads.quadFraction(), 0.94); // measured 96.4 %
+    EXPECT_NEAR(double(f.quads.faces.size()), 21000.0, 2100.0); // measured 21,311
+    EXPECT_LT(f.cv, 0.12);                                      // measured 0.074
     EXPECT_EQ(f.topo.nonManifoldEdges, 0u);
     EXPECT_EQ(f.topo.nonManifoldVertices, 0u);
     EXPECT_EQ(f.topo.duplicateFaces, 0u);

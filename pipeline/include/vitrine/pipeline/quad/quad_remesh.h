@@ -3,18 +3,24 @@
 // Panozzo, Sorkine-Hornung 2015; "IM15" below). Written from the paper, no code taken from its
 // implementation.
 //   1. Multi-resolution hierarchy (IM15 §5): the vertex graph of the input is coarsened by pairing
-//      neighbouring vertices (greedy matching by dual area and normal agreement) until a few vertices
+//      neighbouring vertices (greedy matching, IM15's order: normal agreement times the larger / smaller
+//      dual area, so vertices left unpaired on one level pair first on the next) until a few vertices
 //      are left; each coarse vertex carries the area-weighted position and normal of its children.
 //   2. Orientation field (IM15 §3.1, 4-RoSy, extrinsic compatibility "compat_orientation_extrinsic_4"):
 //      Gauss-Seidel smoothing on every level, coarse to fine, on a greedy colouring of the graph so
 //      that each colour is updated in parallel (TBB). Vertices on sharp edges (dihedral angle above
 //      featureAngleDeg) and on the boundary are constrained to the feature's direction, so the field
-//      follows creases and outlines. Elsewhere each vertex's principal curvature direction joins the
+//      follows creases and outlines. Elsewhere the extrinsic smoothness itself aligns the field with
+//      the principal curvature directions (IM15 §3.1: a 4-RoSy frame along the principal directions
+//      turns least between neighbours; measured: 92 % of the test torus's edges within 10 degrees).
+//      Optionally (curvatureWeight > 0) each vertex's principal curvature direction joins the
 //      smoothing as one more neighbour, weighted by the confidence in it: the shape operator (fitted to
 //      the one-ring's normal differences, Rusinkiewicz 2004 §3) averaged over a radius ~h, its
 //      anisotropy |k1 - k2| / (|k1| + |k2| + 0.1/h) (0 on umbilic and flat parts), 0 within 8 h of a
 //      boundary or sharp feature and ramping to full at 12 h (so the two do not fight), times
-//      curvatureWeight, capped at 2.
+//      curvatureWeight, capped at 2. On scans it costs quads (docs/quad.md), so it is off by default.
+//      Levels finer than h / 3 (a dense scan's finest levels) get fineIterations sweeps only: the field
+//      prolonged from the coarser level is already smooth at the scale of the lattice.
 //   3. Position field (IM15 §3.2, 4-PoSy): the same smoothing of per-vertex lattice origins, each
 //      rounded back to the lattice point nearest its vertex (IM15 eq. 8); vertices on features keep
 //      their origin on the feature line (corners on the corner), so creases become lattice lines.
@@ -58,9 +64,10 @@ struct QuadRemeshSettings {
     size_t targetFaces = 0;          // face budget (quads + triangles); sets the edge length h
     double targetEdgeLength = 0;     // mm; > 0 overrides targetFaces
     double featureAngleDeg = 60.0;   // dihedral angle above which an input edge is a sharp feature
-    double curvatureWeight = 2.0;    // pull towards principal curvature: weight = this x confidence x fade (cap 2); 0: off (docs/quad.md)
+    double curvatureWeight = 0.0;    // extra pull towards principal curvature: weight = this x confidence x fade (cap 2); 0: off (docs/quad.md)
     int orientationIterations = 8;   // Gauss-Seidel sweeps per hierarchy level
     int positionIterations = 8;
+    int fineIterations = 2;          // sweeps on levels finer than h / 3 (a dense scan's finest levels)
     double budgetTolerance = 0.1;    // rerun steps 3-4 once with a rescaled h beyond this relative miss
     size_t maxHoleEdges = 64;        // longer cycles of the extracted graph are left open
 };
