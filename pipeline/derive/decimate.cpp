@@ -2,6 +2,7 @@
 #include "vitrine/pipeline/derive/decimate.h"
 
 #include "decimate_heap.h"
+#include "decimate_incidence.h"
 #include "vitrine/colour.h"
 
 #include <algorithm>
@@ -64,22 +65,13 @@ double quality(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
 
 class Decimator {
 public:
-    Decimator(const TriMesh& m, const DecimateSettings& s, DecimateReport& r)
-        : m_s(s), m_r(r), m_pos(m.positions), m_col(m.hasColors() ? m.colors : std::vector<glm::vec4>{}), m_faces(m.faces) {}
+    Decimator(const TriMesh& m, const DecimateSettings& s, DecimateReport& r) : m_s(s), m_r(r) { reorder(m); }
 
     void run() {
         const size_t nv = m_pos.size(), nf = m_faces.size();
         m_alive.assign(nf, 1);
         m_live = nf;
-        {
-            std::vector<std::uint32_t> valence(nv, 0);
-            for (const auto& t : m_faces)
-                for (auto i : t) ++valence[i];
-            m_vf.resize(nv);
-            for (size_t i = 0; i < nv; ++i) m_vf[i].reserve(valence[i]);
-        }
-        for (std::uint32_t f = 0; f < nf; ++f)
-            for (auto i : m_faces[f]) m_vf[i].push_back(f);
+        m_vf.build(m_faces, nv);
         m_q.assign(nv, Quadric{});
         m_boundary.assign(nv, 0);
         m_locked.assign(nv, 0);
@@ -91,7 +83,7 @@ public:
             // Costs in vertex order (cache-friendly); then shuffled (fixed seed: deterministic), since
             // equal costs (flat regions: many exact zeros) pop in pool-slot order and must not sweep
             // the mesh in vertex order.
-            std::vector<std::pair<float, Candidate>> initial(m_edges.size());
+            detail::BigVector<std::pair<float, Candidate>> initial(m_edges.size());
             tbb::parallel_for(tbb::blocked_range<size_t>(0, m_edges.size(), 4096), [&](const tbb::blocked_range<size_t>& range) {
                 for (size_t e = range.begin(); e < range.end(); ++e) {
                     const auto [u, v] = m_edges[e];
@@ -103,7 +95,7 @@ public:
             for (size_t e = initial.size(); e > 1; --e) std::swap(initial[e - 1], initial[rng() % e]);
             m_heap.assign(initial);
         }
-        std::vector<std::array<std::uint32_t, 2>>().swap(m_edges);
+        detail::BigVector<std::array<std::uint32_t, 2>>().swap(m_edges);
         const size_t target = std::max<size_t>(m_s.targetTriangles, 1);
         auto isStale = [&](const Candidate& c) { return m_stamp[c.u] != c.stampU || m_stamp[c.v] != c.stampV; };
         while (m_live > target && !m_heap.empty()) {
@@ -111,7 +103,7 @@ public:
             // them in one pass once they outnumber the live edges (about 1.5 per face).
             if (m_heap.size() > 4 * m_live) m_heap.compact(isStale);
             const Candidate c = m_heap.pop();
-            if (isStale(c) || m_vf[c.u].empty() || m_vf[c.v].empty()) continue;
+            if (isStale(c) || m_vf.empty(c.u) || m_vf.empty(c.v)) continue;
             glm::dvec3 p;
             std::uint32_t u = c.u, v = c.v;
             if (!place(u, v, p)) continue;
@@ -143,12 +135,55 @@ public:
     }
 
 private:
+    // Copies the mesh with its vertices in Morton (Z-curve) order of their position and its faces in
+    // the order of their first vertex there: a collapse's neighbourhood then lies in a few cache lines
+    // and pages instead of all over the arrays (the queue visits the surface in random order).
+    void reorder(const TriMesh& m) {
+        const size_t nv = m.positions.size(), nf = m.faces.size();
+        master::Box box;
+        for (const auto& p : m.positions) box.extend(p);
+        const glm::dvec3 scale = 1048575.0 / glm::max(box.size(), glm::dvec3(1e-300));
+        auto spread = [](std::uint64_t x) { // 20 bits -> every third of 60
+            x &= 0xfffff;
+            x = (x | x << 32) & 0x1f00000000ffffull;
+            x = (x | x << 16) & 0x1f0000ff0000ffull;
+            x = (x | x << 8) & 0x100f00f00f00f00full;
+            x = (x | x << 4) & 0x10c30c30c30c30c3ull;
+            x = (x | x << 2) & 0x1249249249249249ull;
+            return x;
+        };
+        std::vector<std::pair<std::uint64_t, std::uint32_t>> order(nv); // (code, input index)
+        tbb::parallel_for(tbb::blocked_range<size_t>(0, nv, 16384), [&](const tbb::blocked_range<size_t>& range) {
+            for (size_t i = range.begin(); i < range.end(); ++i) {
+                const glm::dvec3 q = (m.positions[i] - box.min) * scale;
+                order[i] = {spread(std::uint64_t(q.x)) | spread(std::uint64_t(q.y)) << 1 | spread(std::uint64_t(q.z)) << 2, std::uint32_t(i)};
+            }
+        });
+        std::sort(order.begin(), order.end());
+        std::vector<std::uint32_t> newIndex(nv);
+        for (std::uint32_t i = 0; i < nv; ++i) newIndex[order[i].second] = i;
+        m_pos.resize(nv);
+        for (size_t i = 0; i < nv; ++i) m_pos[i] = m.positions[order[i].second];
+        if (m.hasColors()) {
+            m_col.resize(nv);
+            for (size_t i = 0; i < nv; ++i) m_col[i] = m.colors[order[i].second];
+        }
+        std::vector<std::pair<std::uint64_t, std::uint32_t>>().swap(order);
+        // Faces: a counting sort by their smallest new vertex index (stable).
+        std::vector<std::uint32_t> start(nv + 1, 0);
+        auto first = [&](const Face& t) { return std::min({newIndex[t[0]], newIndex[t[1]], newIndex[t[2]]}); };
+        for (const auto& t : m.faces) ++start[first(t) + 1];
+        for (size_t i = 0; i < nv; ++i) start[i + 1] += start[i];
+        m_faces.resize(nf);
+        for (const auto& t : m.faces) m_faces[start[first(t)]++] = {newIndex[t[0]], newIndex[t[1]], newIndex[t[2]]};
+    }
+
     // Undirected edges (a < b) with their first two faces and face count, found per vertex from its face
     // list (no hash map): for vertex a, the faces around it name each neighbour b > a once per shared face.
     struct EdgeFaces {
         std::uint32_t a, b, f0, f1, count;
     };
-    std::vector<EdgeFaces> collectEdges() const {
+    detail::BigVector<EdgeFaces> collectEdges() const {
         const size_t nv = m_pos.size();
         std::vector<std::vector<EdgeFaces>> chunks((nv + 8191) / 8192);
         tbb::parallel_for(size_t(0), chunks.size(), [&](size_t c) {
@@ -156,7 +191,7 @@ private:
             auto& out = chunks[c];
             for (size_t a = c * 8192; a < std::min(nv, (c + 1) * 8192); ++a) {
                 around.clear();
-                for (auto f : m_vf[a])
+                for (auto f : m_vf.faces(std::uint32_t(a)))
                     for (auto b : m_faces[f])
                         if (b > a) around.push_back({b, f});
                 std::sort(around.begin(), around.end());
@@ -168,7 +203,7 @@ private:
                 }
             }
         });
-        std::vector<EdgeFaces> edges;
+        detail::BigVector<EdgeFaces> edges;
         size_t total = 0;
         for (const auto& c : chunks) total += c.size();
         edges.reserve(total);
@@ -178,9 +213,9 @@ private:
 
     void buildQuadrics() {
         const size_t nf = m_faces.size(), nv = m_pos.size();
-        std::vector<glm::dvec3>& fn = m_n0;
+        detail::BigVector<glm::dvec3>& fn = m_n0;
         fn.assign(nf, glm::dvec3(0.0));
-        std::vector<double> area(nf, 0.0);
+        detail::BigVector<double> area(nf, 0.0);
         tbb::parallel_for(tbb::blocked_range<size_t>(0, nf, 8192), [&](const tbb::blocked_range<size_t>& range) {
             for (size_t f = range.begin(); f < range.end(); ++f) {
                 const auto& t = m_faces[f];
@@ -193,12 +228,12 @@ private:
         // deterministic, no races.
         tbb::parallel_for(tbb::blocked_range<size_t>(0, nv, 8192), [&](const tbb::blocked_range<size_t>& range) {
             for (size_t i = range.begin(); i < range.end(); ++i)
-                for (auto f : m_vf[i])
+                for (auto f : m_vf.faces(std::uint32_t(i)))
                     if (area[f] > 0) m_q[i] += Quadric::plane(fn[f], -glm::dot(fn[f], m_pos[m_faces[f][0]]), area[f]);
         });
-        std::vector<double>().swap(area);
+        detail::BigVector<double>().swap(area);
         // Edges and their faces (first two; a third makes the edge non-manifold and it is treated as a boundary).
-        const std::vector<EdgeFaces> edges = collectEdges();
+        const detail::BigVector<EdgeFaces> edges = collectEdges();
         std::vector<colour::Vec3> lab;
         if (!m_col.empty()) {
             lab.resize(m_col.size());
@@ -207,7 +242,7 @@ private:
         // Classify every edge in parallel (0 plain, 1 boundary, 2 sharp, 3 seam), then add constraint
         // planes in edge order.
         const double cosFeature = std::cos(m_s.featureAngleDeg * M_PI / 180.0);
-        std::vector<std::uint8_t> kind(edges.size(), 0);
+        detail::BigVector<std::uint8_t> kind(edges.size(), 0);
         tbb::parallel_for(tbb::blocked_range<size_t>(0, edges.size(), 8192), [&](const tbb::blocked_range<size_t>& range) {
             for (size_t k = range.begin(); k < range.end(); ++k) {
                 const EdgeFaces& e = edges[k];
@@ -252,9 +287,9 @@ private:
         const double corner = m_s.featureAngleDeg * M_PI / 180.0;
         tbb::parallel_for(tbb::blocked_range<size_t>(0, m_pos.size(), 8192), [&](const tbb::blocked_range<size_t>& range) {
             for (size_t i = range.begin(); i < range.end(); ++i) {
-                if (m_vf[i].empty()) continue;
+                if (m_vf.empty(std::uint32_t(i))) continue;
                 double angle = 0;
-                for (auto f : m_vf[i]) {
+                for (auto f : m_vf.faces(std::uint32_t(i))) {
                     const auto& t = m_faces[f];
                     const int k = t[0] == i ? 0 : t[1] == i ? 1 : 2;
                     const glm::dvec3 e1 = m_pos[t[(k + 1) % 3]] - m_pos[i], e2 = m_pos[t[(k + 2) % 3]] - m_pos[i];
@@ -318,7 +353,7 @@ private:
     // test and the re-queueing after a collapse then need no sorted neighbour lists.
     std::uint32_t markNeighbours(std::uint32_t u) {
         if (++m_epoch == 0) std::fill(m_mark.begin(), m_mark.end(), 0), m_epoch = 1;
-        for (auto f : m_vf[u])
+        for (auto f : m_vf.faces(u))
             for (auto i : m_faces[f])
                 if (i != u) m_mark[i] = m_epoch;
         return m_epoch;
@@ -328,7 +363,7 @@ private:
         // Faces on the edge and their opposite vertices.
         std::uint32_t opp[2];
         size_t nOpp = 0;
-        for (auto f : m_vf[u])
+        for (auto f : m_vf.faces(u))
             if (has(m_faces[f], v))
                 for (auto i : m_faces[f])
                     if (i != u && i != v) {
@@ -339,17 +374,17 @@ private:
         if (nOpp == 2 && m_boundary[u] && m_boundary[v]) return ++m_r.refusedLink, false; // would pinch the surface
         // Link condition: every common neighbour of u and v is one of the opposite vertices.
         const std::uint32_t epoch = markNeighbours(u);
-        for (auto f : m_vf[v])
+        for (auto f : m_vf.faces(v))
             for (auto i : m_faces[f])
                 if (i != u && i != v && m_mark[i] == epoch && i != opp[0] && (nOpp < 2 || i != opp[1])) return ++m_r.refusedLink, false;
         // No vertex may be left with too few faces (a fin or a dangling triangle).
         for (size_t k = 0; k < nOpp; ++k)
-            if (m_vf[opp[k]].size() <= (m_boundary[opp[k]] ? 1u : 3u)) return ++m_r.refusedLink, false;
-        const size_t remaining = m_vf[u].size() + m_vf[v].size() - 2 * nOpp;
+            if (m_vf.count(opp[k]) <= (m_boundary[opp[k]] ? 1u : 3u)) return ++m_r.refusedLink, false;
+        const size_t remaining = m_vf.count(u) + m_vf.count(v) - 2 * nOpp;
         if (remaining < (m_boundary[u] || m_boundary[v] ? 1u : 3u)) return ++m_r.refusedLink, false;
         // Normals and slivers (GH97 §6 "mesh inversion").
         for (std::uint32_t w : {u, v})
-            for (auto f : m_vf[w]) {
+            for (auto f : m_vf.faces(w)) {
                 const Face& t = m_faces[f];
                 if (has(t, u) && has(t, v)) continue;
                 glm::dvec3 a = m_pos[t[0]], b = m_pos[t[1]], c = m_pos[t[2]];
@@ -379,29 +414,30 @@ private:
         m_q[u] += m_q[v];
         m_boundary[u] |= m_boundary[v];
         m_locked[u] |= m_locked[v];
-        auto erase = [&](std::uint32_t w, std::uint32_t f) {
-            auto& l = m_vf[w];
-            l.erase(std::remove(l.begin(), l.end(), f), l.end());
-        };
-        for (auto f : m_vf[v]) {
+        // u keeps its faces but the edge's, then takes v's others; the edge's faces also leave the
+        // opposite vertices' lists.
+        m_scratch.clear();
+        for (auto f : m_vf.faces(u))
+            if (!has(m_faces[f], v)) m_scratch.push_back(f);
+        for (auto f : m_vf.faces(v)) {
             Face& t = m_faces[f];
             if (has(t, u)) {
                 m_alive[f] = 0;
                 --m_live;
                 for (auto i : t)
-                    if (i != v) erase(i, f);
+                    if (i != u && i != v) m_vf.remove(i, f);
             } else {
                 for (auto& i : t)
                     if (i == v) i = u;
-                m_vf[u].push_back(f);
+                m_scratch.push_back(f);
             }
         }
-        std::vector<std::uint32_t>().swap(m_vf[v]);
+        m_vf.assign(u, m_scratch, v);
         ++m_stamp[u], ++m_stamp[v];
         ++m_r.collapses;
         // Re-queue every edge of u once (a neighbour appears in two faces; the epoch mark dedups).
         if (++m_epoch == 0) std::fill(m_mark.begin(), m_mark.end(), 0), m_epoch = 1;
-        for (auto f : m_vf[u])
+        for (auto f : m_vf.faces(u))
             for (auto w : m_faces[f])
                 if (w != u && m_mark[w] != m_epoch) m_mark[w] = m_epoch, push(u, w);
     }
@@ -409,18 +445,19 @@ private:
     const DecimateSettings& m_s;
     DecimateReport& m_r;
     const double m_cosMax = std::cos(m_s.maxNormalRotationDeg * M_PI / 180.0);
-    std::vector<glm::dvec3> m_pos;
-    std::vector<glm::vec4> m_col;
-    std::vector<Face> m_faces;
-    std::vector<char> m_alive, m_boundary, m_locked;
+    detail::BigVector<glm::dvec3> m_pos;
+    detail::BigVector<glm::vec4> m_col;
+    detail::BigVector<Face> m_faces;
+    detail::BigVector<char> m_alive, m_boundary, m_locked;
     size_t m_live = 0;
-    std::vector<std::vector<std::uint32_t>> m_vf;
-    std::vector<Quadric> m_q;
-    std::vector<glm::dvec3> m_n0; // input face normals
-    std::vector<std::uint32_t> m_stamp;
-    std::vector<std::uint32_t> m_mark; // neighbour marks (see markNeighbours)
+    detail::VertexFaces m_vf;
+    std::vector<std::uint32_t> m_scratch; // u's new face list in collapse()
+    detail::BigVector<Quadric> m_q;
+    detail::BigVector<glm::dvec3> m_n0; // input face normals
+    detail::BigVector<std::uint32_t> m_stamp;
+    detail::BigVector<std::uint32_t> m_mark; // neighbour marks (see markNeighbours)
     std::uint32_t m_epoch = 0;
-    std::vector<std::array<std::uint32_t, 2>> m_edges; // the input's edges, until queued
+    detail::BigVector<std::array<std::uint32_t, 2>> m_edges; // the input's edges, until queued
     CandidateHeap m_heap;
 };
 

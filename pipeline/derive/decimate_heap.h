@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "decimate_memory.h"
+
 namespace vitrine::pipeline::derive::detail {
 
 struct Candidate {
@@ -22,7 +24,7 @@ struct Candidate {
 // Precondition: costs are >= 0 and not NaN (quadric errors are clamped at 0).
 class CandidateHeap {
 public:
-    void assign(const std::vector<std::pair<float, Candidate>>& items) {
+    template <class Items> void assign(const Items& items) {
         m_pool.clear(), m_free.clear(), m_h.clear();
         m_pool.reserve(items.size() * 2), m_h.reserve(items.size() * 2);
         for (const auto& [c, cand] : items) {
@@ -90,9 +92,9 @@ private:
         }
         m_h[i] = k;
     }
-    std::vector<std::uint64_t> m_h;
-    std::vector<Candidate> m_pool;
-    std::vector<std::uint32_t> m_free;
+    BigVector<std::uint64_t> m_h;
+    BigVector<Candidate> m_pool;
+    BigVector<std::uint32_t> m_free;
 };
 
 } // namespace vitrine::pipeline::derive::detail
