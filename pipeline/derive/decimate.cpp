@@ -17,6 +17,16 @@ namespace {
 
 using master::TriMesh;
 using Face = std::array<std::uint32_t, 3>;
+// A face's corners and its unit normal on the input, side by side: the collapse checks read both for
+// every face around the edge, so they share a cache line. The normal is only tested for its sign
+// against a new normal: float is plenty.
+struct FaceRec {
+    Face v;
+    glm::vec3 n0{0.0f};
+    std::uint32_t operator[](int k) const { return v[size_t(k)]; }
+    const std::uint32_t* begin() const { return v.data(); }
+    const std::uint32_t* end() const { return v.data() + 3; }
+};
 using detail::Candidate;
 using detail::CandidateHeap;
 
@@ -121,7 +131,7 @@ public:
             if (!m_alive[f]) continue;
             Face g;
             for (int k = 0; k < 3; ++k) {
-                const auto i = m_faces[f][k];
+                const auto i = m_faces[f].v[size_t(k)];
                 if (remap[i] == UINT32_MAX) {
                     remap[i] = std::uint32_t(out.positions.size());
                     out.positions.push_back(m_pos[i]);
@@ -175,7 +185,7 @@ private:
         for (const auto& t : m.faces) ++start[first(t) + 1];
         for (size_t i = 0; i < nv; ++i) start[i + 1] += start[i];
         m_faces.resize(nf);
-        for (const auto& t : m.faces) m_faces[start[first(t)]++] = {newIndex[t[0]], newIndex[t[1]], newIndex[t[2]]};
+        for (const auto& t : m.faces) m_faces[start[first(t)]++].v = {newIndex[t[0]], newIndex[t[1]], newIndex[t[2]]};
     }
 
     // Undirected edges (a < b) with their first two faces and face count, found per vertex from its face
@@ -213,15 +223,14 @@ private:
 
     void buildQuadrics() {
         const size_t nf = m_faces.size(), nv = m_pos.size();
-        detail::BigVector<glm::dvec3>& fn = m_n0;
-        fn.assign(nf, glm::dvec3(0.0));
+        detail::BigVector<glm::dvec3> fn(nf, glm::dvec3(0.0));
         detail::BigVector<double> area(nf, 0.0);
         tbb::parallel_for(tbb::blocked_range<size_t>(0, nf, 8192), [&](const tbb::blocked_range<size_t>& range) {
             for (size_t f = range.begin(); f < range.end(); ++f) {
                 const auto& t = m_faces[f];
                 const glm::dvec3 n = triNormal(m_pos[t[0]], m_pos[t[1]], m_pos[t[2]]);
                 const double len = glm::length(n);
-                if (len > 0) fn[f] = n / len, area[f] = 0.5 * len;
+                if (len > 0) fn[f] = n / len, area[f] = 0.5 * len, m_faces[f].n0 = glm::vec3(fn[f]);
             }
         });
         // Each vertex sums its faces' area-weighted plane quadrics in its face-list order:
@@ -364,7 +373,7 @@ private:
         std::uint32_t opp[2];
         size_t nOpp = 0;
         for (auto f : m_vf.faces(u))
-            if (has(m_faces[f], v))
+            if (has(m_faces[f].v, v))
                 for (auto i : m_faces[f])
                     if (i != u && i != v) {
                         if (nOpp == 2) return ++m_r.refusedLink, false;
@@ -385,7 +394,7 @@ private:
         // Normals and slivers (GH97 §6 "mesh inversion").
         for (std::uint32_t w : {u, v})
             for (auto f : m_vf.faces(w)) {
-                const Face& t = m_faces[f];
+                const Face& t = m_faces[f].v;
                 if (has(t, u) && has(t, v)) continue;
                 glm::dvec3 a = m_pos[t[0]], b = m_pos[t[1]], c = m_pos[t[2]];
                 const glm::dvec3 n0 = triNormal(a, b, c);
@@ -396,7 +405,7 @@ private:
                 if (l0 > 0 && glm::dot(n0, n1) < m_cosMax * l0 * l1) return ++m_r.refusedFlip, false;
                 // Faces keep their identity through collapses, so a face may also not turn away from
                 // the input's normal where it started: many small rotations can add up to a flip.
-                if (glm::dot(m_n0[f], n1) <= 0) return ++m_r.refusedFlip, false;
+                if (glm::dot(glm::dvec3(m_faces[f].n0), n1) <= 0) return ++m_r.refusedFlip, false;
                 const double q1 = quality(a, b, c);
                 if (q1 < m_s.minTriangleQuality && q1 < quality(m_pos[t[0]], m_pos[t[1]], m_pos[t[2]])) return ++m_r.refusedFlip, false;
             }
@@ -418,9 +427,9 @@ private:
         // opposite vertices' lists.
         m_scratch.clear();
         for (auto f : m_vf.faces(u))
-            if (!has(m_faces[f], v)) m_scratch.push_back(f);
+            if (!has(m_faces[f].v, v)) m_scratch.push_back(f);
         for (auto f : m_vf.faces(v)) {
-            Face& t = m_faces[f];
+            Face& t = m_faces[f].v;
             if (has(t, u)) {
                 m_alive[f] = 0;
                 --m_live;
@@ -437,9 +446,17 @@ private:
         ++m_r.collapses;
         // Re-queue every edge of u once (a neighbour appears in two faces; the epoch mark dedups).
         if (++m_epoch == 0) std::fill(m_mark.begin(), m_mark.end(), 0), m_epoch = 1;
+        // The neighbours are gathered first and their quadrics and positions fetched together: the
+        // cost evaluations then wait for memory once, not once per neighbour.
+        m_scratch.clear();
         for (auto f : m_vf.faces(u))
             for (auto w : m_faces[f])
-                if (w != u && m_mark[w] != m_epoch) m_mark[w] = m_epoch, push(u, w);
+                if (w != u && m_mark[w] != m_epoch) {
+                    m_mark[w] = m_epoch, m_scratch.push_back(w);
+                    const char* q = reinterpret_cast<const char*>(&m_q[w]);
+                    __builtin_prefetch(q), __builtin_prefetch(q + sizeof(Quadric) - 1), __builtin_prefetch(&m_pos[w]);
+                }
+        for (auto w : m_scratch) push(u, w);
     }
 
     const DecimateSettings& m_s;
@@ -447,13 +464,12 @@ private:
     const double m_cosMax = std::cos(m_s.maxNormalRotationDeg * M_PI / 180.0);
     detail::BigVector<glm::dvec3> m_pos;
     detail::BigVector<glm::vec4> m_col;
-    detail::BigVector<Face> m_faces;
+    detail::BigVector<FaceRec> m_faces;
     detail::BigVector<char> m_alive, m_boundary, m_locked;
     size_t m_live = 0;
     detail::VertexFaces m_vf;
     std::vector<std::uint32_t> m_scratch; // u's new face list in collapse()
     detail::BigVector<Quadric> m_q;
-    detail::BigVector<glm::dvec3> m_n0; // input face normals
     detail::BigVector<std::uint32_t> m_stamp;
     detail::BigVector<std::uint32_t> m_mark; // neighbour marks (see markNeighbours)
     std::uint32_t m_epoch = 0;
