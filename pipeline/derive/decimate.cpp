@@ -85,7 +85,6 @@ public:
         m_q.assign(nv, Quadric{});
         m_boundary.assign(nv, 0);
         m_locked.assign(nv, 0);
-        m_stamp.assign(nv, 0);
         m_mark.assign(nv, 0);
         buildQuadrics();
         lockTips();
@@ -107,12 +106,13 @@ public:
         }
         detail::BigVector<std::array<std::uint32_t, 2>>().swap(m_edges);
         const size_t target = std::max<size_t>(m_s.targetTriangles, 1);
-        auto isStale = [&](const Candidate& c) { return m_stamp[c.u] != c.stampU || m_stamp[c.v] != c.stampV; };
+        auto isStale = [&](const Candidate& c) { return m_vf.stamp(c.u) != c.stampU || m_vf.stamp(c.v) != c.stampV; };
         while (m_live > target && !m_heap.empty()) {
             // Most queued candidates go stale (each collapse re-queues the survivor's edges): purge
             // them in one pass once they outnumber the live edges (about 1.5 per face).
             if (m_heap.size() > 4 * m_live) m_heap.compact(isStale);
             const Candidate c = m_heap.pop();
+            m_heap.prefetchTop();
             if (isStale(c) || m_vf.empty(c.u) || m_vf.empty(c.v)) continue;
             glm::dvec3 p;
             std::uint32_t u = c.u, v = c.v;
@@ -353,7 +353,7 @@ private:
     void push(std::uint32_t u, std::uint32_t v) {
         const double c = cost(u, v);
         if (c < 0) return;
-        m_heap.push(float(c), {u, v, m_stamp[u], m_stamp[v]});
+        m_heap.push(float(c), {u, v, m_vf.stamp(u), m_vf.stamp(v)});
     }
 
     static bool has(const Face& f, std::uint32_t i) { return f[0] == i || f[1] == i || f[2] == i; }
@@ -364,7 +364,7 @@ private:
         if (++m_epoch == 0) std::fill(m_mark.begin(), m_mark.end(), 0), m_epoch = 1;
         for (auto f : m_vf.faces(u))
             for (auto i : m_faces[f])
-                if (i != u) m_mark[i] = m_epoch;
+                if (i != u) m_mark[i] = m_epoch, __builtin_prefetch(&m_pos[i]); // for the flip tests
         return m_epoch;
     }
 
@@ -372,6 +372,7 @@ private:
         // Faces on the edge and their opposite vertices.
         std::uint32_t opp[2];
         size_t nOpp = 0;
+        for (auto f : m_vf.faces(v)) __builtin_prefetch(&m_faces[f]); // read below; u's are read now
         for (auto f : m_vf.faces(u))
             if (has(m_faces[f].v, v))
                 for (auto i : m_faces[f])
@@ -386,6 +387,7 @@ private:
         for (auto f : m_vf.faces(v))
             for (auto i : m_faces[f])
                 if (i != u && i != v && m_mark[i] == epoch && i != opp[0] && (nOpp < 2 || i != opp[1])) return ++m_r.refusedLink, false;
+                else __builtin_prefetch(&m_pos[i]);
         // No vertex may be left with too few faces (a fin or a dangling triangle).
         for (size_t k = 0; k < nOpp; ++k)
             if (m_vf.count(opp[k]) <= (m_boundary[opp[k]] ? 1u : 3u)) return ++m_r.refusedLink, false;
@@ -442,7 +444,7 @@ private:
             }
         }
         m_vf.assign(u, m_scratch, v);
-        ++m_stamp[u], ++m_stamp[v];
+        m_vf.bumpStamp(u), m_vf.bumpStamp(v);
         ++m_r.collapses;
         // Re-queue every edge of u once (a neighbour appears in two faces; the epoch mark dedups).
         if (++m_epoch == 0) std::fill(m_mark.begin(), m_mark.end(), 0), m_epoch = 1;
@@ -470,7 +472,6 @@ private:
     detail::VertexFaces m_vf;
     std::vector<std::uint32_t> m_scratch; // u's new face list in collapse()
     detail::BigVector<Quadric> m_q;
-    detail::BigVector<std::uint32_t> m_stamp;
     detail::BigVector<std::uint32_t> m_mark; // neighbour marks (see markNeighbours)
     std::uint32_t m_epoch = 0;
     detail::BigVector<std::array<std::uint32_t, 2>> m_edges; // the input's edges, until queued

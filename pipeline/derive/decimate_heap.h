@@ -62,6 +62,10 @@ public:
         }
         m_h[i] = k;
     }
+    // Starts fetching the candidate that pop() returns next (the queue's order is random in memory).
+    void prefetchTop() const {
+        if (!m_h.empty()) __builtin_prefetch(&m_pool[std::uint32_t(m_h.front())]);
+    }
     Candidate pop() {
         const std::uint32_t slot = std::uint32_t(m_h.front());
         m_h.front() = m_h.back();

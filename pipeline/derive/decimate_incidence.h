@@ -4,10 +4,13 @@
 // `count` entries used. A collapse rewrites the survivor's list: in place when it fits, else in the
 // removed vertex's run when that one is big enough, else in a new run at the pool's end (the old run
 // becomes garbage). When the pool holds more than twice the live entries it is compacted in one pass.
-// Spans returned by faces() stay valid until the next assign().
+// Spans returned by faces() stay valid until the next assign(). Each vertex's collapse stamp (the
+// queue's staleness test, decimate_heap.h) is kept beside its run: the test and the face-list look-up
+// that follows it then read one cache line.
 #include <array>
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "decimate_memory.h"
@@ -34,6 +37,8 @@ public:
     std::span<const std::uint32_t> faces(std::uint32_t v) const { return {m_pool.data() + m_runs[v].begin, m_runs[v].count}; }
     std::uint32_t count(std::uint32_t v) const { return m_runs[v].count; }
     bool empty(std::uint32_t v) const { return m_runs[v].count == 0; }
+    std::uint32_t stamp(std::uint32_t v) const { return m_runs[v].stamp; }
+    void bumpStamp(std::uint32_t v) { ++m_runs[v].stamp; }
     // Removes face f from v's list, keeping the order of the others.
     void remove(std::uint32_t v, std::uint32_t f) {
         Run& r = m_runs[v];
@@ -52,11 +57,11 @@ public:
         m_runs[donor].count = 0;
         if (n > m_runs[u].cap) {
             if (n <= m_runs[donor].cap) {
-                std::swap(m_runs[u], m_runs[donor]);
-                m_runs[donor].count = 0;
+                std::swap(m_runs[u].begin, m_runs[donor].begin);
+                std::swap(m_runs[u].cap, m_runs[donor].cap);
             } else {
                 if (m_pool.size() + n + 4 > 2 * size_t(m_used) + 4096) compact();
-                m_runs[u] = Run{std::uint32_t(m_pool.size()), 0, n + 4};
+                m_runs[u].begin = std::uint32_t(m_pool.size()), m_runs[u].cap = n + 4;
                 m_pool.resize(m_pool.size() + n + 4);
             }
         }
@@ -68,7 +73,7 @@ public:
 
 private:
     struct Run {
-        std::uint32_t begin = 0, count = 0, cap = 0;
+        std::uint32_t begin = 0, count = 0, cap = 0, stamp = 0;
     };
     // Rewrites the pool in vertex order with every run trimmed to its count.
     void compact() {
