@@ -108,8 +108,9 @@ int main(int argc, char** argv) {
                 rep.edgeLength, mean, cv, rep.polygonsSplit, rep.holesLeftOpen, rep.pinchedVertices);
     std::printf("  time: wall %.2f s, process CPU %.2f s (hierarchy %.2f, orientation %.2f, position %.2f, extraction %.2f s; %d pass(es), %zu levels)\n",
                 wall, cpuS, rep.hierarchySeconds, rep.orientationSeconds, rep.positionSeconds, rep.extractionSeconds, rep.passes, rep.levels);
-    std::printf("  deviation: rms %.4f mm (%.4f %%), hausdorff %.4f mm (%.4f %% of diagonal)\n", dev->rms, dev->percentOfDiagonal(dev->rms),
-                dev->hausdorff, dev->percentOfDiagonal(dev->hausdorff));
+    std::printf("  deviation: rms %.4f mm (%.4f %%), hausdorff %.4f mm (%.4f %% of diagonal; remesh -> input %.4f mm, input -> remesh %.4f mm)\n",
+                dev->rms, dev->percentOfDiagonal(dev->rms), dev->hausdorff, dev->percentOfDiagonal(dev->hausdorff), dev->testToReference.maxAbs,
+                dev->referenceToTest.maxAbs);
     std::printf("\nInstant Meshes (published, not run: no Debian package, so no peer in this process): %.1f s on 2 threads, max deviation %.2f %%\n",
                 kImSeconds, kImMaxDeviationPct);
     std::printf("ratios vitrine / Instant Meshes: time %.2f (wall; this machine is shared, see the CPU time), "

@@ -12,10 +12,11 @@
 namespace vitrine::pipeline::quad::detail {
 
 // floor and round by integer conversion: inlined (std::round is a libm call, 12 % of the benchmark's
-// profile). Lattice coordinates are far inside the range of a 64-bit integer.
+// profile) and branch-free (the comparison as a 0/1 number: a branch on the sign of a lattice
+// coordinate is mispredicted half the time). Lattice coordinates are far inside a 64-bit integer.
 inline double fastFloor(double x) {
     const double i = double(static_cast<long long>(x));
-    return i > x ? i - 1.0 : i;
+    return i - double(i > x);
 }
 inline double fastRound(double x) { return fastFloor(x + 0.5); }
 

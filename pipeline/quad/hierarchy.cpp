@@ -63,13 +63,23 @@ Level coarsen(Level& f) {
     f.parent.assign(n, kNone);
     Level c;
     c.children.reserve(n / 2 + 1);
+    std::vector<std::uint8_t> paired(n, 0);
     for (const Cand& e : cand) {
-        if (f.parent[e.i] != kNone || f.parent[e.j] != kNone) continue;
-        f.parent[e.i] = f.parent[e.j] = std::uint32_t(c.children.size());
+        if (paired[e.i] || paired[e.j]) continue;
+        paired[e.i] = paired[e.j] = 1;
         c.children.push_back({e.i, e.j});
     }
     for (std::uint32_t i = 0; i < n; ++i)
-        if (f.parent[i] == kNone) f.parent[i] = std::uint32_t(c.children.size()), c.children.push_back({i, kNone});
+        if (!paired[i]) c.children.push_back({i, kNone});
+    // Coarse vertices in the order of their first child, not of the pairing: neighbours on the fine
+    // level stay near each other in memory on every level (the sweeps read each vertex's neighbours;
+    // in score order they are scattered, and every read misses the cache).
+    tbb::parallel_sort(c.children.begin(), c.children.end(),
+                       [](const auto& x, const auto& y) { return std::min(x[0], x[1]) < std::min(y[0], y[1]); });
+    for (std::uint32_t v = 0; v < c.children.size(); ++v) {
+        f.parent[c.children[v][0]] = v;
+        if (c.children[v][1] != kNone) f.parent[c.children[v][1]] = v;
+    }
     const size_t m = c.children.size();
     c.p.resize(m), c.n.resize(m), c.area.resize(m), c.kind.resize(m), c.cPoint.resize(m), c.cDir.resize(m);
     const bool curvature = !f.kDir.empty();
