@@ -5,6 +5,7 @@
 #include "extract.h"
 #include "hierarchy.h"
 #include "vitrine/pipeline/master/aabb_tree.h"
+#include "vitrine/pipeline/master/morton.h"
 
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
@@ -115,28 +116,11 @@ TriMesh refine(const TriMesh& input, double maxEdge, size_t maxFaces) {
 // every vertex's neighbours; in a scan's own order (or a subdivision's, midpoints appended) they are
 // scattered through memory and each read misses the cache (the hottest instruction of the position
 // sweep on the 1.1M-triangle bench was such a load). Coarse levels keep the order (hierarchy.cpp).
-void mortonOrder(TriMesh& m) {
-    const size_t n = m.positions.size();
-    const master::Box box = master::bounds(m);
-    const glm::dvec3 size = glm::max(box.max - box.min, glm::dvec3(1e-12));
-    auto spread = [](std::uint64_t x) { // 21 bits -> every third bit of 63
-        x &= 0x1fffff;
-        x = (x | x << 32) & 0x1f00000000ffffull;
-        x = (x | x << 16) & 0x1f0000ff0000ffull;
-        x = (x | x << 8) & 0x100f00f00f00f00full;
-        x = (x | x << 4) & 0x10c30c30c30c30c3ull;
-        x = (x | x << 2) & 0x1249249249249249ull;
-        return x;
-    };
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> key(n);
-    tbb::parallel_for(size_t(0), n, [&](size_t i) {
-        const glm::dvec3 u = (m.positions[i] - box.min) / size * 2097151.0;
-        key[i] = {spread(std::uint64_t(u.x)) | spread(std::uint64_t(u.y)) << 1 | spread(std::uint64_t(u.z)) << 2, std::uint32_t(i)};
-    });
-    tbb::parallel_sort(key.begin(), key.end());
-    std::vector<std::uint32_t> newIndex(n);
-    std::vector<glm::dvec3> pos(n);
-    for (size_t k = 0; k < n; ++k) newIndex[key[k].second] = std::uint32_t(k), pos[k] = m.positions[key[k].second];
+void renumberAlongMorton(TriMesh& m) {
+    const std::vector<std::uint32_t> order = master::mortonOrder(m.positions);
+    std::vector<std::uint32_t> newIndex(order.size());
+    std::vector<glm::dvec3> pos(order.size());
+    for (size_t k = 0; k < order.size(); ++k) newIndex[order[k]] = std::uint32_t(k), pos[k] = m.positions[order[k]];
     m.positions.swap(pos);
     for (auto& f : m.faces)
         for (auto& v : f) v = newIndex[v];
@@ -456,7 +440,7 @@ Result<QuadMesh> quadRemesh(const TriMesh& input, const QuadRemeshSettings& s, Q
     for (double edge = master::meanEdgeLength(input); edge > 0.5 * h && work.faces.size() * 4 <= (size_t(1) << 23); edge *= 0.5)
         work = subdivide(work);
     work = refine(work, h, size_t(1) << 23);
-    mortonOrder(work);
+    renumberAlongMorton(work);
     const TriMesh* fine = &work;
     if (progress) progress("quad", 0.02);
     std::vector<Level> levels(1);
