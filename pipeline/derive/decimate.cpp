@@ -195,22 +195,29 @@ private:
     };
     detail::BigVector<EdgeFaces> collectEdges() const {
         const size_t nv = m_pos.size();
-        std::vector<std::vector<EdgeFaces>> chunks((nv + 8191) / 8192);
+        // Big chunks (a few MiB of output each, on huge pages: first touches of fresh 4 KiB pages are
+        // what small ones cost).
+        constexpr size_t kChunk = 131072;
+        std::vector<detail::BigVector<EdgeFaces>> chunks((nv + kChunk - 1) / kChunk);
         tbb::parallel_for(size_t(0), chunks.size(), [&](size_t c) {
-            std::vector<std::array<std::uint32_t, 2>> around; // (b, f)
+            // The neighbours b > a, kept sorted by insertion (a handful per vertex: cheaper than a sort).
+            std::vector<EdgeFaces> around;
             auto& out = chunks[c];
-            for (size_t a = c * 8192; a < std::min(nv, (c + 1) * 8192); ++a) {
+            out.reserve(3 * kChunk + kChunk / 4);
+            for (size_t a = c * kChunk; a < std::min(nv, (c + 1) * kChunk); ++a) {
                 around.clear();
                 for (auto f : m_vf.faces(std::uint32_t(a)))
-                    for (auto b : m_faces[f])
-                        if (b > a) around.push_back({b, f});
-                std::sort(around.begin(), around.end());
-                for (size_t i = 0; i < around.size();) {
-                    size_t j = i;
-                    while (j < around.size() && around[j][0] == around[i][0]) ++j;
-                    out.push_back({std::uint32_t(a), around[i][0], around[i][1], j - i > 1 ? around[i + 1][1] : around[i][1], std::uint32_t(j - i)});
-                    i = j;
-                }
+                    for (auto b : m_faces[f]) {
+                        if (b <= a) continue;
+                        size_t k = 0;
+                        while (k < around.size() && around[k].b < b) ++k;
+                        if (k < around.size() && around[k].b == b) {
+                            if (around[k].count++ == 1) around[k].f1 = f;
+                        } else {
+                            around.insert(around.begin() + std::ptrdiff_t(k), EdgeFaces{std::uint32_t(a), b, f, f, 1});
+                        }
+                    }
+                out.insert(out.end(), around.begin(), around.end());
             }
         });
         detail::BigVector<EdgeFaces> edges;
@@ -295,16 +302,28 @@ private:
         // boundary (turning more than the feature angle) is locked too, so outlines keep their corners.
         const double corner = m_s.featureAngleDeg * M_PI / 180.0;
         tbb::parallel_for(tbb::blocked_range<size_t>(0, m_pos.size(), 8192), [&](const tbb::blocked_range<size_t>& range) {
+            std::vector<double> cosines;
             for (size_t i = range.begin(); i < range.end(); ++i) {
                 if (m_vf.empty(std::uint32_t(i))) continue;
-                double angle = 0;
+                // Locked when the angle sum is below this.
+                const double below = m_boundary[i] ? M_PI - corner : 2 * M_PI - m_s.tipAngleDefect;
+                // The corners' cosines; a lower bound of each angle first, acos(c) >= pi/2 (1 - c) for
+                // c >= 0 (asin is convex there) and >= pi/2 - c below: most vertices are settled by it.
+                cosines.clear();
+                double bound = 0;
                 for (auto f : m_vf.faces(std::uint32_t(i))) {
                     const auto& t = m_faces[f];
                     const int k = t[0] == i ? 0 : t[1] == i ? 1 : 2;
                     const glm::dvec3 e1 = m_pos[t[(k + 1) % 3]] - m_pos[i], e2 = m_pos[t[(k + 2) % 3]] - m_pos[i];
                     const double l = glm::length(e1) * glm::length(e2);
-                    if (l > 0) angle += std::acos(std::clamp(glm::dot(e1, e2) / l, -1.0, 1.0));
+                    if (!(l > 0)) continue;
+                    const double c = std::clamp(glm::dot(e1, e2) / l, -1.0, 1.0);
+                    cosines.push_back(c);
+                    bound += c >= 0 ? M_PI_2 * (1 - c) : M_PI_2 - c;
                 }
+                if (bound >= below * (1 + 1e-12) + 1e-12) continue;
+                double angle = 0;
+                for (const double c : cosines) angle += std::acos(c);
                 if (m_boundary[i] ? M_PI - angle > corner : 2 * M_PI - angle > m_s.tipAngleDefect) m_locked[i] = 1;
             }
         });
@@ -327,7 +346,7 @@ private:
         // numerically meaningless and would stretch the neighbourhood); it minimises the quadric, so
         // the ends and the midpoint need no evaluation then (unless rounding makes one better).
         glm::dvec3 opt;
-        const bool near = q.minimiser(opt) && glm::length(opt - mid) <= glm::length(b - a);
+        const bool near = q.minimiser(opt) && glm::dot(opt - mid, opt - mid) <= glm::dot(b - a, b - a);
         const double optCost = near ? q.eval(opt) : 0.0;
         if (near && optCost <= 0.0) {
             p = opt;
@@ -402,14 +421,18 @@ private:
                 const glm::dvec3 n0 = triNormal(a, b, c);
                 (t[0] == w ? a : t[1] == w ? b : c) = p;
                 const glm::dvec3 n1 = triNormal(a, b, c);
-                const double l0 = glm::length(n0), l1 = glm::length(n1);
-                if (!(l1 > 0)) return ++m_r.refusedFlip, false;
-                if (l0 > 0 && glm::dot(n0, n1) < m_cosMax * l0 * l1) return ++m_r.refusedFlip, false;
+                // Squared lengths: one square root per face, not three.
+                const double l0s = glm::dot(n0, n0), l1s = glm::dot(n1, n1);
+                if (!(l1s > 0)) return ++m_r.refusedFlip, false;
+                if (l0s > 0 && glm::dot(n0, n1) < m_cosMax * std::sqrt(l0s * l1s)) return ++m_r.refusedFlip, false;
                 // Faces keep their identity through collapses, so a face may also not turn away from
                 // the input's normal where it started: many small rotations can add up to a flip.
                 if (glm::dot(glm::dvec3(m_faces[f].n0), n1) <= 0) return ++m_r.refusedFlip, false;
-                const double q1 = quality(a, b, c);
-                if (q1 < m_s.minTriangleQuality && q1 < quality(m_pos[t[0]], m_pos[t[1]], m_pos[t[2]])) return ++m_r.refusedFlip, false;
+                // quality() < minTriangleQuality, i.e. 2 sqrt3 |n1| < min * sum l^2, squared.
+                const double l = glm::dot(b - a, b - a) + glm::dot(c - b, c - b) + glm::dot(a - c, a - c);
+                if (m_minQuality > 0 && 12.0 * l1s < m_minQuality * m_minQuality * l * l &&
+                    quality(a, b, c) < quality(m_pos[t[0]], m_pos[t[1]], m_pos[t[2]]))
+                    return ++m_r.refusedFlip, false;
             }
         return true;
     }
@@ -464,6 +487,7 @@ private:
     const DecimateSettings& m_s;
     DecimateReport& m_r;
     const double m_cosMax = std::cos(m_s.maxNormalRotationDeg * M_PI / 180.0);
+    const double m_minQuality = m_s.minTriangleQuality;
     detail::BigVector<glm::dvec3> m_pos;
     detail::BigVector<glm::vec4> m_col;
     detail::BigVector<FaceRec> m_faces;
