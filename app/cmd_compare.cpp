@@ -22,7 +22,8 @@ symmetric Hausdorff and the % of samples within mean +- 1 sigma, in mm and in % 
 bounding-box diagonal. Meshes: .ply .obj .stl .gltf .glb (glTF in metres, others in --units).
 
   --report FILE.json   write every figure as JSON (atomically)
-  --colormap OUT.glb   write TEST with its per-vertex signed deviation as COLOR_0 (blue - white - red)
+  --colormap OUT.glb   write TEST, subdivided to about REFERENCE's density, with its signed deviation
+                       per vertex as COLOR_0 (blue - white - red)
   --range MM           colour map range (default: --sigma-clamp x sigma)
   --sigma-clamp K      colour map range in standard deviations (default 2)
   --samples N          random samples per surface (default 200000)
@@ -92,8 +93,9 @@ int run(std::span<const std::string> args) {
         if (auto w = writeFileAtomically(std::filesystem::path(*path), std::string_view(pipeline::derive::deviationJson(*r) + "\n")); !w)
             return fail(w.message());
     if (auto path = parsed->get("--colormap")) {
-        const auto coloured = pipeline::derive::deviationColourMesh(meshes[1], *r, range, sigmaClamp);
-        auto scene = asset::sceneFromPrimitive(pipeline::master::toPrimitive(coloured), "deviation", parsed->positional[1]);
+        const auto coloured = pipeline::derive::deviationColourMap(meshes[0], meshes[1], pipeline::derive::deviationColourRange(*r, range, sigmaClamp));
+        if (!coloured) return fail(coloured.message());
+        auto scene = asset::sceneFromPrimitive(pipeline::master::toPrimitive(*coloured), "deviation", parsed->positional[1]);
         if (auto w = writeGlb(*path, scene); !w) return fail(w.message());
         std::printf("colour map %s: COLOR_0, blue -%g mm .. white 0 .. red +%g mm\n", path->c_str(),
                     pipeline::derive::deviationColourRange(*r, range, sigmaClamp), pipeline::derive::deviationColourRange(*r, range, sigmaClamp));

@@ -16,7 +16,8 @@ constexpr std::string_view kUsage = R"(usage: vitrine derive MASTER --out DIR [o
 Derives light models from a master (.glb .gltf .ply .obj .stl) by quadric-error decimation (Garland &
 Heckbert 1997; boundaries, sharp edges and colour seams kept, no flipped faces, no non-manifold
 edges, spine tips locked) and measures each against the master (as `vitrine compare`).
-Writes DIR/derived/NAME.glb and DIR/derived/NAME_deviation.glb (deviation as COLOR_0) per level, and
+Writes DIR/derived/NAME.glb and DIR/derived/NAME_deviation.glb (the same surface subdivided to about
+the master's density, deviation as COLOR_0) per level, and
 a "derived" section in DIR/report.json (kept otherwise as it was) or, without one, DIR/derived/report.json.
 
   --out DIR             output folder (usually the master's)

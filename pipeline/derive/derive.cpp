@@ -97,6 +97,9 @@ Result<DeriveResult> deriveModels(const std::filesystem::path& masterPath, const
         if (!dev) return makeError(masterPath.string() + ": " + dev.message());
         lod.deviation = std::move(*dev);
         lod.colourRangeMm = deviationColourRange(lod.deviation, s.colourRangeMm, s.sigmaClamp);
+        auto map = deviationColourMap(*mesh, lod.mesh, lod.colourRangeMm);
+        if (!map) return makeError(masterPath.string() + ": " + map.message());
+        lod.deviationMap = std::move(*map);
         if (progress) progress("derive " + lod.spec.name, 1.0);
         r.lods.push_back(std::move(lod));
     }
@@ -109,7 +112,8 @@ std::string derivedReportJson(const DeriveResult& r, const DeriveSettings& s) {
     j["method"] = s.method == Method::Decimate ? "decimate" : "quad";
     j["master"] = {{"path", r.masterPath}, {"vertices", r.masterVertices}, {"triangles", r.masterTriangles}};
     j["deviation_colour"] = {{"file_suffix", "_deviation.glb"}, {"attribute", "COLOR_0"}, {"scale", "blue (-range) / white (0) / red (+range)"},
-                             {"range", s.colourRangeMm > 0 ? "fixed" : "sigma_clamp"}, {"sigma_clamp", s.sigmaClamp}};
+                             {"range", s.colourRangeMm > 0 ? "fixed" : "sigma_clamp"}, {"sigma_clamp", s.sigmaClamp},
+                             {"mesh", "the level subdivided 1-to-4 at edge midpoints to about the master's triangle count; each vertex's own signed distance"}};
     j["settings"] = {{"boundary_weight", s.decimate.boundaryWeight}, {"feature_weight", s.decimate.featureWeight},
                      {"feature_angle_deg", s.decimate.featureAngleDeg}, {"seam_weight", s.decimate.seamWeight},
                      {"seam_delta_e00", s.decimate.seamDeltaE}, {"max_normal_rotation_deg", s.decimate.maxNormalRotationDeg},
@@ -125,6 +129,7 @@ std::string derivedReportJson(const DeriveResult& r, const DeriveSettings& s) {
         json lod = {{"name", l.spec.name},
                         {"file", "derived/" + l.spec.name + ".glb"},
                         {"deviation_file", "derived/" + l.spec.name + "_deviation.glb"},
+                        {"deviation_map_triangles", l.deviationMap.faces.size()},
                         {"target_triangles", l.spec.triangles},
                         {"budget_source", l.budgetSource},
                         {"triangles", l.mesh.faces.size()},
@@ -167,8 +172,7 @@ Result<std::filesystem::path> writeDerivedPackage(const std::filesystem::path& d
     };
     for (const LodResult& l : r.lods) {
         if (auto w = write(out / (l.spec.name + ".glb"), l.mesh, l.spec.name); !w) return w.error();
-        const master::TriMesh coloured = deviationColourMesh(l.mesh, l.deviation, l.colourRangeMm);
-        if (auto w = write(out / (l.spec.name + "_deviation.glb"), coloured, l.spec.name + "_deviation"); !w) return w.error();
+        if (auto w = write(out / (l.spec.name + "_deviation.glb"), l.deviationMap, l.spec.name + "_deviation"); !w) return w.error();
         if (!l.quads.faces.empty()) {
             std::vector<std::uint32_t> sizes, indices;
             for (const auto& f : l.quads.faces) {

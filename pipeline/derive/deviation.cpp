@@ -133,13 +133,17 @@ double deviationColourRange(const DeviationReport& report, double rangeMm, doubl
     return r > 0 ? r : 1e-3;
 }
 
-TriMesh deviationColourMesh(const TriMesh& test, const DeviationReport& report, double rangeMm, double sigmaClamp) {
-    TriMesh out = test;
-    const double range = deviationColourRange(report, rangeMm, sigmaClamp);
-    out.colors.resize(out.positions.size());
-    for (size_t i = 0; i < out.positions.size(); ++i)
-        out.colors[i] = deviationColour(i < report.vertexDeviation.size() ? report.vertexDeviation[i] : 0.0, range);
-    return out;
+Result<TriMesh> deviationColourMap(const TriMesh& reference, const TriMesh& test, double rangeMm) {
+    if (auto v = validate(reference, "reference mesh"); !v) return v.error();
+    if (auto v = validate(test, "test mesh"); !v) return v.error();
+    constexpr size_t kMaxTriangles = size_t(4) << 20;
+    TriMesh map = master::subdivideMidpoints(test);
+    while (map.faces.size() * 4 <= std::min(reference.faces.size(), kMaxTriangles)) map = master::subdivideMidpoints(map);
+    const master::AabbTree tree(reference);
+    const std::vector<double> d = signedDistances(map.positions, tree);
+    map.colors.resize(map.positions.size());
+    for (size_t i = 0; i < map.positions.size(); ++i) map.colors[i] = deviationColour(d[i], rangeMm);
+    return map;
 }
 
 std::string deviationJson(const DeviationReport& r, int indent) {

@@ -199,4 +199,27 @@ void compactVertices(TriMesh& mesh) {
     mesh.colors = std::move(col);
 }
 
+TriMesh subdivideMidpoints(const TriMesh& m) {
+    TriMesh out;
+    out.positions = m.positions;
+    out.colors = m.colors;
+    std::unordered_map<std::uint64_t, std::uint32_t> mid;
+    mid.reserve(m.faces.size() * 2);
+    auto mp = [&](std::uint32_t a, std::uint32_t b) {
+        const std::uint64_t key = (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b);
+        auto [it, fresh] = mid.try_emplace(key, std::uint32_t(out.positions.size()));
+        if (fresh) {
+            out.positions.push_back(0.5 * (m.positions[a] + m.positions[b]));
+            if (m.hasColors()) out.colors.push_back(0.5f * (m.colors[a] + m.colors[b]));
+        }
+        return it->second;
+    };
+    out.faces.reserve(m.faces.size() * 4);
+    for (auto [a, b, c] : m.faces) {
+        const auto ab = mp(a, b), bc = mp(b, c), ca = mp(c, a);
+        out.faces.push_back({a, ab, ca}), out.faces.push_back({b, bc, ab}), out.faces.push_back({c, ca, bc}), out.faces.push_back({ab, bc, ca});
+    }
+    return out;
+}
+
 } // namespace vitrine::pipeline::master

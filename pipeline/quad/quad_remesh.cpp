@@ -38,25 +38,6 @@ double seconds(std::chrono::steady_clock::time_point t0) {
 
 std::uint64_t edgeKey(std::uint32_t a, std::uint32_t b) { return (std::uint64_t(std::min(a, b)) << 32) | std::max(a, b); }
 
-// 1-to-4 midpoint subdivision (the same surface, denser).
-TriMesh subdivide(const TriMesh& m) {
-    TriMesh out;
-    out.positions = m.positions;
-    std::unordered_map<std::uint64_t, std::uint32_t> mid;
-    mid.reserve(m.faces.size() * 2);
-    auto mp = [&](std::uint32_t a, std::uint32_t b) {
-        auto [it, fresh] = mid.try_emplace(edgeKey(a, b), std::uint32_t(out.positions.size()));
-        if (fresh) out.positions.push_back(0.5 * (m.positions[a] + m.positions[b]));
-        return it->second;
-    };
-    out.faces.reserve(m.faces.size() * 4);
-    for (auto [a, b, c] : m.faces) {
-        const auto ab = mp(a, b), bc = mp(b, c), ca = mp(c, a);
-        out.faces.push_back({a, ab, ca}), out.faces.push_back({b, bc, ab}), out.faces.push_back({c, ca, bc}), out.faces.push_back({ab, bc, ca});
-    }
-    return out;
-}
-
 // Splits every edge longer than maxEdge at its midpoint (red-green refinement: a face with one,
 // two or three split edges becomes two, three or four triangles; the midpoint is shared by both faces
 // of the edge, so the mesh stays conforming), until none is longer or the face count would pass
@@ -438,7 +419,7 @@ Result<QuadMesh> quadRemesh(const TriMesh& input, const QuadRemeshSettings& s, Q
     TriMesh work = input;
     work.colors.clear();
     for (double edge = master::meanEdgeLength(input); edge > 0.5 * h && work.faces.size() * 4 <= (size_t(1) << 23); edge *= 0.5)
-        work = subdivide(work);
+        work = master::subdivideMidpoints(work);
     work = refine(work, h, size_t(1) << 23);
     renumberAlongMorton(work);
     const TriMesh* fine = &work;

@@ -50,7 +50,9 @@ TEST(DeriveCli, usesMasterRecommendationsAndMergesIntoReport) {
     ASSERT_EQ(rc, 0) << out;
     EXPECT_NEAR(double(triangles(dir / "derived/mid.glb")), 2000.0, 20.0);
     EXPECT_NEAR(double(triangles(dir / "derived/low.glb")), 200.0, 2.0);
-    EXPECT_EQ(triangles(dir / "derived/mid_deviation.glb"), triangles(dir / "derived/mid.glb"));
+    // The deviation maps: subdivided 1-to-4 once, and again while under the master's 5,120 triangles.
+    EXPECT_EQ(triangles(dir / "derived/mid_deviation.glb"), 4 * triangles(dir / "derived/mid.glb"));
+    EXPECT_EQ(triangles(dir / "derived/low_deviation.glb"), 16 * triangles(dir / "derived/low.glb"));
     const std::string report = slurp(dir / "report.json");
     EXPECT_NE(report.find("\"stage\": \"master\""), std::string::npos) << report; // the master's fields stay
     EXPECT_NE(report.find("\"derived\""), std::string::npos);

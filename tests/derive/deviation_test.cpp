@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 namespace vitrine::test {
 namespace {
 
@@ -72,11 +74,32 @@ TEST(DeriveDeviation, colourMapIsDivergingAndClamped) {
     EXPECT_EQ(deviationColour(-5.0, 1.0), glm::vec4(0, 0, 1, 1));
     EXPECT_NEAR(deviationColour(0.5, 1.0).g, 0.5f, 1e-6f);
     const TriMesh ref = icosphereMesh(10.0, 2);
-    auto r = measureDeviation(ref, offsetAlongNormals(ref, 0.1), fast());
+    auto c = pipeline::derive::deviationColourMap(ref, offsetAlongNormals(ref, 0.1), 0.2);
+    ASSERT_TRUE(c.ok()) << c.message();
+    ASSERT_EQ(c->colors.size(), c->positions.size());
+    EXPECT_EQ(c->faces.size(), 4 * ref.faces.size()); // subdivided once (16x would pass the reference's count)
+    for (const auto& col : c->colors) ASSERT_NEAR(col.g, 0.5f, 0.02f); // +0.1 of a 0.2 range: half red
+}
+
+// A coarse sphere whose vertices lie on the fine one (a remesher's output, projected): its own
+// vertices are at distance 0, so a map of them alone would be all white; the map's midpoints show
+// the chords inside the sphere (blue), as deep as the chord's sagitta.
+TEST(DeriveDeviation, colourMapShowsWhatLiesBetweenTheVertices) {
+    const TriMesh fine = icosphereMesh(50.0, 5), coarse = icosphereMesh(50.0, 2); // 20,480 and 320 triangles
+    auto r = measureDeviation(fine, coarse, fast());
     ASSERT_TRUE(r.ok());
-    const TriMesh c = pipeline::derive::deviationColourMesh(offsetAlongNormals(ref, 0.1), *r, 0.2);
-    ASSERT_EQ(c.colors.size(), c.positions.size());
-    for (const auto& col : c.colors) ASSERT_NEAR(col.g, 0.5f, 0.01f); // +0.1 of a 0.2 range: half red
+    for (size_t i = 0; i < coarse.positions.size(); ++i) ASSERT_NEAR(r->vertexDeviation[i], 0.0, 1e-9);
+    const double range = pipeline::derive::deviationColourRange(*r);
+    auto c = pipeline::derive::deviationColourMap(fine, coarse, range);
+    ASSERT_TRUE(c.ok()) << c.message();
+    EXPECT_EQ(c->faces.size(), 64 * coarse.faces.size()); // 20,480, the reference's count: a fourth would pass it
+    size_t blue = 0;
+    for (size_t i = coarse.positions.size(); i < c->positions.size(); ++i) blue += c->colors[i].r < 0.9f && c->colors[i].b == 1.0f;
+    const double fraction = double(blue) / double(c->positions.size() - coarse.positions.size());
+    std::printf("coarse sphere map: %zu triangles, %.1f %% of the new vertices clearly blue (range %.3f mm)\n", c->faces.size(),
+                100 * fraction, range);
+    EXPECT_GT(fraction, 0.9);
+    for (size_t i = 0; i < coarse.positions.size(); ++i) EXPECT_NEAR(c->colors[i].g, 1.0f, 1e-3f); // on the sphere: white
 }
 
 TEST(DeriveDeviation, rejectsEmptyAndNonFiniteMeshes) {

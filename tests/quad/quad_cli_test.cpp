@@ -59,7 +59,8 @@ TEST(QuadCli, deriveWritesQuadObjAndTriangulatedGlb) {
         // Our OBJ reader triangulates: two triangles per quad; the glTF holds the same triangulation.
         EXPECT_EQ(triangles(obj), 2 * sizes[4] + sizes[3]) << name;
         EXPECT_EQ(triangles(glb), 2 * sizes[4] + sizes[3]) << name;
-        EXPECT_EQ(triangles(dir / "derived" / (std::string(name) + "_deviation.glb")), triangles(glb));
+        // The deviation map: the same surface subdivided 1-to-4 (the cube master has 4,800 triangles).
+        EXPECT_GE(triangles(dir / "derived" / (std::string(name) + "_deviation.glb")), 4 * triangles(glb));
     }
     const std::string report = slurp(dir / "derived/report.json");
     for (const char* key : {"\"method\": \"quad\"", "\"quad_fraction\"", "\"quads\"", "\"obj_file\": \"derived/mid.obj\"", "\"hausdorff_mm\""})

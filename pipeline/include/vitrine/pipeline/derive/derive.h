@@ -2,8 +2,9 @@
 // The derived-models stage (DESIGN.md): master -> mid-poly and low-poly LoDs by quadric decimation,
 // each measured against the master (deviation.h). Outputs, in DIR/derived/:
 //   NAME.glb            the LoD (metres, like every glTF; vertex colours kept when the master has them)
-//   NAME_deviation.glb  the same mesh with its per-vertex signed deviation from the master as COLOR_0
-//                       (blue -range .. white 0 .. red +range, linear RGBA), for the viewer
+//   NAME_deviation.glb  the same surface, subdivided to about the master's density, with its signed
+//                       deviation from the master per vertex as COLOR_0 (blue -range .. white 0 ..
+//                       red +range, linear RGBA; deviation.h, deviationColourMap), for the viewer
 // and the report: a "derived" section merged into DIR/report.json when that file exists (the master
 // stage's fields are kept untouched), else DIR/derived/report.json. Every file appears atomically;
 // the report is written last.
@@ -57,6 +58,7 @@ struct LodResult {
     size_t targetFaces = 0;   // Method::Quad: the face budget
     DeviationReport deviation;
     double colourRangeMm = 0;
+    master::TriMesh deviationMap; // deviationColourMap of mesh (NAME_deviation.glb)
 };
 
 struct DeriveResult {

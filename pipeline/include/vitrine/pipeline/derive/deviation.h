@@ -50,12 +50,18 @@ Result<DeviationReport> measureDeviation(const master::TriMesh& reference, const
 // +range -> red, clamped beyond. range <= 0 is treated as 1 mm.
 glm::vec4 deviationColour(double distanceMm, double rangeMm);
 
-// A copy of `test` whose vertex colours are deviationColour(vertexDeviation[i], range). With
-// rangeMm <= 0 the range is k * sigma of the report (k = sigmaClamp), the usual CloudCompare choice.
-master::TriMesh deviationColourMesh(const master::TriMesh& test, const DeviationReport& report, double rangeMm = 0,
-                                    double sigmaClamp = 2.0);
-// The range deviationColourMesh uses for those arguments (mm).
+// The colour range (mm) for a map: rangeMm when > 0, else k * sigma of the report (k = sigmaClamp),
+// the usual CloudCompare choice.
 double deviationColourRange(const DeviationReport& report, double rangeMm = 0, double sigmaClamp = 2.0);
+
+// The deviation colour map of `test`, as a mesh for the viewer and the report's pictures: `test`
+// subdivided 1-to-4 at edge midpoints (flat: the same surface) once, and again while that keeps it
+// under the reference's triangle count (at most 4M triangles), each vertex coloured by its own
+// signed distance to `reference` (deviationColour with rangeMm). Colours at the test's own vertices
+// alone would miss what lies between them: a remesher projects its vertices onto the reference, so
+// its map would be all white, and a decimator's vertices sit outside a convex part whose face
+// interiors lie inside. Errors as measureDeviation.
+Result<master::TriMesh> deviationColourMap(const master::TriMesh& reference, const master::TriMesh& test, double rangeMm);
 
 // JSON object with every figure above (no per-vertex arrays), for report.json and `vitrine compare`.
 std::string deviationJson(const DeviationReport& report, int indent = 2);

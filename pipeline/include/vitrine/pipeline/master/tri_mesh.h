@@ -66,4 +66,8 @@ size_t weldExactDuplicates(TriMesh& mesh);
 // Removes vertices no face uses, renumbering faces (colours follow).
 void compactVertices(TriMesh& mesh);
 
+// 1-to-4 subdivision at edge midpoints: the same (flat-faced) surface, four times denser; colours are
+// averaged. Each face (a, b, c) becomes (a, ab, ca), (b, bc, ab), (c, ca, bc), (ab, bc, ca).
+TriMesh subdivideMidpoints(const TriMesh& mesh);
+
 } // namespace vitrine::pipeline::master
