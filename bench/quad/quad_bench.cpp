@@ -12,6 +12,7 @@
 #include "vitrine/pipeline/derive/deviation.h"
 #include "vitrine/pipeline/quad/quad_remesh.h"
 
+#include <sys/resource.h>
 #include <tbb/global_control.h>
 
 #include <algorithm>
@@ -83,6 +84,9 @@ int main(int argc, char** argv) {
     const double t0 = bench::wallSeconds(), c0 = bench::cpuSeconds();
     auto q = pipeline::quad::quadRemesh(input, s, &rep);
     const double wall = bench::wallSeconds() - t0, cpuS = bench::cpuSeconds() - c0;
+    rusage usage{};
+    getrusage(RUSAGE_SELF, &usage); // the peak so far: reading the input, subdividing it, the remesh
+    const double peakMb = double(usage.ru_maxrss) / 1024.0;
     if (!q) return std::fprintf(stderr, "%s\n", q.message().c_str()), 1;
     const TriMesh tris = pipeline::quad::triangulate(*q);
     pipeline::derive::DeviationSettings ds;
@@ -108,6 +112,7 @@ int main(int argc, char** argv) {
                 rep.edgeLength, mean, cv, rep.polygonsSplit, rep.holesLeftOpen, rep.pinchedVertices);
     std::printf("  time: wall %.2f s, process CPU %.2f s (hierarchy %.2f, orientation %.2f, position %.2f, extraction %.2f s; %d pass(es), %zu levels)\n",
                 wall, cpuS, rep.hierarchySeconds, rep.orientationSeconds, rep.positionSeconds, rep.extractionSeconds, rep.passes, rep.levels);
+    std::printf("  memory: peak resident %.0f MB (the process up to the end of the remesh, input included)\n", peakMb);
     std::printf("  deviation: rms %.4f mm (%.4f %%), hausdorff %.4f mm (%.4f %% of diagonal; remesh -> input %.4f mm, input -> remesh %.4f mm)\n",
                 dev->rms, dev->percentOfDiagonal(dev->rms), dev->hausdorff, dev->percentOfDiagonal(dev->hausdorff), dev->testToReference.maxAbs,
                 dev->referenceToTest.maxAbs);
