@@ -114,6 +114,16 @@ public:
             const Candidate c = m_heap.pop();
             m_heap.prefetchTop();
             if (isStale(c) || m_vf.empty(c.u) || m_vf.empty(c.v)) continue;
+            // The next candidate (fetched meanwhile): start fetching what its checks read first, while
+            // this one is placed, checked and collapsed.
+            if (!m_heap.empty()) {
+                const Candidate& n = m_heap.top();
+                m_vf.prefetch(n.u), m_vf.prefetch(n.v);
+                const char* qu = reinterpret_cast<const char*>(&m_q[n.u]);
+                const char* qv = reinterpret_cast<const char*>(&m_q[n.v]);
+                __builtin_prefetch(qu), __builtin_prefetch(qu + sizeof(Quadric) - 1);
+                __builtin_prefetch(qv), __builtin_prefetch(qv + sizeof(Quadric) - 1);
+            }
             glm::dvec3 p;
             std::uint32_t u = c.u, v = c.v;
             if (!place(u, v, p)) continue;

@@ -62,6 +62,8 @@ public:
         }
         m_h[i] = k;
     }
+    // The candidate that pop() returns next. Precondition: !empty().
+    const Candidate& top() const { return m_pool[std::uint32_t(m_h.front())]; }
     // Starts fetching the candidate that pop() returns next (the queue's order is random in memory).
     void prefetchTop() const {
         if (!m_h.empty()) __builtin_prefetch(&m_pool[std::uint32_t(m_h.front())]);

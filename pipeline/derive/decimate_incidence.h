@@ -35,6 +35,8 @@ public:
         m_used = offset;
     }
     std::span<const std::uint32_t> faces(std::uint32_t v) const { return {m_pool.data() + m_runs[v].begin, m_runs[v].count}; }
+    // Starts fetching v's run (its stamp and where its list lies).
+    void prefetch(std::uint32_t v) const { __builtin_prefetch(&m_runs[v]); }
     std::uint32_t count(std::uint32_t v) const { return m_runs[v].count; }
     bool empty(std::uint32_t v) const { return m_runs[v].count == 0; }
     std::uint32_t stamp(std::uint32_t v) const { return m_runs[v].stamp; }
