@@ -111,6 +111,11 @@ public:
             // Most queued candidates go stale (each collapse re-queues the survivor's edges): purge
             // them in one pass once they outnumber the live edges (about 1.5 per face).
             if (m_heap.size() > 4 * m_live) m_heap.compact(isStale);
+            {
+                // Its run was fetched during the last step (below): start on its face lists.
+                const Candidate& n = m_heap.top();
+                __builtin_prefetch(m_vf.faces(n.u).data()), __builtin_prefetch(m_vf.faces(n.v).data());
+            }
             const Candidate c = m_heap.pop();
             m_heap.prefetchTop();
             if (isStale(c) || m_vf.empty(c.u) || m_vf.empty(c.v)) continue;
@@ -401,7 +406,8 @@ private:
         // Faces on the edge and their opposite vertices.
         std::uint32_t opp[2];
         size_t nOpp = 0;
-        for (auto f : m_vf.faces(v)) __builtin_prefetch(&m_faces[f]); // read below; u's are read now
+        for (std::uint32_t w : {u, v})
+            for (auto f : m_vf.faces(w)) __builtin_prefetch(&m_faces[f]); // all in flight at once
         for (auto f : m_vf.faces(u))
             if (has(m_faces[f].v, v))
                 for (auto i : m_faces[f])
