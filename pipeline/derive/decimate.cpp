@@ -527,6 +527,9 @@ Result<TriMesh> decimate(const TriMesh& input, const DecimateSettings& settings,
     r = DecimateReport{};
     if (input.faces.empty()) return makeError("decimate: the mesh has no triangles");
     if (input.positions.size() >= UINT32_MAX) return makeError("decimate: too many vertices");
+    // Face ids, face-list pool positions (up to twice the 3 corners per face) and queue slots (up to
+    // about 6 per face) are 32-bit.
+    if (input.faces.size() > UINT32_MAX / 8) return makeError("decimate: too many triangles");
     for (const auto& p : input.positions)
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return makeError("decimate: non-finite vertex coordinate");
     for (const auto& f : input.faces)
