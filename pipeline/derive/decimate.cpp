@@ -110,7 +110,7 @@ public:
         while (m_live > target && !m_heap.empty()) {
             // Most queued candidates go stale (each collapse re-queues the survivor's edges): purge
             // them in one pass once they outnumber the live edges (about 1.5 per face).
-            if (m_heap.size() > 4 * m_live) m_heap.compact(isStale);
+            if (m_heap.size() > 4 * m_live) m_heap.compact(isStale, [&](const Candidate& c) { m_vf.prefetch(c.u), m_vf.prefetch(c.v); });
             {
                 // Its run was fetched during the last step (below): start on its face lists.
                 const Candidate& n = m_heap.top();

@@ -37,10 +37,18 @@ public:
     bool empty() const { return m_h.empty(); }
     size_t size() const { return m_h.size(); }
     // Drops every queued candidate for which stale(candidate) holds and re-heapifies (O(n)): cheaper
-    // than popping them one by one through the heap's depth.
-    template <class Stale> void compact(const Stale& stale) {
+    // than popping them one by one through the heap's depth. The keys' candidates lie at random in the
+    // pool, and what stale() reads about them at random too: the pass runs ahead, fetching the
+    // candidate kAhead keys on and calling fetch(candidate) (which may prefetch what stale() will
+    // read) kAhead / 2 keys on.
+    template <class Stale, class Fetch> void compact(const Stale& stale, const Fetch& fetch) {
+        constexpr size_t kAhead = 16;
+        const size_t total = m_h.size();
         size_t n = 0;
-        for (const std::uint64_t k : m_h) {
+        for (size_t i = 0; i < total; ++i) {
+            if (i + kAhead < total) __builtin_prefetch(&m_pool[std::uint32_t(m_h[i + kAhead])]);
+            if (i + kAhead / 2 < total) fetch(m_pool[std::uint32_t(m_h[i + kAhead / 2])]);
+            const std::uint64_t k = m_h[i];
             if (stale(m_pool[std::uint32_t(k)])) m_free.push_back(std::uint32_t(k));
             else m_h[n++] = k;
         }
