@@ -6,6 +6,7 @@
 
 #include "vitrine/pipeline/derive/derive.h"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace vitrine::app {
@@ -23,7 +24,9 @@ a "derived" section in DIR/report.json (kept otherwise as it was) or, without on
   --out DIR             output folder (usually the master's)
   --lod NAME:N,...      levels and triangle budgets (default mid,low: the master report's
                         recommendations, else 10 % and 1 % of the master's triangles); N may be
-                        omitted for mid and low ("mid,low:5000")
+                        omitted for mid, low and quad ("mid,low:5000,quad"); the level named quad
+                        is quad-dominant whatever --method says (default: as many faces as low's
+                        default triangles)
   --method decimate|quad  quad: quad-dominant remeshing (Instant Field-Aligned Meshes, Jakob et al.
                         2015); N counts faces; also writes DIR/derived/NAME.obj with the quads
   --feature-angle DEG   dihedral angle of sharp edges (default 60)
@@ -69,7 +72,9 @@ int run(std::span<const std::string> args) {
         auto v = parseNumber(*a, "--curvature-weight");
         if (!v) return fail(v.message());
         if (!(*v >= 0 && *v <= 2)) return fail("--curvature-weight must be in [0, 2]");
-        if (s.method != pipeline::derive::Method::Quad) return fail("--curvature-weight applies to --method quad only");
+        const bool quadLevel = std::any_of(s.lods.begin(), s.lods.end(), [](const auto& l) { return l.name == pipeline::derive::kQuadLevel; });
+        if (s.method != pipeline::derive::Method::Quad && !quadLevel)
+            return fail("--curvature-weight applies to --method quad (or a level named quad) only");
         s.quad.curvatureWeight = *v;
     }
     if (auto n = parsed->get("--samples")) {

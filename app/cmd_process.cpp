@@ -27,7 +27,8 @@ const std::string kUsage = std::string(R"(usage: vitrine process SCAN --out DIR 
 
 The museum package of one artefact from its scan, with defaults that need no tuning:
   1. master: repair, scale/align, classify, isotropic remesh within a distance bound of the scan;
-  2. derive: mid- and low-poly models by quadric decimation, each measured against the master;
+  2. derive: mid- and low-poly models by quadric decimation and a quad-dominant one (Instant
+     Field-Aligned Meshes; DIR/derived/quad.obj keeps its quads), each measured against the master;
   3. bake: per LoD a UV atlas, hardened normals and baked diffuse, normal, height, gloss and occlusion
      maps with their mip chains (PNG + KTX2), exported as a textured glb;
   4. pictures of every stage from one camera, and the evidence: the low-poly model with maps is
@@ -36,7 +37,8 @@ The museum package of one artefact from its scan, with defaults that need no tun
 Writes DIR/master.{glb,ply}, DIR/derived/*.glb, DIR/textures/*, DIR/pictures/*.png, DIR/report.{json,html}.
 
   --out DIR               the package folder (replaced only when the new package is complete)
-  --lod NAME:N,...        derived levels (default mid,low with the master's recommended budgets)
+  --lod NAME:N,...        derived levels (default mid,low,quad with the master's recommended budgets;
+                          quad: as many faces as low's triangles; see vitrine derive --help)
   --size auto|N           texture side of every LoD's maps (default auto: A_n <= 2^(2n)/100 F_r)
   --picture-size N        pictures' side in pixels (default 768; 0: no pictures and no evidence)
 )") + std::string(masterOptionsHelp()) + R"(
@@ -98,6 +100,7 @@ int run(std::span<const std::string> args) {
     auto masterSettings = parseMasterSettings(a);
     if (!masterSettings) return usage(masterSettings.message());
     pipeline::derive::DeriveSettings deriveSettings;
+    deriveSettings.lods.push_back({pipeline::derive::kQuadLevel, 0, {}}); // mid, low and the quad-dominant level
     if (auto l = a.get("--lod")) {
         auto lods = parseLodList(*l);
         if (!lods) return usage(lods.message());
@@ -148,7 +151,10 @@ int run(std::span<const std::string> args) {
     std::vector<pipeline::report::Picture> pictures;
     PictureCamera camera;
     std::optional<ImageData> masterPicture, lowPlain;
-    const std::string evidenceLod = derived->lods.back().spec.name; // the lightest level
+    // The evidence is shown on the lightest level.
+    const std::string evidenceLod =
+        std::min_element(derived->lods.begin(), derived->lods.end(), [](const auto& x, const auto& y) { return x.mesh.faces.size() < y.mesh.faces.size(); })
+            ->spec.name;
     if (pictureSize > 0) {
         step(3, steps, "pictures of the scan, the master and the derived models");
         asset::Bounds b;

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -62,19 +63,23 @@ Result<DeriveResult> deriveModels(const std::filesystem::path& masterPath, const
     for (size_t i = 0; i < s.lods.size(); ++i) {
         LodResult lod;
         lod.spec = s.lods[i];
+        lod.method = lod.spec.method.value_or(lod.spec.name == kQuadLevel ? Method::Quad : s.method);
+        // The quad level's default budget: twice the low level's (as glTF triangles: two per quad).
+        const std::string budgetOf = lod.spec.name == kQuadLevel ? "low" : lod.spec.name;
+        const size_t factor = lod.spec.name == kQuadLevel ? 2 : 1;
         if (lod.spec.triangles > 0) {
             lod.budgetSource = "explicit";
-        } else if (auto rec = report ? recommendation(*report, lod.spec.name) : std::nullopt) {
-            lod.spec.triangles = *rec, lod.budgetSource = "recommendation";
-        } else if (lod.spec.name == "mid" || lod.spec.name == "low") {
-            lod.spec.triangles = std::max<size_t>(4, r.masterTriangles / (lod.spec.name == "mid" ? 10 : 100));
+        } else if (auto rec = report ? recommendation(*report, budgetOf) : std::nullopt) {
+            lod.spec.triangles = factor * *rec, lod.budgetSource = "recommendation";
+        } else if (budgetOf == "mid" || budgetOf == "low") {
+            lod.spec.triangles = factor * std::max<size_t>(4, r.masterTriangles / (budgetOf == "mid" ? 10 : 100));
             lod.budgetSource = "fraction";
         } else {
             return makeError("derive: level '" + lod.spec.name + "' needs a triangle count (NAME:N)");
         }
         lod.spec.triangles = std::min(lod.spec.triangles, r.masterTriangles);
         if (progress) progress("derive " + lod.spec.name, 0.0);
-        if (s.method == Method::Quad) {
+        if (lod.method == Method::Quad) {
             // An explicit budget counts faces; a default one counts triangles of the glTF (two per quad).
             lod.targetFaces = lod.budgetSource == "explicit" ? lod.spec.triangles : std::max<size_t>(4, lod.spec.triangles / 2);
             quad::QuadRemeshSettings qs = s.quad;
@@ -120,13 +125,14 @@ std::string derivedReportJson(const DeriveResult& r, const DeriveSettings& s) {
                      {"min_triangle_quality", s.decimate.minTriangleQuality}, {"tip_angle_defect_rad", s.decimate.tipAngleDefect},
                      {"deviation_samples_per_surface", s.deviation.samplesPerSurface}, {"deviation_seed", s.deviation.seed}};
     json lods = json::array();
-    if (s.method == Method::Quad)
+    if (std::any_of(r.lods.begin(), r.lods.end(), [](const LodResult& l) { return l.method == Method::Quad; }))
         j["settings"]["quad"] = {{"feature_angle_deg", s.quad.featureAngleDeg}, {"orientation_iterations", s.quad.orientationIterations},
                                  {"position_iterations", s.quad.positionIterations}, {"fine_iterations", s.quad.fineIterations},
                                  {"curvature_weight", s.quad.curvatureWeight}, {"max_hole_edges", s.quad.maxHoleEdges}};
     for (const LodResult& l : r.lods) {
         const DecimateReport& d = l.decimate;
         json lod = {{"name", l.spec.name},
+                        {"method", l.method == Method::Decimate ? "decimate" : "quad"},
                         {"file", "derived/" + l.spec.name + ".glb"},
                         {"deviation_file", "derived/" + l.spec.name + "_deviation.glb"},
                         {"deviation_map_triangles", l.deviationMap.faces.size()},
@@ -137,7 +143,7 @@ std::string derivedReportJson(const DeriveResult& r, const DeriveSettings& s) {
                         {"reached_budget", d.reachedBudget},
                         {"deviation", json::parse(deviationJson(l.deviation))},
                         {"deviation_colour_range_mm", l.colourRangeMm}};
-        if (s.method == Method::Quad) {
+        if (l.method == Method::Quad) {
             const quad::QuadRemeshReport& q = l.quad;
             lod["obj_file"] = "derived/" + l.spec.name + ".obj";
             lod["quad"] = {{"target_faces", l.targetFaces}, {"faces", l.quads.faces.size()}, {"quads", q.quads}, {"triangles", q.triangles},

@@ -114,7 +114,7 @@ struct Features {
 
 // Level 0 from the (possibly subdivided) input: positions, area-weighted normals, dual areas, the
 // vertex graph, and the constraints of sharp and boundary edges (quad_remesh.h, step 2).
-Features buildLevel0(const TriMesh& m, double featureAngleDeg, Level& l) {
+Features buildLevel0(const TriMesh& m, double featureAngleDeg, double minFeatureLength, Level& l) {
     const size_t n = m.positions.size(), nf = m.faces.size();
     l.p = m.positions;
     l.n.assign(n, glm::dvec3(0.0));
@@ -138,7 +138,7 @@ Features buildLevel0(const TriMesh& m, double featureAngleDeg, Level& l) {
         for (int k = 0; k < 3; ++k) ef.push_back({edgeKey(m.faces[f][k], m.faces[f][(k + 1) % 3]), f});
     tbb::parallel_sort(ef.begin(), ef.end());
     const double cosFeature = std::cos(featureAngleDeg * 3.14159265358979323846 / 180.0);
-    std::vector<std::vector<std::uint32_t>> featureNb(n);
+    std::vector<std::vector<std::uint32_t>> featureNb(n), sharpNb(n); // boundary + kept sharp edges; sharp edges
     std::vector<std::uint64_t> edges;
     edges.reserve(ef.size() / 2 + 16);
     Features feat;
@@ -151,8 +151,35 @@ Features buildLevel0(const TriMesh& m, double featureAngleDeg, Level& l) {
         bool feature = false;
         if (e - s == 1) feature = true, feat.boundary[a] = feat.boundary[b] = 1;
         else if (e - s == 2) feature = glm::dot(fn[ef[s].second], fn[ef[s + 1].second]) < cosFeature;
-        if (feature) featureNb[a].push_back(b), featureNb[b].push_back(a);
+        if (feature && e - s == 1) featureNb[a].push_back(b), featureNb[b].push_back(a);
+        else if (feature) sharpNb[a].push_back(b), sharpNb[b].push_back(a);
         s = e;
+    }
+    // Sharp edges count only in connected chains at least minFeatureLength long (default 2 h): a scan's noise,
+    // or a master remesh's odd fold, leaves isolated edges above the feature angle, each of which
+    // would pin a corner of the lattice (the bumpy test sphere: 1,686 corners and 57 % quads at 600
+    // faces; with the short chains dropped 85 %, as without any features). A crease shorter than
+    // the lattice spacing cannot be a lattice line anyway.
+    {
+        std::vector<std::uint32_t> comp(n, kNoVertex), stack;
+        std::vector<double> length;
+        for (std::uint32_t s0 = 0; s0 < n; ++s0) {
+            if (sharpNb[s0].empty() || comp[s0] != kNoVertex) continue;
+            const std::uint32_t c = std::uint32_t(length.size());
+            length.push_back(0);
+            comp[s0] = c, stack.push_back(s0);
+            while (!stack.empty()) {
+                const std::uint32_t v = stack.back();
+                stack.pop_back();
+                for (std::uint32_t w : sharpNb[v]) {
+                    if (v < w) length[c] += glm::length(m.positions[w] - m.positions[v]);
+                    if (comp[w] == kNoVertex) comp[w] = c, stack.push_back(w);
+                }
+            }
+        }
+        for (std::uint32_t v = 0; v < n; ++v)
+            if (!sharpNb[v].empty() && length[comp[v]] >= minFeatureLength)
+                featureNb[v].insert(featureNb[v].end(), sharpNb[v].begin(), sharpNb[v].end());
     }
     // CSR graph.
     l.adjStart.assign(n + 1, 0);
@@ -425,7 +452,7 @@ Result<QuadMesh> quadRemesh(const TriMesh& input, const QuadRemeshSettings& s, Q
     const TriMesh* fine = &work;
     if (progress) progress("quad", 0.02);
     std::vector<Level> levels(1);
-    const Features feat = buildLevel0(*fine, s.featureAngleDeg, levels[0]);
+    const Features feat = buildLevel0(*fine, s.featureAngleDeg, s.minFeatureChain * h, levels[0]);
     rep.featureVertices = feat.feature, rep.cornerVertices = feat.corner, rep.boundaryVertices = feat.boundaryCount;
     principalDirections(levels[0], h, s.curvatureWeight);
     auto t = std::chrono::steady_clock::now();

@@ -121,7 +121,11 @@ void summary(std::string& out, const json& r) {
     if (const json* lods = at(r, {"derived", "lods"}); lods && lods->is_array()) {
         out += "<tr><th>derived</th><th>triangles</th><th>mean</th><th>σ</th><th>RMS</th><th>Hausdorff</th><th>within ±1σ</th></tr>";
         for (const json& l : *lods) {
-            out += "<tr><td>" + get(l, {"name"}) + "</td><td>" + get(l, {"triangles"}) + "</td><td>" +
+            std::string name = get(l, {"name"});
+            if (const json* q = at(l, {"quad", "quad_fraction"}); q && q->is_number()) // a quad-dominant level: its polygons
+                name += "<br><small>" + get(l, {"quad", "quads"}) + " quads + " + get(l, {"quad", "triangles"}) + " triangles (" +
+                        number(100.0 * q->get<double>(), 3) + " % quads), " + get(l, {"obj_file"}) + "</small>";
+            out += "<tr><td>" + name + "</td><td>" + get(l, {"triangles"}) + "</td><td>" +
                    mmAndPercent(l, {"deviation", "mean_mm"}, 0) + "</td><td>" + mmAndPercent(l, {"deviation", "stddev_mm"}, 0) +
                    "</td><td>" + mmAndPercent(l, {"deviation", "rms_mm"}, 0) + "</td><td>" +
                    mmAndPercent(l, {"deviation", "hausdorff_mm"}, d) + "</td><td>" + get(l, {"deviation", "within_one_sigma_percent"}) +

@@ -75,9 +75,10 @@ void writesTheWholePackage(const ProcessRun& run) {
     ASSERT_EQ(run.exitCode, 0) << run.log;
     const fs::path pkg = run.dir / "pkg";
     for (const char* f : {"master.glb", "master.ply", "report.json", "report.html", "derived/mid.glb", "derived/low.glb",
-                          "derived/low_deviation.glb", "pictures/master.png", "pictures/low_nomaps.png", "pictures/low_maps.png"})
+                          "derived/low_deviation.glb", "derived/quad.glb", "derived/quad.obj", "derived/quad_deviation.glb",
+                          "pictures/master.png", "pictures/low_nomaps.png", "pictures/low_maps.png", "pictures/quad_maps.png"})
         EXPECT_TRUE(fs::is_regular_file(pkg / f)) << f;
-    for (const char* lod : {"mid", "low"})
+    for (const char* lod : {"mid", "low", "quad"})
         for (const char* map : {"diffuse", "normal", "height", "gloss", "occlusion", "orm"})
             for (const char* ext : {".png", ".ktx2"})
                 EXPECT_TRUE(fs::is_regular_file(pkg / "textures" / (std::string(lod) + "_" + map + ext))) << lod << map << ext;
@@ -88,7 +89,7 @@ void writesTheWholePackage(const ProcessRun& run) {
 void reportsAtlasBakeAndEvidence(const ProcessRun& run) {
     ASSERT_EQ(run.exitCode, 0) << run.log;
     const json r = readJson(run.dir / "pkg/report.json");
-    ASSERT_TRUE(r.contains("bake") && r["bake"]["lods"].size() == 2) << r.dump(1);
+    ASSERT_TRUE(r.contains("bake") && r["bake"]["lods"].size() == 3) << r.dump(1);
     for (const json& l : r["bake"]["lods"]) {
         const int size = l["atlas"]["texture_size"];
         EXPECT_EQ(size & (size - 1), 0) << size;
@@ -106,12 +107,40 @@ void reportsAtlasBakeAndEvidence(const ProcessRun& run) {
     EXPECT_GT(psnrWith, psnrWithout + 1.0) << run.log;
     EXPECT_LT(deWith, 0.8 * deWithout) << run.log;
     EXPECT_TRUE(r["evidence"]["maps_bring_closer"].get<bool>());
+    EXPECT_EQ(r["evidence"]["lod"], "low"); // the lightest level, not the last one
+}
+
+void writesAQuadDominantLevel(const ProcessRun& run) {
+    ASSERT_EQ(run.exitCode, 0) << run.log;
+    const json r = readJson(run.dir / "pkg/report.json");
+    const json& lods = r["derived"]["lods"];
+    ASSERT_EQ(lods.size(), 3u);
+    EXPECT_EQ(lods[0]["method"], "decimate");
+    EXPECT_EQ(lods[1]["method"], "decimate");
+    const json& q = lods[2];
+    EXPECT_EQ(q["name"], "quad");
+    EXPECT_EQ(q["method"], "quad");
+    EXPECT_EQ(q["obj_file"], "derived/quad.obj");
+    EXPECT_NEAR(q["quad"]["faces"].get<double>(), 600.0, 120.0);
+    EXPECT_GE(q["quad"]["quad_fraction"].get<double>(), 0.8); // measured 85.4 % (600 faces on a bumpy sphere)
+    EXPECT_LT(q["deviation"]["hausdorff_percent_of_diagonal"].get<double>(), 1.0);
+    // The OBJ keeps the quads: as many "f" lines with 4 indices as the report counts.
+    std::ifstream obj(run.dir / "pkg/derived/quad.obj");
+    size_t quads = 0;
+    for (std::string line; std::getline(obj, line);)
+        if (line.rfind("f ", 0) == 0) {
+            std::istringstream fields(line.substr(2));
+            size_t n = 0;
+            for (std::string v; fields >> v;) ++n;
+            quads += n == 4;
+        }
+    EXPECT_EQ(quads, q["quad"]["quads"].get<size_t>());
 }
 
 void texturedModelsPassTheKhronosValidatorAndKtx2FilesOpenInKtxParse(const ProcessRun& run) {
     ASSERT_EQ(run.exitCode, 0) << run.log;
     const fs::path pkg = run.dir / "pkg";
-    for (const char* glb : {"derived/mid.glb", "derived/low.glb", "master.glb"}) {
+    for (const char* glb : {"derived/mid.glb", "derived/low.glb", "derived/quad.glb", "master.glb"}) {
         std::string out;
         EXPECT_EQ(node("tests/master/validate_gltf.js", q(pkg / glb), &out), 0)
             << glb << "\n" << out;
@@ -205,7 +234,7 @@ TEST(Process, coloredBumpySphereEndToEnd) {
     ProcessRun run;
     run.dir = test::scratchDir("process");
     ASSERT_TRUE(writePly(run.dir / "scan.ply", bumpyColouredSphere(5)));
-    run.exitCode = vitrine("process " + q(run.dir / "scan.ply") + " --out " + q(run.dir / "pkg") + " --lod mid:3000,low:600 --picture-size 256", &run.log);
+    run.exitCode = vitrine("process " + q(run.dir / "scan.ply") + " --out " + q(run.dir / "pkg") + " --lod mid:3000,low:600,quad:600 --picture-size 256", &run.log);
     ASSERT_EQ(run.exitCode, 0) << run.log;
     {
         SCOPED_TRACE("writesTheWholePackage");
@@ -214,6 +243,10 @@ TEST(Process, coloredBumpySphereEndToEnd) {
     {
         SCOPED_TRACE("reportsAtlasBakeAndEvidence");
         reportsAtlasBakeAndEvidence(run);
+    }
+    {
+        SCOPED_TRACE("writesAQuadDominantLevel");
+        writesAQuadDominantLevel(run);
     }
     {
         SCOPED_TRACE("texturedModelsPassTheKhronosValidatorAndKtx2FilesOpenInKtxParse");

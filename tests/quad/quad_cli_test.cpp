@@ -86,10 +86,29 @@ TEST(QuadCli, curvatureWeightIsCheckedAndRecorded) {
     EXPECT_EQ(runCommand(base + " --method quad --curvature-weight 3 2>&1", &out), 2);
     EXPECT_NE(out.find("--curvature-weight must be in [0, 2]"), std::string::npos) << out;
     EXPECT_EQ(runCommand(base + " --curvature-weight 1 2>&1", &out), 2); // decimation has no orientation field
-    EXPECT_NE(out.find("--method quad only"), std::string::npos) << out;
+    EXPECT_NE(out.find("applies to --method quad"), std::string::npos) << out;
     EXPECT_FALSE(std::filesystem::exists(dir / "derived"));
     ASSERT_EQ(runCommand(base + " --method quad --curvature-weight 1.5 --lod low:150 --samples 2000 2>&1", &out), 0) << out;
     EXPECT_NE(slurp(dir / "derived/report.json").find("\"curvature_weight\": 1.5"), std::string::npos);
+}
+
+// The level named quad is quad-dominant beside decimated levels (as `vitrine process` writes them).
+TEST(QuadCli, aLevelNamedQuadIsQuadDominantBesideDecimatedOnes) {
+    const auto dir = scratchDir("quad_cli_mixed");
+    ASSERT_TRUE(writePly(dir / "cube.ply", pipeline::master::toPrimitive(subdividedCube(100.0, 20))).ok());
+    const std::string base = vitrineBinary().string() + " derive " + (dir / "cube.ply").string() + " --out " + dir.string() + " --samples 2000";
+    std::string out;
+    EXPECT_EQ(runCommand(base + " --lod mid:600,other 2>&1", &out), 2);
+    EXPECT_NE(out.find("--lod other: needs a triangle count"), std::string::npos) << out;
+    ASSERT_EQ(runCommand(base + " --lod mid:600,quad 2>&1", &out), 0) << out;
+    EXPECT_FALSE(std::filesystem::exists(dir / "derived/mid.obj")); // decimated: no quads to keep
+    EXPECT_TRUE(std::filesystem::exists(dir / "derived/quad.obj"));
+    const std::string report = slurp(dir / "derived/report.json");
+    EXPECT_NE(report.find("\"method\": \"decimate\""), std::string::npos) << report;
+    EXPECT_NE(report.find("\"method\": \"quad\""), std::string::npos) << report;
+    // The quad level's default budget: twice the low level's default (1 % of 4,800) as glTF triangles,
+    // so 48 faces.
+    EXPECT_NE(report.find("\"target_faces\": 48"), std::string::npos) << report;
 }
 
 TEST(ObjWriter, quadsRoundTripThroughTheReader) {

@@ -147,6 +147,39 @@ TEST(QuadRemesh, torusFollowsPrincipalCurvature) {
     EXPECT_GE(fPulled, 0.85);
 }
 
+// A scan's noise leaves isolated edges above the feature angle. They must not pin lattice corners:
+// only crease chains at least 2 h long are features (quad_remesh.cpp, buildLevel0). A sphere with
+// radial noise and a low feature angle (30 degrees) has hundreds of such edges (measured: 504
+// constrained vertices and 86.0 % quads with every sharp edge a feature, 90 and 92.4 % with chains
+// of at least 2 h).
+TEST(QuadRemesh, noiseCreasesDoNotPinTheLattice) {
+    TriMesh noisy = icosphereMesh(50.0, 5); // 20,480 triangles, edges ~1.9 mm
+    std::uint32_t state = 12345;
+    size_t moved = 0;
+    for (auto& p : noisy.positions) {
+        state = state * 1664525u + 1013904223u;
+        if ((state >> 24) % 8) continue; // 1 vertex in 8
+        p *= 1.0 + (double((state >> 8) & 0xffff) / 65535.0 - 0.5) * 0.03; // up to +-0.75 mm
+        ++moved;
+    }
+    QuadRemeshSettings s;
+    s.targetFaces = 1500;
+    s.featureAngleDeg = 30;
+    QuadRemeshReport every, chains;
+    s.minFeatureChain = 0; // every sharp edge a feature
+    auto all = quadRemesh(noisy, s, &every);
+    s.minFeatureChain = QuadRemeshSettings{}.minFeatureChain;
+    auto q = quadRemesh(noisy, s, &chains);
+    ASSERT_TRUE(all.ok() && q.ok());
+    std::printf("noisy sphere (%zu vertices moved): every sharp edge: %zu feature + %zu corner vertices, %.1f %% quads; chains >= 2 h: "
+                "%zu + %zu, %.1f %% quads\n",
+                moved, every.featureVertices, every.cornerVertices, 100 * all->quadFraction(), chains.featureVertices, chains.cornerVertices,
+                100 * q->quadFraction());
+    EXPECT_LT(5 * (chains.cornerVertices + chains.featureVertices), every.cornerVertices + every.featureVertices);
+    EXPECT_GE(q->quadFraction(), 0.9);
+    EXPECT_GT(q->quadFraction(), all->quadFraction());
+}
+
 TEST(QuadRemesh, bunnyIsQuadDominantAndClose) {
     TriMesh bunny = loadBunny();
     ASSERT_FALSE(bunny.faces.empty());

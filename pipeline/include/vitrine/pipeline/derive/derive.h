@@ -17,7 +17,9 @@
 // halved so that the triangulated glTF has about that many triangles. Each level is then also written
 // as DIR/derived/NAME.obj with its quads kept (for modellers; mm), and NAME.glb holds the quads split
 // along their shorter diagonal. The report adds quad and triangle counts and the quad fraction; the
-// deviation is measured on the triangulated mesh, like the decimated levels.
+// deviation is measured on the triangulated mesh, like the decimated levels. A LodSpec may name its
+// own method (LodSpec::method; the level "quad" is always quad-dominant), so one run can write
+// decimated mid and low levels and a quad-dominant one (`vitrine process` does).
 #include "vitrine/mesh_readers.h"
 #include "vitrine/pipeline/derive/decimate.h"
 #include "vitrine/pipeline/derive/deviation.h"
@@ -25,21 +27,28 @@
 #include "vitrine/pipeline/quad/quad_remesh.h"
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace vitrine::pipeline::derive {
 
+enum class Method { Decimate, Quad };
+
 struct LodSpec {
     std::string name;     // file stem: "mid", "low", ...
     size_t triangles = 0; // 0: default budget
+    std::optional<Method> method; // unset: DeriveSettings::method
 };
 
-enum class Method { Decimate, Quad };
+// The level named "quad" is quad-dominant whatever DeriveSettings::method says; its default budget is
+// as many faces as the low level's default triangles (so its glTF has about twice low's triangles):
+// the modellers' and restorers' model, between mid and low.
+inline constexpr const char* kQuadLevel = "quad";
 
 struct DeriveSettings {
     MeshReadOptions read;
-    std::vector<LodSpec> lods{{"mid", 0}, {"low", 0}};
+    std::vector<LodSpec> lods{{"mid", 0, {}}, {"low", 0, {}}};
     Method method = Method::Decimate;
     DecimateSettings decimate; // targetTriangles is set per LoD
     quad::QuadRemeshSettings quad; // Method::Quad; targetFaces is set per LoD
@@ -50,6 +59,7 @@ struct DeriveSettings {
 
 struct LodResult {
     LodSpec spec;             // triangles = the budget actually used
+    Method method = Method::Decimate; // the method that made this level
     std::string budgetSource; // "explicit", "recommendation", "fraction"
     master::TriMesh mesh;
     DecimateReport decimate;  // Method::Decimate (reachedBudget is also set by Method::Quad)

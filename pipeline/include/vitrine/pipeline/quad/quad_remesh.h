@@ -64,6 +64,7 @@ struct QuadRemeshSettings {
     size_t targetFaces = 0;          // face budget (quads + triangles); sets the edge length h
     double targetEdgeLength = 0;     // mm; > 0 overrides targetFaces
     double featureAngleDeg = 60.0;   // dihedral angle above which an input edge is a sharp feature
+    double minFeatureChain = 2.0;    // connected sharp edges shorter than this x h in all are ignored (noise); 0 keeps all
     double curvatureWeight = 0.0;    // extra pull towards principal curvature: weight = this x confidence x fade (cap 2); 0: off (docs/quad.md)
     int orientationIterations = 8;   // Gauss-Seidel sweeps per hierarchy level
     int positionIterations = 8;
