@@ -203,12 +203,15 @@ private:
         for (const auto& t : m.faces) m_faces[start[first(t)]++].v = {newIndex[t[0]], newIndex[t[1]], newIndex[t[2]]};
     }
 
-    // Undirected edges (a < b) with their first two faces and face count, found per vertex from its face
-    // list (no hash map): for vertex a, the faces around it name each neighbour b > a once per shared face.
+    // Undirected edges (a < b) with their first two faces and their kind (0 plain, 1 boundary or
+    // non-manifold, 2 sharp, 3 colour seam), found per vertex from its face list (no hash map): for
+    // vertex a, the faces around it name each neighbour b > a once per shared face. In chunks of
+    // vertices, in vertex order (not concatenated: that would be another pass over fresh memory).
     struct EdgeFaces {
-        std::uint32_t a, b, f0, f1, count;
+        std::uint32_t a, b, f0, f1, count; // count: faces on the edge while collecting, then the kind
     };
-    detail::BigVector<EdgeFaces> collectEdges() const {
+    std::vector<detail::BigVector<EdgeFaces>> collectEdges(const detail::BigVector<glm::dvec3>& fn, const std::vector<colour::Vec3>& lab) const {
+        const double cosFeature = std::cos(m_s.featureAngleDeg * M_PI / 180.0);
         const size_t nv = m_pos.size();
         // Big chunks (a few MiB of output each, on huge pages: first touches of fresh 4 KiB pages are
         // what small ones cost).
@@ -232,15 +235,16 @@ private:
                             around.insert(around.begin() + std::ptrdiff_t(k), EdgeFaces{std::uint32_t(a), b, f, f, 1});
                         }
                     }
+                for (EdgeFaces& e : around) {
+                    if (e.count != 2) e.count = 1;
+                    else if (glm::dot(fn[e.f0], fn[e.f1]) < cosFeature) e.count = 2;
+                    else if (!lab.empty() && colour::deltaE2000(lab[e.a], lab[e.b]) > m_s.seamDeltaE) e.count = 3;
+                    else e.count = 0;
+                }
                 out.insert(out.end(), around.begin(), around.end());
             }
         });
-        detail::BigVector<EdgeFaces> edges;
-        size_t total = 0;
-        for (const auto& c : chunks) total += c.size();
-        edges.reserve(total);
-        for (const auto& c : chunks) edges.insert(edges.end(), c.begin(), c.end());
-        return edges;
+        return chunks;
     }
 
     void buildQuadrics() {
@@ -263,50 +267,49 @@ private:
                     if (area[f] > 0) m_q[i] += Quadric::plane(fn[f], -glm::dot(fn[f], m_pos[m_faces[f][0]]), area[f]);
         });
         detail::BigVector<double>().swap(area);
-        // Edges and their faces (first two; a third makes the edge non-manifold and it is treated as a boundary).
-        const detail::BigVector<EdgeFaces> edges = collectEdges();
+        // Edges, their faces (first two; a third makes the edge non-manifold and it is treated as a
+        // boundary) and kinds, classified in parallel; then constraint planes are added in edge order.
         std::vector<colour::Vec3> lab;
         if (!m_col.empty()) {
             lab.resize(m_col.size());
             tbb::parallel_for(size_t(0), m_col.size(), [&](size_t i) { lab[i] = colour::linearSrgbToLabD50({m_col[i].r, m_col[i].g, m_col[i].b}); });
         }
-        // Classify every edge in parallel (0 plain, 1 boundary, 2 sharp, 3 seam), then add constraint
-        // planes in edge order.
-        const double cosFeature = std::cos(m_s.featureAngleDeg * M_PI / 180.0);
-        detail::BigVector<std::uint8_t> kind(edges.size(), 0);
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, edges.size(), 8192), [&](const tbb::blocked_range<size_t>& range) {
-            for (size_t k = range.begin(); k < range.end(); ++k) {
-                const EdgeFaces& e = edges[k];
-                if (e.count != 2) kind[k] = 1;
-                else if (glm::dot(fn[e.f0], fn[e.f1]) < cosFeature) kind[k] = 2;
-                else if (!lab.empty() && colour::deltaE2000(lab[e.a], lab[e.b]) > m_s.seamDeltaE) kind[k] = 3;
+        const std::vector<detail::BigVector<EdgeFaces>> chunks = collectEdges(fn, lab);
+        size_t total = 0;
+        for (const auto& c : chunks) total += c.size();
+        m_edges.clear();
+        m_edges.reserve(total);
+        for (const auto& chunk : chunks)
+            for (const EdgeFaces& e : chunk) {
+                const std::uint32_t a = e.a, b = e.b, kind = e.count;
+                m_edges.push_back({a, b});
+                if (kind == 0) continue;
+                if (kind == 1)
+                    m_boundary[a] = m_boundary[b] = 1, ++m_r.boundaryEdges;
+                else if (kind == 2)
+                    ++m_r.featureEdges;
+                else
+                    ++m_r.seamEdges;
+                const glm::dvec3 ed = m_pos[b] - m_pos[a];
+                const double l2 = glm::dot(ed, ed);
+                if (l2 <= 0) continue;
+                // GH97 §4.3: a plane through the edge, perpendicular to the face, keeps the vertex on the
+                // curve.
+                auto constrain = [&](std::uint32_t f, double w) {
+                    glm::dvec3 m = glm::cross(ed, fn[f]);
+                    const double ml = glm::length(m);
+                    if (ml <= 0) return;
+                    m /= ml;
+                    const Quadric q = Quadric::plane(m, -glm::dot(m, m_pos[a]), w * l2);
+                    m_q[a] += q, m_q[b] += q;
+                };
+                if (kind == 1)
+                    constrain(e.f0, m_s.boundaryWeight);
+                else if (kind == 2)
+                    constrain(e.f0, m_s.featureWeight), constrain(e.f1, m_s.featureWeight);
+                else
+                    constrain(e.f0, m_s.seamWeight), constrain(e.f1, m_s.seamWeight);
             }
-        });
-        m_edges.resize(edges.size());
-        for (size_t k = 0; k < edges.size(); ++k) {
-            const EdgeFaces& e = edges[k];
-            const std::uint32_t a = e.a, b = e.b;
-            m_edges[k] = {a, b};
-            if (kind[k] == 0) continue;
-            if (kind[k] == 1) m_boundary[a] = m_boundary[b] = 1, ++m_r.boundaryEdges;
-            else if (kind[k] == 2) ++m_r.featureEdges;
-            else ++m_r.seamEdges;
-            const glm::dvec3 ed = m_pos[b] - m_pos[a];
-            const double l2 = glm::dot(ed, ed);
-            if (l2 <= 0) continue;
-            // GH97 §4.3: a plane through the edge, perpendicular to the face, keeps the vertex on the curve.
-            auto constrain = [&](std::uint32_t f, double w) {
-                glm::dvec3 m = glm::cross(ed, fn[f]);
-                const double ml = glm::length(m);
-                if (ml <= 0) return;
-                m /= ml;
-                const Quadric q = Quadric::plane(m, -glm::dot(m, m_pos[a]), w * l2);
-                m_q[a] += q, m_q[b] += q;
-            };
-            if (kind[k] == 1) constrain(e.f0, m_s.boundaryWeight);
-            else if (kind[k] == 2) constrain(e.f0, m_s.featureWeight), constrain(e.f1, m_s.featureWeight);
-            else constrain(e.f0, m_s.seamWeight), constrain(e.f1, m_s.seamWeight);
-        }
     }
 
     // Angle defect 2 pi - sum of corner angles (discrete Gaussian curvature, Meyer et al. 2003) on the

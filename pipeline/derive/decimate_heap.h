@@ -26,7 +26,9 @@ class CandidateHeap {
 public:
     template <class Items> void assign(const Items& items) {
         m_pool.clear(), m_free.clear(), m_h.clear();
-        m_pool.reserve(items.size() * 2), m_h.reserve(items.size() * 2);
+        // Room for the most the caller lets queue up between purges (4 per live face, about 2.7 per
+        // edge), so that the arrays are not reallocated and copied into fresh memory on the way.
+        m_pool.reserve(items.size() * 3), m_h.reserve(items.size() * 3);
         for (const auto& [c, cand] : items) {
             m_h.push_back(key(c, std::uint32_t(m_pool.size())));
             m_pool.push_back(cand);

@@ -26,7 +26,7 @@ public:
             for (auto i : t) ++m_runs[i].count;
         std::uint32_t offset = 0;
         for (Run& r : m_runs) r.begin = offset, r.cap = r.count, offset += r.count, r.count = 0;
-        m_pool.resize(offset);
+        m_pool.reserve(2 * size_t(offset) + kSlack), m_pool.resize(offset); // the most before a compaction
         for (std::uint32_t f = 0; f < faces.size(); ++f)
             for (auto i : faces[f]) {
                 Run& r = m_runs[i];
@@ -62,7 +62,7 @@ public:
                 std::swap(m_runs[u].begin, m_runs[donor].begin);
                 std::swap(m_runs[u].cap, m_runs[donor].cap);
             } else {
-                if (m_pool.size() + n + 4 > 2 * size_t(m_used) + 4096) compact();
+                if (m_pool.size() + n + 4 > 2 * size_t(m_used) + kSlack) compact();
                 m_runs[u].begin = std::uint32_t(m_pool.size()), m_runs[u].cap = n + 4;
                 m_pool.resize(m_pool.size() + n + 4);
             }
@@ -74,13 +74,14 @@ public:
     }
 
 private:
+    static constexpr size_t kSlack = 4096;
     struct Run {
         std::uint32_t begin = 0, count = 0, cap = 0, stamp = 0;
     };
     // Rewrites the pool in vertex order with every run trimmed to its count.
     void compact() {
         BigVector<std::uint32_t> pool;
-        pool.reserve(size_t(m_used) + 4096);
+        pool.reserve(2 * size_t(m_used) + kSlack);
         for (Run& r : m_runs) {
             const auto begin = std::uint32_t(pool.size());
             pool.insert(pool.end(), m_pool.begin() + r.begin, m_pool.begin() + r.begin + r.count);
