@@ -86,25 +86,39 @@ public:
         m_boundary.assign(nv, 0);
         m_locked.assign(nv, 0);
         m_mark.assign(nv, 0);
-        buildQuadrics();
-        lockTips();
         {
-            // Costs in vertex order (cache-friendly); then shuffled (fixed seed: deterministic), since
-            // equal costs (flat regions: many exact zeros) pop in pool-slot order and must not sweep
-            // the mesh in vertex order.
-            detail::BigVector<std::pair<float, Candidate>> initial(m_edges.size());
-            tbb::parallel_for(tbb::blocked_range<size_t>(0, m_edges.size(), 4096), [&](const tbb::blocked_range<size_t>& range) {
-                for (size_t e = range.begin(); e < range.end(); ++e) {
-                    const auto [u, v] = m_edges[e];
-                    initial[e] = {float(cost(u, v)), {u, v, 0, 0}};
-                }
+            std::vector<detail::BigVector<EdgeFaces>> edges = buildQuadrics();
+            lockTips();
+            // Costs in vertex order (cache-friendly), written where the queue keeps its candidates;
+            // then shuffled (fixed seed: deterministic), since equal costs (flat regions: many exact
+            // zeros) pop in pool-slot order and must not sweep the mesh in vertex order.
+            std::vector<size_t> start(edges.size() + 1, 0);
+            for (size_t c = 0; c < edges.size(); ++c) start[c + 1] = start[c] + edges[c].size();
+            const size_t total = start.back();
+            detail::BigVector<Candidate> pool;
+            pool.reserve(CandidateHeap::reserveFor(total));
+            pool.resize(total);
+            detail::BigVector<float> costs(total);
+            tbb::parallel_for(size_t(0), edges.size(), [&](size_t c) {
+                tbb::parallel_for(tbb::blocked_range<size_t>(0, edges[c].size(), 4096), [&](const tbb::blocked_range<size_t>& range) {
+                    for (size_t e = range.begin(); e < range.end(); ++e) {
+                        const std::uint32_t u = edges[c][e].a, v = edges[c][e].b;
+                        pool[start[c] + e] = {u, v, 0, 0}, costs[start[c] + e] = float(cost(u, v));
+                    }
+                });
             });
-            initial.erase(std::remove_if(initial.begin(), initial.end(), [](const auto& c) { return c.first < 0; }), initial.end());
+            std::vector<detail::BigVector<EdgeFaces>>().swap(edges);
+            size_t n = 0; // the edges that may collapse, in order
+            for (size_t e = 0; e < total; ++e)
+                if (!(costs[e] < 0)) pool[n] = pool[e], costs[n] = costs[e], ++n;
+            pool.resize(n), costs.resize(n);
             std::mt19937_64 rng(0x5eed);
-            for (size_t e = initial.size(); e > 1; --e) std::swap(initial[e - 1], initial[rng() % e]);
-            m_heap.assign(initial);
+            for (size_t e = n; e > 1; --e) {
+                const size_t k = rng() % e;
+                std::swap(pool[e - 1], pool[k]), std::swap(costs[e - 1], costs[k]);
+            }
+            m_heap.assign(std::move(pool), costs);
         }
-        detail::BigVector<std::array<std::uint32_t, 2>>().swap(m_edges);
         const size_t target = std::max<size_t>(m_s.targetTriangles, 1);
         auto isStale = [&](const Candidate& c) { return m_vf.stamp(c.u) != c.stampU || m_vf.stamp(c.v) != c.stampV; };
         while (m_live > target && !m_heap.empty()) {
@@ -247,7 +261,8 @@ private:
         return chunks;
     }
 
-    void buildQuadrics() {
+    // The vertex quadrics and constraint planes; returns the edges (collectEdges()).
+    std::vector<detail::BigVector<EdgeFaces>> buildQuadrics() {
         const size_t nf = m_faces.size(), nv = m_pos.size();
         detail::BigVector<glm::dvec3> fn(nf, glm::dvec3(0.0));
         detail::BigVector<double> area(nf, 0.0);
@@ -274,15 +289,10 @@ private:
             lab.resize(m_col.size());
             tbb::parallel_for(size_t(0), m_col.size(), [&](size_t i) { lab[i] = colour::linearSrgbToLabD50({m_col[i].r, m_col[i].g, m_col[i].b}); });
         }
-        const std::vector<detail::BigVector<EdgeFaces>> chunks = collectEdges(fn, lab);
-        size_t total = 0;
-        for (const auto& c : chunks) total += c.size();
-        m_edges.clear();
-        m_edges.reserve(total);
+        std::vector<detail::BigVector<EdgeFaces>> chunks = collectEdges(fn, lab);
         for (const auto& chunk : chunks)
             for (const EdgeFaces& e : chunk) {
                 const std::uint32_t a = e.a, b = e.b, kind = e.count;
-                m_edges.push_back({a, b});
                 if (kind == 0) continue;
                 if (kind == 1)
                     m_boundary[a] = m_boundary[b] = 1, ++m_r.boundaryEdges;
@@ -310,6 +320,7 @@ private:
                 else
                     constrain(e.f0, m_s.seamWeight), constrain(e.f1, m_s.seamWeight);
             }
+        return chunks;
     }
 
     // Angle defect 2 pi - sum of corner angles (discrete Gaussian curvature, Meyer et al. 2003) on the
@@ -517,7 +528,6 @@ private:
     detail::BigVector<Quadric> m_q;
     detail::BigVector<std::uint32_t> m_mark; // neighbour marks (see markNeighbours)
     std::uint32_t m_epoch = 0;
-    detail::BigVector<std::array<std::uint32_t, 2>> m_edges; // the input's edges, until queued
     CandidateHeap m_heap;
 };
 

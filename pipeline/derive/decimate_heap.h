@@ -24,15 +24,15 @@ struct Candidate {
 // Precondition: costs are >= 0 and not NaN (quadric errors are clamped at 0).
 class CandidateHeap {
 public:
-    template <class Items> void assign(const Items& items) {
-        m_pool.clear(), m_free.clear(), m_h.clear();
-        // Room for the most the caller lets queue up between purges (4 per live face, about 2.7 per
-        // edge), so that the arrays are not reallocated and copied into fresh memory on the way.
-        m_pool.reserve(items.size() * 3), m_h.reserve(items.size() * 3);
-        for (const auto& [c, cand] : items) {
-            m_h.push_back(key(c, std::uint32_t(m_pool.size())));
-            m_pool.push_back(cand);
-        }
+    // Room for what may queue up from n initial candidates: the caller purges at 4 per live face,
+    // about 2.7 per edge; with that reserved the arrays are not reallocated and copied into fresh
+    // memory on the way.
+    static size_t reserveFor(size_t n) { return 3 * n; }
+    // Takes `pool` as the initial candidates, candidate i costing costs[i] (slot i).
+    void assign(BigVector<Candidate>&& pool, const BigVector<float>& costs) {
+        m_pool = std::move(pool), m_free.clear(), m_h.clear();
+        m_pool.reserve(reserveFor(m_pool.size())), m_h.reserve(reserveFor(m_pool.size()));
+        for (size_t i = 0; i < m_pool.size(); ++i) m_h.push_back(key(costs[i], std::uint32_t(i)));
         if (m_h.size() > 1)
             for (size_t i = (m_h.size() - 2) / 4 + 1; i-- > 0;) down(i);
     }
