@@ -154,7 +154,7 @@ public:
 
     TriMesh result() const {
         TriMesh out;
-        std::vector<std::uint32_t> remap(m_pos.size(), UINT32_MAX);
+        detail::BigVector<std::uint32_t> remap(m_pos.size(), UINT32_MAX);
         out.faces.reserve(m_live);
         for (size_t f = 0; f < m_faces.size(); ++f) {
             if (!m_alive[f]) continue;
@@ -191,7 +191,7 @@ private:
             x = (x | x << 2) & 0x1249249249249249ull;
             return x;
         };
-        std::vector<std::pair<std::uint64_t, std::uint32_t>> order(nv); // (code, input index)
+        detail::BigVector<std::pair<std::uint64_t, std::uint32_t>> order(nv); // (code, input index)
         tbb::parallel_for(tbb::blocked_range<size_t>(0, nv, 16384), [&](const tbb::blocked_range<size_t>& range) {
             for (size_t i = range.begin(); i < range.end(); ++i) {
                 const glm::dvec3 q = (m.positions[i] - box.min) * scale;
@@ -199,7 +199,7 @@ private:
             }
         });
         std::sort(order.begin(), order.end());
-        std::vector<std::uint32_t> newIndex(nv);
+        detail::BigVector<std::uint32_t> newIndex(nv);
         for (std::uint32_t i = 0; i < nv; ++i) newIndex[order[i].second] = i;
         m_pos.resize(nv);
         for (size_t i = 0; i < nv; ++i) m_pos[i] = m.positions[order[i].second];
@@ -207,9 +207,9 @@ private:
             m_col.resize(nv);
             for (size_t i = 0; i < nv; ++i) m_col[i] = m.colors[order[i].second];
         }
-        std::vector<std::pair<std::uint64_t, std::uint32_t>>().swap(order);
+        detail::BigVector<std::pair<std::uint64_t, std::uint32_t>>().swap(order);
         // Faces: a counting sort by their smallest new vertex index (stable).
-        std::vector<std::uint32_t> start(nv + 1, 0);
+        detail::BigVector<std::uint32_t> start(nv + 1, 0);
         auto first = [&](const Face& t) { return std::min({newIndex[t[0]], newIndex[t[1]], newIndex[t[2]]}); };
         for (const auto& t : m.faces) ++start[first(t) + 1];
         for (size_t i = 0; i < nv; ++i) start[i + 1] += start[i];

@@ -2,7 +2,7 @@
 // Memory for the decimator's big arrays (pipeline/derive/decimate.cpp; private). The queue visits the
 // surface in cost order, i.e. at random, so nearly every step touches cold memory: with 4 KiB pages
 // that is also a TLB miss (costly, twice so under virtualisation) and, on first touch, a page fault.
-// Blocks of 4 MiB and more are aligned to 2 MiB and advised as transparent huge pages (Linux; elsewhere,
+// Blocks of 2 MiB and more are aligned to 2 MiB and advised as transparent huge pages (Linux; elsewhere,
 // or when the kernel declines, they are ordinary memory).
 #include <cstddef>
 #include <cstdlib>
@@ -17,7 +17,7 @@ namespace vitrine::pipeline::derive::detail {
 
 template <class T> struct HugePageAllocator {
     using value_type = T;
-    static constexpr std::size_t kHuge = std::size_t(2) << 20, kMin = std::size_t(4) << 20;
+    static constexpr std::size_t kHuge = std::size_t(2) << 20, kMin = std::size_t(2) << 20;
     HugePageAllocator() = default;
     template <class U> HugePageAllocator(const HugePageAllocator<U>&) noexcept {}
     T* allocate(std::size_t n) {
