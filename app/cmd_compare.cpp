@@ -96,6 +96,7 @@ int run(std::span<const std::string> args) {
         const auto coloured = pipeline::derive::deviationColourMap(meshes[0], meshes[1], pipeline::derive::deviationColourRange(*r, range, sigmaClamp));
         if (!coloured) return fail(coloured.message());
         auto scene = asset::sceneFromPrimitive(pipeline::master::toPrimitive(*coloured), "deviation", parsed->positional[1]);
+        scene.deviationRangeMm = float(pipeline::derive::deviationColourRange(*r, range, sigmaClamp));
         if (auto w = writeGlb(*path, scene); !w) return fail(w.message());
         std::printf("colour map %s: COLOR_0, blue -%g mm .. white 0 .. red +%g mm\n", path->c_str(),
                     pipeline::derive::deviationColourRange(*r, range, sigmaClamp), pipeline::derive::deviationColourRange(*r, range, sigmaClamp));

@@ -481,6 +481,13 @@ Result<asset::Scene> Reader::run(ImageCapture& images) {
         scene.images.push_back(std::move(*decoded));
     }
     if (options.loadImages) loadKtx2Levels();
+    // asset.extras.vitrine_deviation (docs/gltf-extensions.md); a malformed one is a warning, not an error.
+    if (const auto& x = model.asset.extras; x.IsObject() && x.Has("vitrine_deviation")) {
+        const auto& d = x.Get("vitrine_deviation");
+        const auto& r = d.IsObject() ? d.Get("range_mm") : d;
+        if (r.IsNumber() && std::isfinite(r.GetNumberAsDouble()) && r.GetNumberAsDouble() > 0) scene.deviationRangeMm = float(r.GetNumberAsDouble());
+        else scene.warnings.push_back(file + ": asset.extras.vitrine_deviation has no positive range_mm; ignored");
+    }
     for (const auto& s : model.samplers) {
         asset::Sampler out;
         out.magFilter = s.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST ? asset::Filter::Nearest : asset::Filter::Linear;

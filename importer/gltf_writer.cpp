@@ -100,6 +100,9 @@ Result<void> writeGlb(const std::filesystem::path& path, const asset::Scene& sce
     Writer w;
     w.doc["asset"] = {{"version", "2.0"}, {"generator", options.generator}};
     if (!options.copyright.empty()) w.doc["asset"]["copyright"] = options.copyright;
+    if (scene.deviationRangeMm) // docs/gltf-extensions.md: COLOR_0 is a deviation map
+        w.doc["asset"]["extras"]["vitrine_deviation"] = {{"range_mm", *scene.deviationRangeMm},
+                                                         {"scale", "COLOR_0: blue -range_mm, white 0, red +range_mm (signed distance to the master)"}};
     w.doc["buffers"] = json::array();
     w.doc["bufferViews"] = json::array();
     w.doc["accessors"] = json::array();

@@ -168,17 +168,20 @@ Result<std::filesystem::path> writeDerivedPackage(const std::filesystem::path& d
     const auto out = dir / "derived";
     std::filesystem::create_directories(out, ec);
     if (ec) return makeError(out.string() + ": cannot create the output folder: " + ec.message());
-    auto write = [&](const std::filesystem::path& path, const master::TriMesh& m, const std::string& name) -> Result<void> {
+    auto write = [&](const std::filesystem::path& path, const master::TriMesh& m, const std::string& name,
+                     std::optional<float> deviationRangeMm = std::nullopt) -> Result<void> {
         // Normals split at the decimator's feature angle: the sharp edges it kept stay sharp in the shading.
         asset::Scene scene = asset::sceneFromPrimitive(master::toPrimitive(m, s.decimate.featureAngleDeg), name, r.masterPath);
         // Deviation maps show their colours as they are (white base); a plain LoD looks like its master.
         scene.materials.push_back(master::scanMaterial(name, m.hasColors()));
         scene.meshes[0].primitives[0].material = 0;
+        scene.deviationRangeMm = deviationRangeMm; // the viewer shows the colour scale from it
         return writeGlb(path, scene);
     };
     for (const LodResult& l : r.lods) {
         if (auto w = write(out / (l.spec.name + ".glb"), l.mesh, l.spec.name); !w) return w.error();
-        if (auto w = write(out / (l.spec.name + "_deviation.glb"), l.deviationMap, l.spec.name + "_deviation"); !w) return w.error();
+        if (auto w = write(out / (l.spec.name + "_deviation.glb"), l.deviationMap, l.spec.name + "_deviation", float(l.colourRangeMm)); !w)
+            return w.error();
         if (!l.quads.faces.empty()) {
             std::vector<std::uint32_t> sizes, indices;
             for (const auto& f : l.quads.faces) {

@@ -258,6 +258,7 @@ Result<void> Viewer::loadLevel(Lod lod, bool deviation) {
     m_deviation = deviation;
     m_panel.lod = int(lod);
     m_panel.deviation = deviation;
+    m_panel.deviationRangeMm = deviation ? scene->deviationRangeMm.value_or(0.0f) : 0.0f;
     if (!m_orbit) { // the controller keeps its pose across levels (same object, same bounds to within mm)
         OrbitSettings os;
         if (m_settings.camera.kind == CameraSpec::Kind::Orbit) {

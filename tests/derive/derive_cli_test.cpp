@@ -5,6 +5,7 @@
 #include "derive_fixtures.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <fstream>
 #include <sstream>
@@ -53,6 +54,12 @@ TEST(DeriveCli, usesMasterRecommendationsAndMergesIntoReport) {
     // The deviation maps: subdivided 1-to-4 once, and again while under the master's 5,120 triangles.
     EXPECT_EQ(triangles(dir / "derived/mid_deviation.glb"), 4 * triangles(dir / "derived/mid.glb"));
     EXPECT_EQ(triangles(dir / "derived/low_deviation.glb"), 16 * triangles(dir / "derived/low.glb"));
+    // Each map carries its colour scale, the report's range (asset.extras.vitrine_deviation).
+    auto map = readScene(dir / "derived/low_deviation.glb");
+    ASSERT_TRUE(map.ok());
+    ASSERT_TRUE(map->deviationRangeMm.has_value());
+    const auto derived = nlohmann::json::parse(slurp(dir / "report.json"))["derived"];
+    EXPECT_NEAR(*map->deviationRangeMm, derived["lods"][1]["deviation_colour_range_mm"].get<double>(), 1e-6);
     const std::string report = slurp(dir / "report.json");
     EXPECT_NE(report.find("\"stage\": \"master\""), std::string::npos) << report; // the master's fields stay
     EXPECT_NE(report.find("\"derived\""), std::string::npos);

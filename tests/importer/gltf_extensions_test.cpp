@@ -293,6 +293,36 @@ TEST(GltfExtensions, malformedExtensionValuesAreErrors) {
     expectError("height_texture", R"("VITRINE_materials_height":{"heightTexture":{"index":3}})", "texture 3 does not exist");
 }
 
+// asset.extras.vitrine_deviation (docs/gltf-extensions.md): the colour scale of a deviation map.
+TEST(GltfExtensions, deviationRangeRoundTripsAndABadOneIsAWarning) {
+    const fs::path dir = test::scratchDir("gltf_ext_deviation");
+    asset::Primitive p;
+    p.positions = {{0, 0, 0}, {10, 0, 0}, {0, 10, 0}};
+    p.colors = {glm::vec4(1), glm::vec4(1, 0, 0, 1), glm::vec4(0, 0, 1, 1)};
+    p.indices = {0, 1, 2};
+    asset::Scene scene = asset::sceneFromPrimitive(p, "map", "test");
+    scene.deviationRangeMm = 0.25f;
+    ASSERT_TRUE(writeGlb(dir / "map.glb", scene).ok());
+    std::string log;
+    EXPECT_EQ(validate(dir / "map.glb", &log), 0) << log;
+    auto r = readGltf(dir / "map.glb");
+    ASSERT_TRUE(r.ok()) << r.message();
+    ASSERT_TRUE(r->deviationRangeMm.has_value());
+    EXPECT_FLOAT_EQ(*r->deviationRangeMm, 0.25f);
+    EXPECT_TRUE(r->warnings.empty());
+    scene.deviationRangeMm.reset(); // a plain model has none
+    ASSERT_TRUE(writeGlb(dir / "plain.glb", scene).ok());
+    auto plain = readGltf(dir / "plain.glb");
+    ASSERT_TRUE(plain.ok());
+    EXPECT_FALSE(plain->deviationRangeMm.has_value());
+    test::writeText(dir / "bad.gltf", R"({"asset":{"version":"2.0","extras":{"vitrine_deviation":{"range_mm":-1}}}})");
+    auto bad = readGltf(dir / "bad.gltf");
+    ASSERT_TRUE(bad.ok()) << bad.message();
+    EXPECT_FALSE(bad->deviationRangeMm.has_value());
+    ASSERT_EQ(bad->warnings.size(), 1u);
+    EXPECT_NE(bad->warnings[0].find("vitrine_deviation"), std::string::npos);
+}
+
 TEST(GltfExtensions, writerRejectsMissingExtensionTexturesAndWritesNothing) {
     const fs::path dir = test::scratchDir("gltf_ext_write_bad");
     asset::Scene s = extensionScene();

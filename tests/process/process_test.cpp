@@ -140,7 +140,7 @@ void writesAQuadDominantLevel(const ProcessRun& run) {
 void texturedModelsPassTheKhronosValidatorAndKtx2FilesOpenInKtxParse(const ProcessRun& run) {
     ASSERT_EQ(run.exitCode, 0) << run.log;
     const fs::path pkg = run.dir / "pkg";
-    for (const char* glb : {"derived/mid.glb", "derived/low.glb", "derived/quad.glb", "master.glb"}) {
+    for (const char* glb : {"derived/mid.glb", "derived/low.glb", "derived/quad.glb", "derived/low_deviation.glb", "master.glb"}) {
         std::string out;
         EXPECT_EQ(node("tests/master/validate_gltf.js", q(pkg / glb), &out), 0)
             << glb << "\n" << out;

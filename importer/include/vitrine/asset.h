@@ -177,6 +177,9 @@ struct Scene {
     std::vector<std::vector<ImageData>> imageLevels;
     std::vector<Camera> cameras;
     std::vector<Light> lights;
+    // Set when COLOR_0 is a signed-deviation colour map (asset.extras.vitrine_deviation,
+    // docs/gltf-extensions.md): blue at -range, white at 0, red at +range, in mm.
+    std::optional<float> deviationRangeMm;
 };
 
 // A node's world transform and the things attached to it, flattened from the hierarchy.

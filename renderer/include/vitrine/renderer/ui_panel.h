@@ -41,6 +41,7 @@ struct PanelState {
     int channel = 0;                              // ChannelView: shaded, base colour, normal, height, gloss, wireframe
     bool deviation = false;                       // show the level's *_deviation.glb
     bool deviationAvailable = false;
+    float deviationRangeMm = 0;                   // the shown map's scale (its glb's asset.extras), 0: unknown
     // Screenshot through the headless path.
     int shotWidth = 3840, shotHeight = 2880;
     bool shotRequested = false;
