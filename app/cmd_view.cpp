@@ -18,6 +18,8 @@ through the same render path as `vitrine render`: for the same camera and settin
 holds the bytes of `vitrine render --format png8`.
 
   --lod master|mid|low    level to open (package folder, or master.glb with derived/ beside it)
+  --deviation             open that level's deviation colour map (derived/<lod>_deviation.glb; the
+                          panel shows its scale in mm)
   --channel NAME          shaded (default), basecolor, normal, height, gloss or wireframe
   --kiosk                 fullscreen, no panel, turntable after 20 s idle, home after 90 s; touch and
                           Esc cannot quit; Ctrl+Alt+Q (keyboard) quits
@@ -54,7 +56,7 @@ input or no display/device.
 
 int run(std::span<const std::string> args) {
     static const OptionSpec spec[] = {
-        {"--lod"},        {"--channel"},      {"--kiosk", false}, {"--fullscreen", false}, {"--no-vsync", false}, {"--no-ui", false},
+        {"--lod"},        {"--deviation", false}, {"--channel"},      {"--kiosk", false}, {"--fullscreen", false}, {"--no-vsync", false}, {"--no-ui", false},
         {"--frames"},     {"--screenshot"},   {"--auto-lod-ms"},       {"--auto-lod-frames"}, {"--test-script"}, {"--kiosk-idle"},
         {"--units"},      {"--size"},         {"--camera"},            {"--light", true, true}, {"--env"},
         {"--env-intensity"}, {"--env-rotation"}, {"--tonemap"},        {"--exposure"},        {"--camera-exposure"},
@@ -81,6 +83,8 @@ int run(std::span<const std::string> args) {
         if (!lod) return fail("--lod: expected master, mid or low, got '" + *l + "'");
         o.lod = *lod;
     }
+    o.deviation = a.has("--deviation");
+    if (o.deviation && o.lod == render::Lod::Master) return fail("--deviation needs --lod mid or --lod low (the master is the reference)");
     if (auto c = a.get("--channel")) {
         static const char* names[] = {"shaded", "basecolor", "normal", "height", "gloss", "wireframe"};
         o.channel = -1;
@@ -148,6 +152,8 @@ int run(std::span<const std::string> args) {
                 r.targetMm.y, r.targetMm.z);
     if (r.customLight)
         std::printf("light directional:%.6f,%.6f,%.6f\n", r.lightDirection.x, r.lightDirection.y, r.lightDirection.z);
+    if (r.deviationRangeMm > 0) std::printf("deviation map: blue -%g mm (inside) .. white 0 .. red +%g mm (outside)\n", r.deviationRangeMm, r.deviationRangeMm);
+    else if (r.deviationRangeMm == 0) std::printf("deviation map (its file gives no scale)\n");
     if (!o.screenshot.empty()) std::printf("screenshot %s\n", o.screenshot.string().c_str());
     if (r.validationMessages > 0) {
         std::fprintf(stderr, "vitrine view: the Vulkan validation layer reported %d message(s)\n", r.validationMessages);

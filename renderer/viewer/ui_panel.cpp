@@ -213,8 +213,11 @@ void UiPanel::build(PanelState& s, const glm::mat3& camToWorld) {
                 ImGui::RadioButton(label, &s.lod, l);
             }
             if (s.deviationAvailable) ImGui::Checkbox("deviation colours", &s.deviation);
-            if (s.deviation && s.deviationRangeMm > 0) // the scale, as the report states it (mm)
-                ImGui::Text("blue -%.3g mm (inside)  white 0  red +%.3g mm (outside)", double(s.deviationRangeMm), double(s.deviationRangeMm));
+            if (s.deviation && s.deviationRangeMm > 0) { // the scale, as the report states it (mm)
+                ImGui::TextColored(ImVec4(0.45f, 0.6f, 1.0f, 1.0f), "blue: %.3g mm inside the master", double(s.deviationRangeMm));
+                ImGui::Text("white: on it");
+                ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.45f, 1.0f), "red: %.3g mm outside", double(s.deviationRangeMm));
+            }
             const char* channels[] = {"shaded", "base colour", "normal", "height", "gloss", "wireframe"};
             ImGui::Combo("channel", &s.channel, channels, 6);
         }

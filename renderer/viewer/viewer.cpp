@@ -112,6 +112,9 @@ Result<void> Viewer::init() {
     if (!m_lods.has(m_lod))
         return makeError(m_o.model.string() + ": has no '" + lodName(m_lod) + "' level (expected derived/" + lodName(m_lod) +
                          ".glb beside master.glb)");
+    if (m_o.deviation && m_lods.deviation[size_t(m_lod)].empty())
+        return makeError(m_o.model.string() + ": level '" + std::string(lodName(m_lod)) + "' has no deviation map (expected derived/" +
+                         lodName(m_lod) + "_deviation.glb)");
     m_autoLod = m_o.autoLodMs > 0.0;
 
     WindowSettings ws;
@@ -197,7 +200,7 @@ Result<void> Viewer::init() {
     m_panel.channel = m_o.channel;
     for (int l = 0; l < kLodCount; ++l) m_panel.lodAvailable[size_t(l)] = m_lods.has(Lod(l));
 
-    if (auto r = loadLevel(m_lod, false); !r) return r;
+    if (auto r = loadLevel(m_lod, m_o.deviation); !r) return r;
     if (auto r = recreateSwapchain(); !r) return r;
     if (m_o.ui && !m_o.kiosk) {
         auto ui = UiPanel::create(*m_ctx, *m_window, *m_swapchain);
@@ -699,6 +702,7 @@ Result<ViewerReport> Viewer::run() {
     m_report.meanGpuMs = m_gpuCount ? m_gpuSum / m_gpuCount : -1.0;
     m_report.meanCpuMs = m_report.frames ? m_cpuSum / m_report.frames : 0.0;
     m_report.finalLod = m_lod;
+    m_report.deviationRangeMm = m_deviation ? m_panel.deviationRangeMm : -1.0f;
     m_report.azimuthDeg = m_orbit->azimuthDeg();
     m_report.elevationDeg = m_orbit->elevationDeg();
     m_report.distanceMm = m_orbit->distanceMm();

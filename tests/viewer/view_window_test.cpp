@@ -5,7 +5,9 @@
 #include "mini_wm.h"
 #include "testsupport.h"
 
+#include "vitrine/gltf_writer.h"
 #include "vitrine/image.h"
+#include "vitrine/mesh_readers.h"
 
 #include <glm/glm.hpp>
 #include <gtest/gtest.h>
@@ -211,6 +213,35 @@ TEST(ViewerWindow, slowFramesSwitchToALighterLevelAndSaySo) {
     const CliRun off = view(q(pkg) + " --size 160x120 --no-ui --frames 4 --auto-lod-ms 0");
     ASSERT_EQ(off.code, 0) << off.output;
     EXPECT_NE(off.output.find("level master"), std::string::npos) << off.output;
+}
+
+TEST(ViewerWindow, deviationOpensTheLevelsMapAndStatesItsScale) {
+    REQUIRE_X();
+    const fs::path pkg = test::scratchDir("viewer_deviation");
+    fs::create_directories(pkg / "derived");
+    fs::copy_file(kBox, pkg / "master.glb");
+    fs::copy_file(kBox, pkg / "derived/low.glb");
+    auto box = readScene(kBox);
+    ASSERT_TRUE(box.ok()) << box.message();
+    box->deviationRangeMm = 0.25f; // as vitrine derive writes derived/low_deviation.glb
+    ASSERT_TRUE(writeGlb(pkg / "derived/low_deviation.glb", *box).ok());
+    const CliRun v = view(q(pkg) + " --lod low --deviation --size 160x120 --frames 2");
+    ASSERT_EQ(v.code, 0) << v.output;
+    EXPECT_NE(v.output.find("level low"), std::string::npos) << v.output;
+    EXPECT_NE(v.output.find("deviation map: blue -0.25 mm (inside) .. white 0 .. red +0.25 mm (outside)"), std::string::npos) << v.output;
+    // Without --deviation the level itself is shown.
+    const CliRun plain = view(q(pkg) + " --lod low --size 160x120 --frames 2");
+    ASSERT_EQ(plain.code, 0) << plain.output;
+    EXPECT_EQ(plain.output.find("deviation map"), std::string::npos) << plain.output;
+    // The master has no map (it is the reference); a level without its map file is named.
+    CliRun r;
+    r.code = test::runCommand(q(test::vitrineBinary()) + " view " + q(pkg) + " --deviation --frames 1", &r.output);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.output.find("--deviation needs --lod mid or --lod low"), std::string::npos) << r.output;
+    fs::copy_file(kBox, pkg / "derived/mid.glb");
+    const CliRun noMap = view(q(pkg) + " --lod mid --deviation --frames 1");
+    EXPECT_EQ(noMap.code, 2);
+    EXPECT_NE(noMap.output.find("has no deviation map (expected derived/mid_deviation.glb)"), std::string::npos) << noMap.output;
 }
 
 TEST(ViewerWindow, badInputIsAClearErrorWithExitCode2) {

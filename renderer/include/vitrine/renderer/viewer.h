@@ -37,6 +37,7 @@ struct ViewerOptions {
     // distance is framed); Default is orbit 0,15 (the file's glTF cameras are not used by the viewer).
     RenderSettings settings;
     Lod lod = Lod::Master;
+    bool deviation = false;           // open lod's deviation map (derived/<lod>_deviation.glb)
     int channel = 0;                  // ChannelView (scene_renderer.h) to start with
     bool kiosk = false;
     bool fullscreen = false;
@@ -74,6 +75,7 @@ struct ViewerReport {
     std::string touchNote;           // why touch is not used, or how many touch devices
     std::vector<std::string> lodSwitches; // automatic switches, as printed
     Lod finalLod = Lod::Master;
+    float deviationRangeMm = -1;     // >= 0: the last frame showed a deviation map (0: its scale unknown)
     // The orbit camera of the last frame (the CameraSpec conventions; distance and target in mm).
     float azimuthDeg = 0.0f, elevationDeg = 0.0f, distanceMm = 0.0f;
     glm::vec3 targetMm{0.0f};
