@@ -126,6 +126,15 @@ void expectSameImage(const fs::path& a, const fs::path& b) {
     EXPECT_LE(d.fractionOver * double(ia->width) * double(ia->height), 4.0);
 }
 
+// A package folder: master.glb with derived/low.glb beside it, both the test box.
+fs::path boxPackage(const char* name) {
+    const fs::path pkg = test::scratchDir(name);
+    fs::create_directories(pkg / "derived");
+    fs::copy_file(kBox, pkg / "master.glb");
+    fs::copy_file(kBox, pkg / "derived/low.glb");
+    return pkg;
+}
+
 } // namespace
 
 TEST(ViewerWindow, swapchainScreenshotMatchesOffscreenRender) {
@@ -200,11 +209,8 @@ TEST(ViewerWindow, kioskModeIsFullscreenWithoutPanel) {
 
 TEST(ViewerWindow, slowFramesSwitchToALighterLevelAndSaySo) {
     REQUIRE_X();
-    // A package folder: master.glb with derived/low.glb beside it (the same box: only the switch is tested).
-    const fs::path pkg = test::scratchDir("viewer_autolod");
-    fs::create_directories(pkg / "derived");
-    fs::copy_file(kBox, pkg / "master.glb");
-    fs::copy_file(kBox, pkg / "derived/low.glb");
+    // The same box as master and low: only the switch is tested.
+    const fs::path pkg = boxPackage("viewer_autolod");
     const CliRun v = view(q(pkg) + " --size 160x120 --no-ui --frames 6 --auto-lod-ms 0.001 --auto-lod-frames 2");
     ASSERT_EQ(v.code, 0) << v.output;
     EXPECT_NE(v.output.find("switched to low"), std::string::npos) << v.output;
@@ -217,10 +223,7 @@ TEST(ViewerWindow, slowFramesSwitchToALighterLevelAndSaySo) {
 
 TEST(ViewerWindow, deviationOpensTheLevelsMapAndStatesItsScale) {
     REQUIRE_X();
-    const fs::path pkg = test::scratchDir("viewer_deviation");
-    fs::create_directories(pkg / "derived");
-    fs::copy_file(kBox, pkg / "master.glb");
-    fs::copy_file(kBox, pkg / "derived/low.glb");
+    const fs::path pkg = boxPackage("viewer_deviation");
     auto box = readScene(kBox);
     ASSERT_TRUE(box.ok()) << box.message();
     box->deviationRangeMm = 0.25f; // as vitrine derive writes derived/low_deviation.glb
