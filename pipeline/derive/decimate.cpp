@@ -431,6 +431,7 @@ private:
                     }
         if (nOpp == 0 || (nOpp == 2 && opp[0] == opp[1])) return ++m_r.refusedLink, false;
         if (nOpp == 2 && m_boundary[u] && m_boundary[v]) return ++m_r.refusedLink, false; // would pinch the surface
+        for (size_t k = 0; k < nOpp; ++k) m_vf.prefetch(opp[k]); // their counts are read below
         // Link condition: every common neighbour of u and v is one of the opposite vertices.
         const std::uint32_t epoch = markNeighbours(u);
         for (auto f : m_vf.faces(v))
@@ -438,8 +439,10 @@ private:
                 if (i != u && i != v && m_mark[i] == epoch && i != opp[0] && (nOpp < 2 || i != opp[1])) return ++m_r.refusedLink, false;
                 else __builtin_prefetch(&m_pos[i]);
         // No vertex may be left with too few faces (a fin or a dangling triangle).
-        for (size_t k = 0; k < nOpp; ++k)
+        for (size_t k = 0; k < nOpp; ++k) {
             if (m_vf.count(opp[k]) <= (m_boundary[opp[k]] ? 1u : 3u)) return ++m_r.refusedLink, false;
+            __builtin_prefetch(m_vf.faces(opp[k]).data()); // a collapse removes a face from their lists
+        }
         const size_t remaining = m_vf.count(u) + m_vf.count(v) - 2 * nOpp;
         if (remaining < (m_boundary[u] || m_boundary[v] ? 1u : 3u)) return ++m_r.refusedLink, false;
         // Normals and slivers (GH97 §6 "mesh inversion").
