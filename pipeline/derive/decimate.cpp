@@ -4,6 +4,7 @@
 #include "decimate_heap.h"
 #include "decimate_incidence.h"
 #include "vitrine/colour.h"
+#include "vitrine/pipeline/master/morton.h"
 
 #include <algorithm>
 #include <chrono>
@@ -179,35 +180,15 @@ private:
     // and pages instead of all over the arrays (the queue visits the surface in random order).
     void reorder(const TriMesh& m) {
         const size_t nv = m.positions.size(), nf = m.faces.size();
-        master::Box box;
-        for (const auto& p : m.positions) box.extend(p);
-        const glm::dvec3 scale = 1048575.0 / glm::max(box.size(), glm::dvec3(1e-300));
-        auto spread = [](std::uint64_t x) { // 20 bits -> every third of 60
-            x &= 0xfffff;
-            x = (x | x << 32) & 0x1f00000000ffffull;
-            x = (x | x << 16) & 0x1f0000ff0000ffull;
-            x = (x | x << 8) & 0x100f00f00f00f00full;
-            x = (x | x << 4) & 0x10c30c30c30c30c3ull;
-            x = (x | x << 2) & 0x1249249249249249ull;
-            return x;
-        };
-        detail::BigVector<std::pair<std::uint64_t, std::uint32_t>> order(nv); // (code, input index)
-        tbb::parallel_for(tbb::blocked_range<size_t>(0, nv, 16384), [&](const tbb::blocked_range<size_t>& range) {
-            for (size_t i = range.begin(); i < range.end(); ++i) {
-                const glm::dvec3 q = (m.positions[i] - box.min) * scale;
-                order[i] = {spread(std::uint64_t(q.x)) | spread(std::uint64_t(q.y)) << 1 | spread(std::uint64_t(q.z)) << 2, std::uint32_t(i)};
-            }
-        });
-        std::sort(order.begin(), order.end());
+        const std::vector<std::uint32_t> order = master::mortonOrder(m.positions); // order[k]: input index
         detail::BigVector<std::uint32_t> newIndex(nv);
-        for (std::uint32_t i = 0; i < nv; ++i) newIndex[order[i].second] = i;
+        for (std::uint32_t i = 0; i < nv; ++i) newIndex[order[i]] = i;
         m_pos.resize(nv);
-        for (size_t i = 0; i < nv; ++i) m_pos[i] = m.positions[order[i].second];
+        for (size_t i = 0; i < nv; ++i) m_pos[i] = m.positions[order[i]];
         if (m.hasColors()) {
             m_col.resize(nv);
-            for (size_t i = 0; i < nv; ++i) m_col[i] = m.colors[order[i].second];
+            for (size_t i = 0; i < nv; ++i) m_col[i] = m.colors[order[i]];
         }
-        detail::BigVector<std::pair<std::uint64_t, std::uint32_t>>().swap(order);
         // Faces: a counting sort by their smallest new vertex index (stable).
         detail::BigVector<std::uint32_t> start(nv + 1, 0);
         auto first = [&](const Face& t) { return std::min({newIndex[t[0]], newIndex[t[1]], newIndex[t[2]]}); };
