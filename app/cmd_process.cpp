@@ -9,6 +9,7 @@
 #include "master_args.h"
 #include "pictures.h"
 
+#include "vitrine/gltf_writer.h"
 #include "vitrine/mesh_readers.h"
 #include "vitrine/pipeline/derive/derive.h"
 #include "vitrine/pipeline/package/textured_lod.h"
@@ -18,6 +19,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <optional>
 #include <unistd.h>
 
 namespace vitrine::app {
@@ -85,6 +87,26 @@ Result<void> publish(const std::filesystem::path& staging, const std::filesystem
 
 void step(int n, int total, const char* what) { std::fprintf(stderr, "[%d/%d] %s\n", n, total, what); }
 
+// DIR/master_deviation.glb, the restorers' view of the master: the scan (repaired, scaled, aligned)
+// coloured by the master's signed distance from it, at the scale of the remesh's bound (saturated
+// colour: at the bound), with the scale in asset.extras.vitrine_deviation. Returns the range (mm).
+Result<double> writeMasterDeviation(const std::filesystem::path& dir, const pipeline::master::MasterResult& m) {
+    const double range = m.remesh.maxDistance > 0 ? m.remesh.maxDistance : std::max({m.inputToMaster.max, m.masterToInput.max, 1e-3});
+    auto map = pipeline::derive::deviationColourMapOnReference(m.input, m.master, range);
+    if (!map) return map.error();
+    asset::Scene scene = asset::sceneFromPrimitive(pipeline::master::toPrimitive(*map), "master_deviation", m.sourcePath);
+    scene.materials.push_back(pipeline::master::scanMaterial("master_deviation", true));
+    scene.meshes[0].primitives[0].material = 0;
+    scene.deviationRangeMm = float(range);
+    if (auto w = writeGlb(dir / "master_deviation.glb", scene); !w) return w.error();
+    char section[256];
+    std::snprintf(section, sizeof section,
+                  R"J({"file": "master_deviation.glb", "range_mm": %.9g, "mesh": "the scan, coloured by the master's signed distance from it (blue: inside, red: outside)"})J",
+                  range);
+    if (auto w = pipeline::package::mergeReportSection(dir, "master_deviation", section); !w) return w.error();
+    return range;
+}
+
 int run(std::span<const std::string> args) {
     std::vector<OptionSpec> spec = masterOptions();
     for (const char* o : {"--out", "--lod", "--size", "--picture-size"}) spec.push_back({o});
@@ -139,6 +161,12 @@ int run(std::span<const std::string> args) {
     if (!master) return usage(master.message());
     if (auto w = pipeline::master::writeMasterPackage(staging.dir, *master, *masterSettings); !w) return usage(w.message());
     checksPassed &= !master->remeshed || master->remesh.boundMet;
+    std::optional<double> masterDeviationRange;
+    if (master->remeshed) { // without a remesh the master is the repaired scan itself
+        auto r = writeMasterDeviation(staging.dir, *master);
+        if (!r) return usage(r.message());
+        masterDeviationRange = *r;
+    }
 
     step(2, steps, "derived models");
     const auto masterGlb = staging.dir / "master.glb";
@@ -174,6 +202,13 @@ int run(std::span<const std::string> args) {
                        "master model (" + std::to_string(master->master.faces.size()) + " faces)", "Scan and master");
         if (!m) return usage(m.message());
         masterPicture = std::move(*m);
+        if (masterDeviationRange) {
+            char caption[160];
+            std::snprintf(caption, sizeof caption, "the master's signed deviation from the scan, blue -%.3g mm, white 0, red +%.3g mm (the bound)",
+                          *masterDeviationRange, *masterDeviationRange);
+            if (auto r = shoot(staging.dir / "master_deviation.glb", "master_deviation.png", PictureStyle::Colours, caption, "Scan and master"); !r)
+                return usage(r.message());
+        }
         for (const auto& l : derived->lods) {
             const auto lod = staging.dir / "derived" / (l.spec.name + ".glb");
             auto plain = shoot(lod, l.spec.name + "_nomaps.png", PictureStyle::Shaded,

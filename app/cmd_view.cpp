@@ -18,8 +18,9 @@ through the same render path as `vitrine render`: for the same camera and settin
 holds the bytes of `vitrine render --format png8`.
 
   --lod master|mid|low    level to open (package folder, or master.glb with derived/ beside it)
-  --deviation             open that level's deviation colour map (derived/<lod>_deviation.glb; the
-                          panel shows its scale in mm)
+  --deviation             open that level's deviation colour map (derived/<lod>_deviation.glb; for
+                          the master, master_deviation.glb: the scan coloured by the master's
+                          deviation from it); the panel shows its scale in mm
   --channel NAME          shaded (default), basecolor, normal, height, gloss or wireframe
   --kiosk                 fullscreen, no panel, turntable after 20 s idle, home after 90 s; touch and
                           Esc cannot quit; Ctrl+Alt+Q (keyboard) quits
@@ -84,7 +85,6 @@ int run(std::span<const std::string> args) {
         o.lod = *lod;
     }
     o.deviation = a.has("--deviation");
-    if (o.deviation && o.lod == render::Lod::Master) return fail("--deviation needs --lod mid or --lod low (the master is the reference)");
     if (auto c = a.get("--channel")) {
         static const char* names[] = {"shaded", "basecolor", "normal", "height", "gloss", "wireframe"};
         o.channel = -1;

@@ -146,6 +146,17 @@ Result<TriMesh> deviationColourMap(const TriMesh& reference, const TriMesh& test
     return map;
 }
 
+Result<TriMesh> deviationColourMapOnReference(const TriMesh& reference, const TriMesh& test, double rangeMm) {
+    if (auto v = validate(reference, "reference mesh"); !v) return v.error();
+    if (auto v = validate(test, "test mesh"); !v) return v.error();
+    TriMesh map = reference;
+    const master::AabbTree tree(test);
+    const std::vector<double> d = signedDistances(map.positions, tree);
+    map.colors.resize(map.positions.size());
+    for (size_t i = 0; i < map.positions.size(); ++i) map.colors[i] = deviationColour(-d[i], rangeMm);
+    return map;
+}
+
 std::string deviationJson(const DeviationReport& r, int indent) {
     using nlohmann::json;
     auto side = [&](const OneSidedDeviation& s) {

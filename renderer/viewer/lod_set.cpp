@@ -42,6 +42,8 @@ Result<LodSet> findLods(const std::filesystem::path& model) {
         if (model.filename() == "master.glb") folder = model.parent_path();
     }
     if (!folder.empty()) {
+        // The master's map is the scan coloured by the master's deviation from it (vitrine process).
+        if (const fs::path d = folder / "master_deviation.glb"; fs::is_regular_file(d, ec)) set.deviation[size_t(Lod::Master)] = d;
         for (Lod l : {Lod::Mid, Lod::Low}) {
             const fs::path f = folder / "derived" / (std::string(lodName(l)) + ".glb");
             if (fs::is_regular_file(f, ec)) set.files[size_t(l)] = f;

@@ -113,8 +113,9 @@ Result<void> Viewer::init() {
         return makeError(m_o.model.string() + ": has no '" + lodName(m_lod) + "' level (expected derived/" + lodName(m_lod) +
                          ".glb beside master.glb)");
     if (m_o.deviation && m_lods.deviation[size_t(m_lod)].empty())
-        return makeError(m_o.model.string() + ": level '" + std::string(lodName(m_lod)) + "' has no deviation map (expected derived/" +
-                         lodName(m_lod) + "_deviation.glb)");
+        return makeError(m_o.model.string() + ": level '" + std::string(lodName(m_lod)) + "' has no deviation map (expected " +
+                         (m_lod == Lod::Master ? std::string("master_deviation.glb") : "derived/" + std::string(lodName(m_lod)) + "_deviation.glb") +
+                         ")");
     m_autoLod = m_o.autoLodMs > 0.0;
 
     WindowSettings ws;

@@ -102,6 +102,21 @@ TEST(DeriveDeviation, colourMapShowsWhatLiesBetweenTheVertices) {
     for (size_t i = 0; i < coarse.positions.size(); ++i) EXPECT_NEAR(c->colors[i].g, 1.0f, 1e-3f); // on the sphere: white
 }
 
+// The map on the reference (the master against its scan): the scan's vertices show where the coarse
+// test lies inside it (blue); the shared vertices are white.
+TEST(DeriveDeviation, colourMapOnTheReferenceShowsTheTestsDeviationThere) {
+    const TriMesh fine = icosphereMesh(50.0, 5), coarse = icosphereMesh(50.0, 2);
+    auto c = pipeline::derive::deviationColourMapOnReference(fine, coarse, 0.5);
+    ASSERT_TRUE(c.ok()) << c.message();
+    ASSERT_EQ(c->positions.size(), fine.positions.size());
+    ASSERT_EQ(c->colors.size(), fine.positions.size());
+    size_t blue = 0;
+    for (size_t i = coarse.positions.size(); i < c->positions.size(); ++i) blue += c->colors[i].r < 1.0f && c->colors[i].b == 1.0f;
+    EXPECT_GT(double(blue), 0.95 * double(c->positions.size() - coarse.positions.size()));
+    for (size_t i = 0; i < coarse.positions.size(); ++i) EXPECT_NEAR(c->colors[i].g, 1.0f, 1e-3f);
+    EXPECT_FALSE(pipeline::derive::deviationColourMapOnReference(fine, TriMesh{}, 0.5).ok());
+}
+
 TEST(DeriveDeviation, rejectsEmptyAndNonFiniteMeshes) {
     const TriMesh a = icosphereMesh(10.0, 1);
     auto r = measureDeviation(a, TriMesh{}, fast());

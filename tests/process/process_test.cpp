@@ -76,7 +76,8 @@ void writesTheWholePackage(const ProcessRun& run) {
     const fs::path pkg = run.dir / "pkg";
     for (const char* f : {"master.glb", "master.ply", "report.json", "report.html", "derived/mid.glb", "derived/low.glb",
                           "derived/low_deviation.glb", "derived/quad.glb", "derived/quad.obj", "derived/quad_deviation.glb",
-                          "pictures/master.png", "pictures/low_nomaps.png", "pictures/low_maps.png", "pictures/quad_maps.png"})
+                          "master_deviation.glb", "pictures/master.png", "pictures/master_deviation.png", "pictures/low_nomaps.png",
+                          "pictures/low_maps.png", "pictures/quad_maps.png"})
         EXPECT_TRUE(fs::is_regular_file(pkg / f)) << f;
     for (const char* lod : {"mid", "low", "quad"})
         for (const char* map : {"diffuse", "normal", "height", "gloss", "occlusion", "orm"})
@@ -108,6 +109,13 @@ void reportsAtlasBakeAndEvidence(const ProcessRun& run) {
     EXPECT_LT(deWith, 0.8 * deWithout) << run.log;
     EXPECT_TRUE(r["evidence"]["maps_bring_closer"].get<bool>());
     EXPECT_EQ(r["evidence"]["lod"], "low"); // the lightest level, not the last one
+    // The master's own map: the scan coloured at the scale of the remesh's bound.
+    EXPECT_EQ(r["master_deviation"]["file"], "master_deviation.glb");
+    EXPECT_NEAR(r["master_deviation"]["range_mm"].get<double>(), r["distance"]["bound_mm"].get<double>(), 1e-8);
+    auto map = readScene(run.dir / "pkg/master_deviation.glb");
+    ASSERT_TRUE(map.ok()) << map.message();
+    ASSERT_TRUE(map->deviationRangeMm.has_value());
+    EXPECT_NEAR(*map->deviationRangeMm, r["distance"]["bound_mm"].get<double>(), 1e-6);
 }
 
 void writesAQuadDominantLevel(const ProcessRun& run) {
@@ -140,7 +148,7 @@ void writesAQuadDominantLevel(const ProcessRun& run) {
 void texturedModelsPassTheKhronosValidatorAndKtx2FilesOpenInKtxParse(const ProcessRun& run) {
     ASSERT_EQ(run.exitCode, 0) << run.log;
     const fs::path pkg = run.dir / "pkg";
-    for (const char* glb : {"derived/mid.glb", "derived/low.glb", "derived/quad.glb", "derived/low_deviation.glb", "master.glb"}) {
+    for (const char* glb : {"derived/mid.glb", "derived/low.glb", "derived/quad.glb", "derived/low_deviation.glb", "master.glb", "master_deviation.glb"}) {
         std::string out;
         EXPECT_EQ(node("tests/master/validate_gltf.js", q(pkg / glb), &out), 0)
             << glb << "\n" << out;

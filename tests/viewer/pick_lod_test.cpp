@@ -55,9 +55,14 @@ TEST(ViewerLods, findsThePackageLevelsAndDeviationMaps) {
         EXPECT_FALSE(set->has(render::Lod::Mid));
         EXPECT_TRUE(set->has(render::Lod::Low));
         EXPECT_EQ(set->deviation[size_t(render::Lod::Low)], dir / "derived/low_deviation.glb");
+        EXPECT_TRUE(set->deviation[size_t(render::Lod::Master)].empty()); // no master_deviation.glb yet
         EXPECT_EQ(set->lighter(render::Lod::Master), render::Lod::Low);
         EXPECT_FALSE(set->lighter(render::Lod::Low));
     }
+    std::ofstream(dir / "master_deviation.glb") << "x";
+    auto withMasterMap = render::findLods(dir);
+    ASSERT_TRUE(withMasterMap);
+    EXPECT_EQ(withMasterMap->deviation[size_t(render::Lod::Master)], dir / "master_deviation.glb");
     std::ofstream(dir / "other.glb") << "x";
     auto single = render::findLods(dir / "other.glb");
     ASSERT_TRUE(single);

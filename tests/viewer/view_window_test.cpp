@@ -236,11 +236,10 @@ TEST(ViewerWindow, deviationOpensTheLevelsMapAndStatesItsScale) {
     const CliRun plain = view(q(pkg) + " --lod low --size 160x120 --frames 2");
     ASSERT_EQ(plain.code, 0) << plain.output;
     EXPECT_EQ(plain.output.find("deviation map"), std::string::npos) << plain.output;
-    // The master has no map (it is the reference); a level without its map file is named.
-    CliRun r;
-    r.code = test::runCommand(q(test::vitrineBinary()) + " view " + q(pkg) + " --deviation --frames 1", &r.output);
-    EXPECT_EQ(r.code, 2);
-    EXPECT_NE(r.output.find("--deviation needs --lod mid or --lod low"), std::string::npos) << r.output;
+    // A level without its map file is named (the master's is master_deviation.glb).
+    const CliRun noMasterMap = view(q(pkg) + " --deviation --frames 1");
+    EXPECT_EQ(noMasterMap.code, 2);
+    EXPECT_NE(noMasterMap.output.find("has no deviation map (expected master_deviation.glb)"), std::string::npos) << noMasterMap.output;
     fs::copy_file(kBox, pkg / "derived/mid.glb");
     const CliRun noMap = view(q(pkg) + " --lod mid --deviation --frames 1");
     EXPECT_EQ(noMap.code, 2);

@@ -3,7 +3,8 @@
 //   MODEL a package folder      -> OUT/master.glb, OUT/derived/mid.glb, OUT/derived/low.glb
 //   MODEL .../master.glb        -> the same, when derived/ lies beside it
 //   any other model file        -> that file alone, as "master"
-// and, for each level, its deviation-coloured twin (derived/<lod>_deviation.glb) when present.
+// and, for each level, its deviation-coloured twin (derived/<lod>_deviation.glb; for the master,
+// master_deviation.glb: the scan coloured by the master's deviation from it) when present.
 // Levels are found on disk here and read lazily (a master can be large).
 #include "vitrine/asset.h"
 #include "vitrine/result.h"

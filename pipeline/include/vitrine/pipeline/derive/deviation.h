@@ -63,6 +63,13 @@ double deviationColourRange(const DeviationReport& report, double rangeMm = 0, d
 // interiors lie inside. Errors as measureDeviation.
 Result<master::TriMesh> deviationColourMap(const master::TriMesh& reference, const master::TriMesh& test, double rangeMm);
 
+// The same scale shown on the reference itself: a copy of `reference` whose vertices are coloured by
+// the test's signed deviation there (minus the reference vertex's signed distance to the test, so
+// positive still means the test lies outside). For the master against its scan: the master's vertices
+// lie on the scan by construction (the remesh projects them), while the scan's own vertices show
+// where the master departs from it.
+Result<master::TriMesh> deviationColourMapOnReference(const master::TriMesh& reference, const master::TriMesh& test, double rangeMm);
+
 // JSON object with every figure above (no per-vertex arrays), for report.json and `vitrine compare`.
 std::string deviationJson(const DeviationReport& report, int indent = 2);
 
