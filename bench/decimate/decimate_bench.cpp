@@ -20,50 +20,28 @@ using namespace vitrine;
 using pipeline::master::TriMesh;
 
 int main(int argc, char** argv) {
-    std::string path = std::string(VITRINE_BENCH_SOURCE_DIR) + "/tests/node_modules/stl-models/objects/bunny.bin.stl";
-    double unit = 1000.0; // the bunny file is in metres
+    bench::DenseInput in;
     std::vector<size_t> targets{111121, 21000};
-    size_t samples = 200000;
-    int levels = 2;
     for (int i = 1; i < argc; ++i) {
+        if (in.parse(argc, argv, i)) continue;
         const std::string a = argv[i];
-        auto next = [&]() -> std::string {
-            if (i + 1 >= argc) std::fprintf(stderr, "%s needs a value\n", a.c_str()), std::exit(2);
-            return argv[++i];
-        };
-        if (a == "--units") {
-            auto u = unitToMm(next());
-            if (!u) return std::fprintf(stderr, "%s\n", u.message().c_str()), 2;
-            unit = *u;
-        } else if (a == "--targets") {
+        if (a == "--targets") {
             targets.clear();
-            std::string t = next();
+            const std::string t = bench::optionValue(argc, argv, i);
             for (size_t p = 0; p < t.size();) {
                 const size_t q = t.find(',', p);
                 targets.push_back(std::stoul(t.substr(p, q - p)));
                 p = q == std::string::npos ? t.size() : q + 1;
             }
-        } else if (a == "--samples") {
-            samples = std::stoul(next());
-        } else if (a == "--subdivide") {
-            levels = std::stoi(next());
-        } else if (!a.empty() && a[0] != '-') {
-            path = a;
         } else {
             return std::fprintf(stderr, "usage: decimate_bench [MESH] [--units U] [--targets N,..] [--samples N] [--subdivide L]\n"), 2;
         }
     }
-    MeshReadOptions ro;
-    ro.unitToMm = unit;
-    auto scene = readScene(path, ro);
-    if (!scene) return std::fprintf(stderr, "%s\n", scene.message().c_str()), 2;
-    auto read = pipeline::master::meshFromScene(*scene);
-    if (!read) return std::fprintf(stderr, "%s\n", read.message().c_str()), 2;
-    TriMesh input = *read;
-    for (int l = 0; l < levels; ++l) input = bench::subdivideMidpoints(input);
+    auto loaded = in.load();
+    if (!loaded) return std::fprintf(stderr, "%s\n", loaded.message().c_str()), 2;
+    const TriMesh& input = *loaded;
     const double diag = pipeline::master::bounds(input).diagonal();
-    std::printf("input %s x%g, subdivided %d times: %zu vertices, %zu triangles, diagonal %.2f mm\n", path.c_str(), unit, levels,
-                input.positions.size(), input.faces.size(), diag);
+    const size_t samples = in.samples;
 
     std::vector<float> fpos(input.positions.size() * 3);
     for (size_t i = 0; i < input.positions.size(); ++i)

@@ -33,49 +33,29 @@ constexpr double kImMaxDeviationPct = 0.48; // ... max deviation, % of the bound
 } // namespace
 
 int main(int argc, char** argv) {
-    std::string path = std::string(VITRINE_BENCH_SOURCE_DIR) + "/tests/node_modules/stl-models/objects/bunny.bin.stl";
-    double unit = 1000.0; // the bunny file is in metres
-    size_t faces = 21000, samples = 200000;
-    int levels = 2, threads = 2;
+    bench::DenseInput in;
+    size_t faces = 21000;
+    int threads = 2;
     double curvature = pipeline::quad::QuadRemeshSettings{}.curvatureWeight;
     for (int i = 1; i < argc; ++i) {
+        if (in.parse(argc, argv, i)) continue;
         const std::string a = argv[i];
-        auto next = [&]() -> std::string {
-            if (i + 1 >= argc) std::fprintf(stderr, "%s needs a value\n", a.c_str()), std::exit(2);
-            return argv[++i];
-        };
-        if (a == "--units") {
-            auto u = unitToMm(next());
-            if (!u) return std::fprintf(stderr, "%s\n", u.message().c_str()), 2;
-            unit = *u;
-        } else if (a == "--faces") {
-            faces = std::stoul(next());
-        } else if (a == "--samples") {
-            samples = std::stoul(next());
-        } else if (a == "--subdivide") {
-            levels = std::stoi(next());
+        if (a == "--faces") {
+            faces = std::stoul(bench::optionValue(argc, argv, i));
         } else if (a == "--curvature") {
-            curvature = std::stod(next());
+            curvature = std::stod(bench::optionValue(argc, argv, i));
         } else if (a == "--threads") {
-            threads = std::stoi(next());
-        } else if (!a.empty() && a[0] != '-') {
-            path = a;
+            threads = std::stoi(bench::optionValue(argc, argv, i));
         } else {
             return std::fprintf(stderr, "usage: quad_bench [MESH] [--units U] [--faces N] [--samples N] [--subdivide L] [--threads T] [--curvature W]\n"), 2;
         }
     }
     tbb::global_control threadLimit(tbb::global_control::max_allowed_parallelism, size_t(std::max(1, threads)));
-    MeshReadOptions ro;
-    ro.unitToMm = unit;
-    auto scene = readScene(path, ro);
-    if (!scene) return std::fprintf(stderr, "%s\n", scene.message().c_str()), 2;
-    auto read = pipeline::master::meshFromScene(*scene);
-    if (!read) return std::fprintf(stderr, "%s\n", read.message().c_str()), 2;
-    TriMesh input = *read;
-    for (int l = 0; l < levels; ++l) input = bench::subdivideMidpoints(input);
-    const double diag = pipeline::master::bounds(input).diagonal();
-    std::printf("input %s x%g, subdivided %d times: %zu vertices, %zu triangles, diagonal %.2f mm; %d threads\n", path.c_str(), unit, levels,
-                input.positions.size(), input.faces.size(), diag, threads);
+    const std::string note = "; " + std::to_string(threads) + " threads";
+    auto loaded = in.load(note.c_str());
+    if (!loaded) return std::fprintf(stderr, "%s\n", loaded.message().c_str()), 2;
+    const TriMesh& input = *loaded;
+    const size_t samples = in.samples;
 
     pipeline::quad::QuadRemeshSettings s;
     s.targetFaces = faces;
