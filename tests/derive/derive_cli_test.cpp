@@ -13,13 +13,6 @@
 namespace vitrine::test {
 namespace {
 
-std::string slurp(const std::filesystem::path& p) {
-    std::ifstream f(p);
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
-
 std::filesystem::path writeSphere(const std::filesystem::path& dir, const std::string& name, double offset = 0) {
     TriMesh m = icosphereMesh(20.0, 4); // 5120 triangles
     for (auto& p : m.positions) p += glm::normalize(p) * offset;
@@ -28,12 +21,6 @@ std::filesystem::path writeSphere(const std::filesystem::path& dir, const std::s
     return path;
 }
 
-size_t triangles(const std::filesystem::path& glb) {
-    auto s = readScene(glb);
-    if (!s) return 0;
-    auto m = pipeline::master::meshFromScene(*s);
-    return m ? m->faces.size() : 0;
-}
 
 std::string run(const std::string& args, int* rc) {
     std::string out;
@@ -58,9 +45,9 @@ TEST(DeriveCli, usesMasterRecommendationsAndMergesIntoReport) {
     auto map = readScene(dir / "derived/low_deviation.glb");
     ASSERT_TRUE(map.ok());
     ASSERT_TRUE(map->deviationRangeMm.has_value());
-    const auto derived = nlohmann::json::parse(slurp(dir / "report.json"))["derived"];
+    const auto derived = nlohmann::json::parse(readText(dir / "report.json"))["derived"];
     EXPECT_NEAR(*map->deviationRangeMm, derived["lods"][1]["deviation_colour_range_mm"].get<double>(), 1e-6);
-    const std::string report = slurp(dir / "report.json");
+    const std::string report = readText(dir / "report.json");
     EXPECT_NE(report.find("\"stage\": \"master\""), std::string::npos) << report; // the master's fields stay
     EXPECT_NE(report.find("\"derived\""), std::string::npos);
     EXPECT_NE(report.find("\"budget_source\": \"recommendation\""), std::string::npos);
@@ -77,7 +64,7 @@ TEST(DeriveCli, defaultsToTenAndOnePercentWithOwnReport) {
     ASSERT_EQ(rc, 0) << out;
     EXPECT_NEAR(double(triangles(dir / "out/derived/mid.glb")), 512.0, 5.0);
     EXPECT_NEAR(double(triangles(dir / "out/derived/low.glb")), 51.0, 1.0);
-    EXPECT_NE(slurp(dir / "out/derived/report.json").find("\"budget_source\": \"fraction\""), std::string::npos);
+    EXPECT_NE(readText(dir / "out/derived/report.json").find("\"budget_source\": \"fraction\""), std::string::npos);
 }
 
 // (--method quad is implemented and tested in tests/quad/quad_cli_test.cpp.)
@@ -107,7 +94,7 @@ TEST(DeriveCli, compareReportsOffsetAndWritesColourMap) {
                                 &rc);
     ASSERT_EQ(rc, 0) << out;
     EXPECT_NE(out.find("hausdorff"), std::string::npos);
-    const std::string json = slurp(dir / "c.json");
+    const std::string json = readText(dir / "c.json");
     const auto at = json.find("\"mean_mm\": ");
     ASSERT_NE(at, std::string::npos) << json;
     EXPECT_NEAR(std::stod(json.substr(at + 11)), -0.2, 0.002); // inward offset: negative

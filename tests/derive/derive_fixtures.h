@@ -19,6 +19,14 @@ namespace vitrine::test {
 
 using pipeline::master::TriMesh;
 
+// Triangles of a mesh file as the readers give them (0 when it cannot be read).
+inline size_t triangles(const std::filesystem::path& file) {
+    auto s = readScene(file);
+    if (!s) return 0;
+    auto m = pipeline::master::meshFromScene(*s);
+    return m ? m->faces.size() : 0;
+}
+
 
 // A "porcupinefish": a sphere with `count` spines, each made by pulling one vertex out radially to
 // radius + length (a thin cone over its one-ring). Returns the tip positions through `tips`.

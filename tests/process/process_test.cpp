@@ -56,12 +56,7 @@ asset::Primitive bumpyColouredSphere(int levels) {
     return p;
 }
 
-json readJson(const fs::path& path) {
-    std::ifstream in(path);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return json::parse(ss.str());
-}
+json readJson(const fs::path& path) { return json::parse(test::readText(path)); }
 
 // One `vitrine process` run, checked from several sides. ctest runs every TEST in its own process, so the
 // checks share one TEST (the run takes about a minute) and are the functions below.
@@ -224,10 +219,7 @@ void bakeRunsAloneOnThePackagesModels(const ProcessRun& run) {
 
 void reportHtmlShowsOnlyExistingPictures(const ProcessRun& run) {
     ASSERT_EQ(run.exitCode, 0) << run.log;
-    std::ifstream in(run.dir / "pkg/report.html");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    const std::string html = ss.str();
+    const std::string html = test::readText(run.dir / "pkg/report.html");
     size_t images = 0;
     for (size_t at = html.find("<img src=\""); at != std::string::npos; at = html.find("<img src=\"", at + 1)) {
         const size_t b = at + 10, e = html.find('"', b);

@@ -11,17 +11,10 @@
 namespace vitrine::test {
 namespace {
 
-std::string slurp(const std::filesystem::path& p) {
-    std::ifstream f(p);
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
-
 // Counts "f" lines by their number of vertices: [3] triangles, [4] quads, [0] anything else.
 std::array<size_t, 5> objFaceSizes(const std::filesystem::path& p) {
     std::array<size_t, 5> n{};
-    std::istringstream in(slurp(p));
+    std::istringstream in(readText(p));
     for (std::string line; std::getline(in, line);) {
         if (line.rfind("f ", 0) != 0) continue;
         std::istringstream ls(line.substr(2));
@@ -32,12 +25,6 @@ std::array<size_t, 5> objFaceSizes(const std::filesystem::path& p) {
     return n;
 }
 
-size_t triangles(const std::filesystem::path& file) {
-    auto s = readScene(file);
-    if (!s) return 0;
-    auto m = pipeline::master::meshFromScene(*s);
-    return m ? m->faces.size() : 0;
-}
 
 TEST(QuadCli, deriveWritesQuadObjAndTriangulatedGlb) {
     const auto dir = scratchDir("quad_cli");
@@ -62,7 +49,7 @@ TEST(QuadCli, deriveWritesQuadObjAndTriangulatedGlb) {
         // The deviation map: the same surface subdivided 1-to-4 (the cube master has 4,800 triangles).
         EXPECT_GE(triangles(dir / "derived" / (std::string(name) + "_deviation.glb")), 4 * triangles(glb));
     }
-    const std::string report = slurp(dir / "derived/report.json");
+    const std::string report = readText(dir / "derived/report.json");
     for (const char* key : {"\"method\": \"quad\"", "\"quad_fraction\"", "\"quads\"", "\"obj_file\": \"derived/mid.obj\"", "\"hausdorff_mm\""})
         EXPECT_NE(report.find(key), std::string::npos) << key << "\n" << report;
 }
@@ -89,7 +76,7 @@ TEST(QuadCli, curvatureWeightIsCheckedAndRecorded) {
     EXPECT_NE(out.find("applies to --method quad"), std::string::npos) << out;
     EXPECT_FALSE(std::filesystem::exists(dir / "derived"));
     ASSERT_EQ(runCommand(base + " --method quad --curvature-weight 1.5 --lod low:150 --samples 2000 2>&1", &out), 0) << out;
-    EXPECT_NE(slurp(dir / "derived/report.json").find("\"curvature_weight\": 1.5"), std::string::npos);
+    EXPECT_NE(readText(dir / "derived/report.json").find("\"curvature_weight\": 1.5"), std::string::npos);
 }
 
 // The level named quad is quad-dominant beside decimated levels (as `vitrine process` writes them).
@@ -103,7 +90,7 @@ TEST(QuadCli, aLevelNamedQuadIsQuadDominantBesideDecimatedOnes) {
     ASSERT_EQ(runCommand(base + " --lod mid:600,quad 2>&1", &out), 0) << out;
     EXPECT_FALSE(std::filesystem::exists(dir / "derived/mid.obj")); // decimated: no quads to keep
     EXPECT_TRUE(std::filesystem::exists(dir / "derived/quad.obj"));
-    const std::string report = slurp(dir / "derived/report.json");
+    const std::string report = readText(dir / "derived/report.json");
     EXPECT_NE(report.find("\"method\": \"decimate\""), std::string::npos) << report;
     EXPECT_NE(report.find("\"method\": \"quad\""), std::string::npos) << report;
     // The quad level's default budget: twice the low level's default (1 % of 4,800) as glTF triangles,
@@ -123,7 +110,7 @@ TEST(ObjWriter, quadsRoundTripThroughTheReader) {
     const auto n = objFaceSizes(dir / "strip.obj");
     EXPECT_EQ(n[4], 2u);
     EXPECT_EQ(n[3], 1u);
-    EXPECT_NE(slurp(dir / "strip.obj").find("f 1 2 5 4\n"), std::string::npos);
+    EXPECT_NE(readText(dir / "strip.obj").find("f 1 2 5 4\n"), std::string::npos);
     MeshReadOptions ro;
     ro.unitToMm = 0.1; // written in units of 0.1 mm
     auto scene = readObj(dir / "strip.obj", ro);

@@ -23,8 +23,10 @@ struct Csv {
 };
 Csv readCsv(const std::filesystem::path& path);
 
-// Writes text to a file (for building malformed inputs in tests).
+// Writes text to a file (for building malformed inputs in tests); readText reads a whole file ("" when
+// it cannot be read).
 void writeText(const std::filesystem::path& path, const std::string& text);
+std::string readText(const std::filesystem::path& path);
 void writeBytes(const std::filesystem::path& path, const std::vector<unsigned char>& bytes);
 
 // Runs a shell command; returns its exit code and puts stdout+stderr into `output`.
