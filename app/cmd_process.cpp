@@ -122,7 +122,7 @@ int run(std::span<const std::string> args) {
     auto masterSettings = parseMasterSettings(a);
     if (!masterSettings) return usage(masterSettings.message());
     pipeline::derive::DeriveSettings deriveSettings;
-    deriveSettings.lods.push_back({pipeline::derive::kQuadLevel, 0, {}}); // mid, low and the quad-dominant level
+    deriveSettings.lods.push_back({pipeline::derive::kQuadLevel, 0}); // mid, low and the quad-dominant level
     if (auto l = a.get("--lod")) {
         auto lods = parseLodList(*l);
         if (!lods) return usage(lods.message());

@@ -14,7 +14,7 @@ Result<std::vector<pipeline::derive::LodSpec>> parseLodList(const std::string& t
         if (parts.empty() || parts[0].empty() || parts.size() > 2) return makeError("--lod '" + item + "': expected NAME:N");
         for (char c : parts[0])
             if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-') return makeError("--lod: bad level name '" + parts[0] + "'");
-        pipeline::derive::LodSpec lod{parts[0], 0, {}};
+        pipeline::derive::LodSpec lod{parts[0], 0};
         if (parts.size() == 2) {
             auto n = parseInt(parts[1], "--lod " + parts[0]);
             if (!n) return n.error();

@@ -63,7 +63,7 @@ Result<DeriveResult> deriveModels(const std::filesystem::path& masterPath, const
     for (size_t i = 0; i < s.lods.size(); ++i) {
         LodResult lod;
         lod.spec = s.lods[i];
-        lod.method = lod.spec.method.value_or(lod.spec.name == kQuadLevel ? Method::Quad : s.method);
+        lod.method = lod.spec.name == kQuadLevel ? Method::Quad : s.method;
         // The quad level's default budget: twice the low level's (as glTF triangles: two per quad).
         const std::string budgetOf = lod.spec.name == kQuadLevel ? "low" : lod.spec.name;
         const size_t factor = lod.spec.name == kQuadLevel ? 2 : 1;

@@ -17,9 +17,9 @@
 // halved so that the triangulated glTF has about that many triangles. Each level is then also written
 // as DIR/derived/NAME.obj with its quads kept (for modellers; mm), and NAME.glb holds the quads split
 // along their shorter diagonal. The report adds quad and triangle counts and the quad fraction; the
-// deviation is measured on the triangulated mesh, like the decimated levels. A LodSpec may name its
-// own method (LodSpec::method; the level "quad" is always quad-dominant), so one run can write
-// decimated mid and low levels and a quad-dominant one (`vitrine process` does).
+// deviation is measured on the triangulated mesh, like the decimated levels. The level named "quad"
+// (kQuadLevel) is always quad-dominant, so one run can write decimated mid and low levels and a
+// quad-dominant one (`vitrine process` does).
 #include "vitrine/mesh_readers.h"
 #include "vitrine/pipeline/derive/decimate.h"
 #include "vitrine/pipeline/derive/deviation.h"
@@ -27,7 +27,6 @@
 #include "vitrine/pipeline/quad/quad_remesh.h"
 
 #include <filesystem>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,7 +37,6 @@ enum class Method { Decimate, Quad };
 struct LodSpec {
     std::string name;     // file stem: "mid", "low", ...
     size_t triangles = 0; // 0: default budget
-    std::optional<Method> method; // unset: DeriveSettings::method
 };
 
 // The level named "quad" is quad-dominant whatever DeriveSettings::method says; its default budget is
@@ -48,7 +46,7 @@ inline constexpr const char* kQuadLevel = "quad";
 
 struct DeriveSettings {
     MeshReadOptions read;
-    std::vector<LodSpec> lods{{"mid", 0, {}}, {"low", 0, {}}};
+    std::vector<LodSpec> lods{{"mid", 0}, {"low", 0}};
     Method method = Method::Decimate;
     DecimateSettings decimate; // targetTriangles is set per LoD
     quad::QuadRemeshSettings quad; // Method::Quad; targetFaces is set per LoD
