@@ -3,8 +3,8 @@
 #include "command.h"
 
 #include "vitrine/atomic_file.h"
-#include "vitrine/gltf_writer.h"
 #include "vitrine/mesh_readers.h"
+#include "vitrine/pipeline/derive/derive.h"
 #include "vitrine/pipeline/derive/deviation.h"
 
 #include <cstdio>
@@ -93,13 +93,11 @@ int run(std::span<const std::string> args) {
         if (auto w = writeFileAtomically(std::filesystem::path(*path), std::string_view(pipeline::derive::deviationJson(*r) + "\n")); !w)
             return fail(w.message());
     if (auto path = parsed->get("--colormap")) {
-        const auto coloured = pipeline::derive::deviationColourMap(meshes[0], meshes[1], pipeline::derive::deviationColourRange(*r, range, sigmaClamp));
+        const double scale = pipeline::derive::deviationColourRange(*r, range, sigmaClamp);
+        const auto coloured = pipeline::derive::deviationColourMap(meshes[0], meshes[1], scale);
         if (!coloured) return fail(coloured.message());
-        auto scene = asset::sceneFromPrimitive(pipeline::master::toPrimitive(*coloured), "deviation", parsed->positional[1]);
-        scene.deviationRangeMm = float(pipeline::derive::deviationColourRange(*r, range, sigmaClamp));
-        if (auto w = writeGlb(*path, scene); !w) return fail(w.message());
-        std::printf("colour map %s: COLOR_0, blue -%g mm .. white 0 .. red +%g mm\n", path->c_str(),
-                    pipeline::derive::deviationColourRange(*r, range, sigmaClamp), pipeline::derive::deviationColourRange(*r, range, sigmaClamp));
+        if (auto w = pipeline::derive::writeModelGlb(*path, *coloured, "deviation", parsed->positional[1], 0.0, scale); !w) return fail(w.message());
+        std::printf("colour map %s: COLOR_0, blue -%g mm .. white 0 .. red +%g mm\n", path->c_str(), scale, scale);
     }
     return kExitOk;
 }

@@ -9,7 +9,6 @@
 #include "master_args.h"
 #include "pictures.h"
 
-#include "vitrine/gltf_writer.h"
 #include "vitrine/mesh_readers.h"
 #include "vitrine/pipeline/derive/derive.h"
 #include "vitrine/pipeline/package/textured_lod.h"
@@ -94,11 +93,8 @@ Result<double> writeMasterDeviation(const std::filesystem::path& dir, const pipe
     const double range = m.remesh.maxDistance > 0 ? m.remesh.maxDistance : std::max({m.inputToMaster.max, m.masterToInput.max, 1e-3});
     auto map = pipeline::derive::deviationColourMapOnReference(m.input, m.master, range);
     if (!map) return map.error();
-    asset::Scene scene = asset::sceneFromPrimitive(pipeline::master::toPrimitive(*map), "master_deviation", m.sourcePath);
-    scene.materials.push_back(pipeline::master::scanMaterial("master_deviation", true));
-    scene.meshes[0].primitives[0].material = 0;
-    scene.deviationRangeMm = float(range);
-    if (auto w = writeGlb(dir / "master_deviation.glb", scene); !w) return w.error();
+    if (auto w = pipeline::derive::writeModelGlb(dir / "master_deviation.glb", *map, "master_deviation", m.sourcePath, 0.0, range); !w)
+        return w.error();
     char section[256];
     std::snprintf(section, sizeof section,
                   R"J({"file": "master_deviation.glb", "range_mm": %.9g, "mesh": "the scan, coloured by the master's signed distance from it (blue: inside, red: outside)"})J",

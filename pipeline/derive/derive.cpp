@@ -163,24 +163,28 @@ std::string derivedReportJson(const DeriveResult& r, const DeriveSettings& s) {
     return j.dump(2);
 }
 
+Result<void> writeModelGlb(const std::filesystem::path& path, const master::TriMesh& mesh, const std::string& name,
+                           const std::string& sourcePath, double creaseAngleDeg, double deviationRangeMm) {
+    asset::Scene scene = asset::sceneFromPrimitive(master::toPrimitive(mesh, creaseAngleDeg), name, sourcePath);
+    // A plain level looks like its master; a deviation map shows its colours on a white base.
+    scene.materials.push_back(master::scanMaterial(name, mesh.hasColors()));
+    scene.meshes[0].primitives[0].material = 0;
+    if (deviationRangeMm > 0) scene.deviationRangeMm = float(deviationRangeMm); // the viewer shows the scale from it
+    return writeGlb(path, scene);
+}
+
 Result<std::filesystem::path> writeDerivedPackage(const std::filesystem::path& dir, const DeriveResult& r, const DeriveSettings& s) {
     std::error_code ec;
     const auto out = dir / "derived";
     std::filesystem::create_directories(out, ec);
     if (ec) return makeError(out.string() + ": cannot create the output folder: " + ec.message());
-    auto write = [&](const std::filesystem::path& path, const master::TriMesh& m, const std::string& name,
-                     std::optional<float> deviationRangeMm = std::nullopt) -> Result<void> {
-        // Normals split at the decimator's feature angle: the sharp edges it kept stay sharp in the shading.
-        asset::Scene scene = asset::sceneFromPrimitive(master::toPrimitive(m, s.decimate.featureAngleDeg), name, r.masterPath);
-        // Deviation maps show their colours as they are (white base); a plain LoD looks like its master.
-        scene.materials.push_back(master::scanMaterial(name, m.hasColors()));
-        scene.meshes[0].primitives[0].material = 0;
-        scene.deviationRangeMm = deviationRangeMm; // the viewer shows the colour scale from it
-        return writeGlb(path, scene);
-    };
+    // Normals split at the decimator's feature angle: the sharp edges it kept stay sharp in the shading.
+    const double crease = s.decimate.featureAngleDeg;
     for (const LodResult& l : r.lods) {
-        if (auto w = write(out / (l.spec.name + ".glb"), l.mesh, l.spec.name); !w) return w.error();
-        if (auto w = write(out / (l.spec.name + "_deviation.glb"), l.deviationMap, l.spec.name + "_deviation", float(l.colourRangeMm)); !w)
+        if (auto w = writeModelGlb(out / (l.spec.name + ".glb"), l.mesh, l.spec.name, r.masterPath, crease); !w) return w.error();
+        if (auto w = writeModelGlb(out / (l.spec.name + "_deviation.glb"), l.deviationMap, l.spec.name + "_deviation", r.masterPath, crease,
+                                   l.colourRangeMm);
+            !w)
             return w.error();
         if (!l.quads.faces.empty()) {
             std::vector<std::uint32_t> sizes, indices;

@@ -86,4 +86,12 @@ std::string derivedReportJson(const DeriveResult& result, const DeriveSettings& 
 Result<std::filesystem::path> writeDerivedPackage(const std::filesystem::path& dir, const DeriveResult& result,
                                                   const DeriveSettings& settings);
 
+// Writes a mesh as a glb the way the package does (atomically): normals split at creaseAngleDeg (0:
+// smooth), the scans' plaster material (master::scanMaterial; white under vertex colours, so a
+// deviation map shows its colours as they are), and, when deviationRangeMm > 0, the map's scale in
+// asset.extras.vitrine_deviation. Used for the levels, their deviation maps, the master's map
+// (`vitrine process`) and `vitrine compare --colormap`.
+Result<void> writeModelGlb(const std::filesystem::path& path, const master::TriMesh& mesh, const std::string& name,
+                           const std::string& sourcePath, double creaseAngleDeg = 0.0, double deviationRangeMm = 0.0);
+
 } // namespace vitrine::pipeline::derive
