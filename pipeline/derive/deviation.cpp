@@ -133,28 +133,33 @@ double deviationColourRange(const DeviationReport& report, double rangeMm, doubl
     return r > 0 ? r : 1e-3;
 }
 
+namespace {
+
+// Colours every vertex of `map` by `sign` x its signed distance to `to` (sign -1: the distance seen
+// from `to`'s side, so that positive still means the test lies outside the reference).
+TriMesh colouredByDistance(TriMesh map, const TriMesh& to, double sign, double rangeMm) {
+    const master::AabbTree tree(to);
+    const std::vector<double> d = signedDistances(map.positions, tree);
+    map.colors.resize(map.positions.size());
+    for (size_t i = 0; i < map.positions.size(); ++i) map.colors[i] = deviationColour(sign * d[i], rangeMm);
+    return map;
+}
+
+} // namespace
+
 Result<TriMesh> deviationColourMap(const TriMesh& reference, const TriMesh& test, double rangeMm) {
     if (auto v = validate(reference, "reference mesh"); !v) return v.error();
     if (auto v = validate(test, "test mesh"); !v) return v.error();
     constexpr size_t kMaxTriangles = size_t(4) << 20;
     TriMesh map = master::subdivideMidpoints(test);
     while (map.faces.size() * 4 <= std::min(reference.faces.size(), kMaxTriangles)) map = master::subdivideMidpoints(map);
-    const master::AabbTree tree(reference);
-    const std::vector<double> d = signedDistances(map.positions, tree);
-    map.colors.resize(map.positions.size());
-    for (size_t i = 0; i < map.positions.size(); ++i) map.colors[i] = deviationColour(d[i], rangeMm);
-    return map;
+    return colouredByDistance(std::move(map), reference, 1.0, rangeMm);
 }
 
 Result<TriMesh> deviationColourMapOnReference(const TriMesh& reference, const TriMesh& test, double rangeMm) {
     if (auto v = validate(reference, "reference mesh"); !v) return v.error();
     if (auto v = validate(test, "test mesh"); !v) return v.error();
-    TriMesh map = reference;
-    const master::AabbTree tree(test);
-    const std::vector<double> d = signedDistances(map.positions, tree);
-    map.colors.resize(map.positions.size());
-    for (size_t i = 0; i < map.positions.size(); ++i) map.colors[i] = deviationColour(-d[i], rangeMm);
-    return map;
+    return colouredByDistance(reference, test, -1.0, rangeMm);
 }
 
 std::string deviationJson(const DeviationReport& r, int indent) {
