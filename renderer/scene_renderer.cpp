@@ -345,10 +345,20 @@ void SceneRenderer::Impl::recordScene(VkCommandBuffer cmd, VkImageView colorView
 
 void SceneRenderer::Impl::recordOutput(VkCommandBuffer cmd, VkDescriptorSet hdrSet, VkImageView target, VkFormat format,
                                        VkExtent2D extent, const RenderSettings& settings) const {
+    int mode = gpu::kToneCalibrated;
+    if (settings.format == OutputFormat::Exr) mode = gpu::kToneLinear;
+    else if (settings.toneMapping == ToneMapping::Neutral) mode = gpu::kToneNeutral;
+    else if (settings.toneMapping == ToneMapping::Aces) mode = gpu::kToneAces;
+    fullscreenPass(cmd, target, extent, tonemap.at(format), tonemapPipelineLayout, hdrSet,
+                   glm::vec4(exposureScale(settings), float(mode), 0.0f, 0.0f), false);
+}
+
+void fullscreenPass(VkCommandBuffer cmd, VkImageView target, VkExtent2D extent, VkPipeline pipeline, VkPipelineLayout layout,
+                    VkDescriptorSet source, const glm::vec4& push, bool load) {
     VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
     color.imageView = target;
     color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-    color.loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+    color.loadOp = load ? VK_ATTACHMENT_LOAD_OP_LOAD : VK_ATTACHMENT_LOAD_OP_DONT_CARE;
     color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
     VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
     ri.renderArea = {{0, 0}, extent};
@@ -357,14 +367,9 @@ void SceneRenderer::Impl::recordOutput(VkCommandBuffer cmd, VkDescriptorSet hdrS
     ri.pColorAttachments = &color;
     vkCmdBeginRendering(cmd, &ri);
     setViewport(cmd, extent);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, tonemap.at(format));
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, tonemapPipelineLayout, 0, 1, &hdrSet, 0, nullptr);
-    int mode = gpu::kToneCalibrated;
-    if (settings.format == OutputFormat::Exr) mode = gpu::kToneLinear;
-    else if (settings.toneMapping == ToneMapping::Neutral) mode = gpu::kToneNeutral;
-    else if (settings.toneMapping == ToneMapping::Aces) mode = gpu::kToneAces;
-    const glm::vec4 push(exposureScale(settings), float(mode), 0.0f, 0.0f);
-    vkCmdPushConstants(cmd, tonemapPipelineLayout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof push, &push);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 1, &source, 0, nullptr);
+    vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof push, &push);
     vkCmdDraw(cmd, 3, 1, 0, 0);
     vkCmdEndRendering(cmd);
 }

@@ -111,4 +111,10 @@ struct SceneRenderer::Impl {
                       const RenderSettings& settings) const;
 };
 
+// One full-screen triangle into `target` (dynamic rendering, one colour attachment kept or, without
+// `load`, overwritten): `pipeline` with `source` bound as set 0 and `push` as its fragment push
+// constant. The tone-mapping output and the subsurface blur passes (scene_renderer.cpp).
+void fullscreenPass(VkCommandBuffer cmd, VkImageView target, VkExtent2D extent, VkPipeline pipeline, VkPipelineLayout layout,
+                    VkDescriptorSet source, const glm::vec4& push, bool load);
+
 } // namespace vitrine::render

@@ -40,34 +40,6 @@ void SceneRenderer::Impl::createSubsurfaceTargets(FrameResources::Impl& f) const
     vkUpdateDescriptorSets(ctx.device(), 2, w, 0, nullptr);
 }
 
-namespace {
-
-void fullscreenPass(VkCommandBuffer cmd, VkImageView target, VkExtent2D extent, VkPipeline pipeline, VkPipelineLayout layout,
-                    VkDescriptorSet source, const glm::vec4& push, bool load) {
-    VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-    color.imageView = target;
-    color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-    color.loadOp = load ? VK_ATTACHMENT_LOAD_OP_LOAD : VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-    color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-    VkRenderingInfo ri{VK_STRUCTURE_TYPE_RENDERING_INFO};
-    ri.renderArea = {{0, 0}, extent};
-    ri.layerCount = 1;
-    ri.colorAttachmentCount = 1;
-    ri.pColorAttachments = &color;
-    vkCmdBeginRendering(cmd, &ri);
-    VkViewport v{0, 0, float(extent.width), float(extent.height), 0.0f, 1.0f};
-    VkRect2D s{{0, 0}, extent};
-    vkCmdSetViewport(cmd, 0, 1, &v);
-    vkCmdSetScissor(cmd, 0, 1, &s);
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
-    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 1, &source, 0, nullptr);
-    vkCmdPushConstants(cmd, layout, VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof push, &push);
-    vkCmdDraw(cmd, 3, 1, 0, 0);
-    vkCmdEndRendering(cmd);
-}
-
-} // namespace
-
 void SceneRenderer::Impl::recordSubsurface(VkCommandBuffer cmd, const FrameResources::Impl& f) const {
     using namespace vk;
     imageBarrier(cmd, f.sssDiffuse.image, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
