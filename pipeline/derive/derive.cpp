@@ -58,6 +58,8 @@ Result<DeriveResult> deriveModels(const std::filesystem::path& masterPath, const
     r.masterVertices = mesh->positions.size();
     r.masterTriangles = mesh->faces.size();
 
+    // Every level is measured and mapped against the master: its search tree is built once.
+    const master::AabbTree masterTree(*mesh);
     std::optional<json> report = readJson(dir / "report.json");
     if (!report) report = readJson(masterPath.parent_path() / "report.json");
     for (size_t i = 0; i < s.lods.size(); ++i) {
@@ -98,11 +100,11 @@ Result<DeriveResult> deriveModels(const std::filesystem::path& masterPath, const
             lod.mesh = std::move(*dec);
         }
         if (progress) progress("derive " + lod.spec.name, 0.5);
-        auto dev = measureDeviation(*mesh, lod.mesh, s.deviation);
+        auto dev = measureDeviation(masterTree, lod.mesh, s.deviation);
         if (!dev) return makeError(masterPath.string() + ": " + dev.message());
         lod.deviation = std::move(*dev);
         lod.colourRangeMm = deviationColourRange(lod.deviation, s.colourRangeMm, s.sigmaClamp);
-        auto map = deviationColourMap(*mesh, lod.mesh, lod.colourRangeMm);
+        auto map = deviationColourMap(masterTree, lod.mesh, lod.colourRangeMm);
         if (!map) return makeError(masterPath.string() + ": " + map.message());
         lod.deviationMap = std::move(*map);
         if (progress) progress("derive " + lod.spec.name, 1.0);

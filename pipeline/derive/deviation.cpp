@@ -91,10 +91,16 @@ OneSidedDeviation summarise(const std::vector<double>& d) {
 } // namespace
 
 Result<DeviationReport> measureDeviation(const TriMesh& reference, const TriMesh& test, const DeviationSettings& settings) {
+    if (auto v = validate(reference, "reference mesh"); !v) return v.error();
+    return measureDeviation(master::AabbTree(reference), test, settings);
+}
+
+Result<DeviationReport> measureDeviation(const master::AabbTree& refTree, const TriMesh& test, const DeviationSettings& settings) {
     const auto t0 = std::chrono::steady_clock::now();
+    const TriMesh& reference = refTree.mesh();
     if (auto v = validate(reference, "reference mesh"); !v) return v.error();
     if (auto v = validate(test, "test mesh"); !v) return v.error();
-    const master::AabbTree refTree(reference), testTree(test);
+    const master::AabbTree testTree(test);
     const auto testPts = samplePoints(test, settings.samplesPerSurface, settings.seed);
     const auto refPts = samplePoints(reference, settings.samplesPerSurface, settings.seed ^ 0x9e3779b97f4a7c15ull);
     std::vector<double> dTest = signedDistances(testPts, refTree);
@@ -135,10 +141,10 @@ double deviationColourRange(const DeviationReport& report, double rangeMm, doubl
 
 namespace {
 
-// Colours every vertex of `map` by `sign` x its signed distance to `to` (sign -1: the distance seen
-// from `to`'s side, so that positive still means the test lies outside the reference).
-TriMesh colouredByDistance(TriMesh map, const TriMesh& to, double sign, double rangeMm) {
-    const master::AabbTree tree(to);
+// Colours every vertex of `map` by `sign` x its signed distance to the surface of `tree` (sign -1: the
+// distance seen from that surface's side, so that positive still means the test lies outside the
+// reference).
+TriMesh colouredByDistance(TriMesh map, const master::AabbTree& tree, double sign, double rangeMm) {
     const std::vector<double> d = signedDistances(map.positions, tree);
     map.colors.resize(map.positions.size());
     for (size_t i = 0; i < map.positions.size(); ++i) map.colors[i] = deviationColour(sign * d[i], rangeMm);
@@ -149,17 +155,22 @@ TriMesh colouredByDistance(TriMesh map, const TriMesh& to, double sign, double r
 
 Result<TriMesh> deviationColourMap(const TriMesh& reference, const TriMesh& test, double rangeMm) {
     if (auto v = validate(reference, "reference mesh"); !v) return v.error();
+    return deviationColourMap(master::AabbTree(reference), test, rangeMm);
+}
+
+Result<TriMesh> deviationColourMap(const master::AabbTree& reference, const TriMesh& test, double rangeMm) {
+    if (auto v = validate(reference.mesh(), "reference mesh"); !v) return v.error();
     if (auto v = validate(test, "test mesh"); !v) return v.error();
     constexpr size_t kMaxTriangles = size_t(4) << 20;
     TriMesh map = master::subdivideMidpoints(test);
-    while (map.faces.size() * 4 <= std::min(reference.faces.size(), kMaxTriangles)) map = master::subdivideMidpoints(map);
+    while (map.faces.size() * 4 <= std::min(reference.mesh().faces.size(), kMaxTriangles)) map = master::subdivideMidpoints(map);
     return colouredByDistance(std::move(map), reference, 1.0, rangeMm);
 }
 
 Result<TriMesh> deviationColourMapOnReference(const TriMesh& reference, const TriMesh& test, double rangeMm) {
     if (auto v = validate(reference, "reference mesh"); !v) return v.error();
     if (auto v = validate(test, "test mesh"); !v) return v.error();
-    return colouredByDistance(reference, test, -1.0, rangeMm);
+    return colouredByDistance(reference, master::AabbTree(test), -1.0, rangeMm);
 }
 
 std::string deviationJson(const DeviationReport& r, int indent) {

@@ -12,6 +12,7 @@
 //   the pooled signed distances; symmetric Hausdorff = the largest |distance| in either direction;
 //   the percentage of pooled samples within mean ± 1 sigma.
 // Bad input: an empty mesh or non-finite coordinates give an error naming `what`.
+#include "vitrine/pipeline/master/aabb_tree.h"
 #include "vitrine/pipeline/master/tri_mesh.h"
 #include "vitrine/result.h"
 
@@ -45,6 +46,10 @@ struct DeviationReport {
 
 Result<DeviationReport> measureDeviation(const master::TriMesh& reference, const master::TriMesh& test,
                                          const DeviationSettings& settings = {});
+// The same against a reference whose search tree the caller built once (vitrine derive measures and
+// maps every level against one master).
+Result<DeviationReport> measureDeviation(const master::AabbTree& reference, const master::TriMesh& test,
+                                         const DeviationSettings& settings = {});
 
 // Diverging blue-white-red colour map (linear RGBA, for COLOR_0): -range -> blue, 0 -> white,
 // +range -> red, clamped beyond. range <= 0 is treated as 1 mm.
@@ -62,6 +67,7 @@ double deviationColourRange(const DeviationReport& report, double rangeMm = 0, d
 // its map would be all white, and a decimator's vertices sit outside a convex part whose face
 // interiors lie inside. Errors as measureDeviation.
 Result<master::TriMesh> deviationColourMap(const master::TriMesh& reference, const master::TriMesh& test, double rangeMm);
+Result<master::TriMesh> deviationColourMap(const master::AabbTree& reference, const master::TriMesh& test, double rangeMm);
 
 // The same scale shown on the reference itself: a copy of `reference` whose vertices are coloured by
 // the test's signed deviation there (minus the reference vertex's signed distance to the test, so
