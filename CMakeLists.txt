@@ -20,6 +20,13 @@ option(VITRINE_BUILD_TESTS "Build the test suite" ON)
 option(VITRINE_BUILD_BENCH "Build the benchmarks" ON)
 option(VITRINE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 
+# ccache, when installed, makes a rebuild in a fresh clone or another worktree mostly cache hits.
+find_program(VITRINE_CCACHE ccache)
+if(VITRINE_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${VITRINE_CCACHE})
+  set(CMAKE_C_COMPILER_LAUNCHER ${VITRINE_CCACHE})
+endif()
+
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(VitrineWarnings)
 

@@ -5,8 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(
-  # toolchain
-  cmake ninja-build g++ pkg-config
+  # toolchain (ccache: rebuilds in fresh clones and worktrees reuse earlier compiles)
+  cmake ninja-build g++ pkg-config ccache
   # Vulkan: loader, lavapipe (CPU device), validation layer, shader compiler and validator
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers glslc spirv-tools vulkan-tools
   # window, maths, glTF, images, UI
@@ -15,6 +15,8 @@ packages=(
   # geometry and image processing
   libtbb-dev libmeshoptimizer-dev libembree-dev libnanoflann-dev libcgal-dev libopencv-dev
   libopencv-contrib-dev libraw-dev liblcms2-dev
+  # photogrammetry: COLMAP's structure from motion, run as a subprocess (CPU build, no CUDA)
+  colmap
   # tests: GoogleTest, a display server for the viewer, sample glTF models, test images
   libgtest-dev xvfb xauth assimp-testmodels python3-skimage
 )
