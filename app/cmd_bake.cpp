@@ -2,6 +2,7 @@
 #include "args.h"
 #include "command.h"
 
+#include "vitrine/pipeline/package/output_folder.h"
 #include "vitrine/mesh_readers.h"
 #include "vitrine/pipeline/package/textured_lod.h"
 
@@ -73,6 +74,11 @@ int run(std::span<const std::string> args) {
         if (*v != "8" && *v != "16") return fail("--normal-bits must be 8 or 16");
         s.bake.normalBits = *v == "8" ? 8 : 16;
     }
+    // The maps are added to a package (or a new folder): never to a folder Vitrine did not make.
+    const std::filesystem::path inputs[] = {parsed->positional[0], parsed->positional[1]};
+    const std::string owned[] = {"derived/", "textures/", "report.json"};
+    auto folder = pipeline::package::OutputFolder::open(*out, pipeline::package::OutputMode::Add, inputs, owned, "vitrine bake");
+    if (!folder) return fail(folder.message());
     auto master = readMesh(parsed->positional[0], read);
     if (!master) return fail(master.message());
     auto lod = readMesh(parsed->positional[1], read);
@@ -81,6 +87,7 @@ int run(std::span<const std::string> args) {
     auto r = pipeline::package::bakeTexturedLod(*master, *lod, name, *out, s, pipeline::stderrProgress());
     if (!r) return fail(r.message());
     if (auto w = pipeline::package::mergeBakeSection(*out, {*r}, s); !w) return fail(w.message());
+    if (auto p = folder->publish(); !p) return fail(p.message());
     std::printf("%s: %zu triangles, %zu charts, %d px (fill %.1f %%, texel %.3f mm), %zu samples, %zu misses, %zu ambiguous, "
                 "height %.4f..%.4f mm, %.1f s\n",
                 name.c_str(), r->triangles, size_t(r->atlas.charts), r->atlas.textureSize, 100.0 * r->atlas.fillRate, r->atlas.texelSizeMm,

@@ -3,6 +3,7 @@
 #include "args.h"
 #include "command.h"
 
+#include "vitrine/pipeline/package/output_folder.h"
 #include "vitrine/atomic_file.h"
 #include "vitrine/pipeline/colour/calibrate.h"
 #include "vitrine/pipeline/colour/chart_overlay.h"
@@ -124,8 +125,15 @@ int apply(std::span<const std::string> args) {
         s.encoding = *enc;
     }
     std::vector<std::filesystem::path> images(a.positional.begin(), a.positional.end());
+    // The corrected photos go to a new or empty folder, or one of ours: never among a user's files.
+    std::vector<std::string> owned;
+    for (const auto& p : images) owned.push_back(p.stem().string() + ".tif");
+    auto folder = vitrine::pipeline::package::OutputFolder::open(*a.get("--out"), vitrine::pipeline::package::OutputMode::Add, images, owned,
+                                                                 "vitrine color apply");
+    if (!folder) return usageError(folder.message());
     auto out = pc::applyProfile(*profile, images, *a.get("--out"), s);
     if (!out) return usageError(out.message());
+    if (auto p = folder->publish(); !p) return usageError(p.message());
     for (const auto& p : *out) std::printf("%s\n", p.string().c_str());
     return kExitOk;
 }

@@ -2,6 +2,7 @@
 #include "args.h"
 #include "command.h"
 
+#include "vitrine/pipeline/package/output_folder.h"
 #include "vitrine/pipeline/colour/camera_image.h"
 #include "vitrine/pipeline/denoise/cbm3d.h"
 #include "vitrine/pipeline/denoise/noise.h"
@@ -104,9 +105,11 @@ int run(std::span<const std::string> args) {
         const std::string name = std::filesystem::path(in).stem().string() + ".tif";
         if (!names.insert(name).second) return fail("two inputs would both write " + name + " in " + *out);
     }
-    std::error_code ec;
-    std::filesystem::create_directories(*out, ec);
-    if (ec) return fail(*out + ": cannot create the folder: " + ec.message());
+    // The denoised photos go to a new or empty folder, or one of ours: never among a user's files.
+    const std::vector<std::filesystem::path> inputs(parsed->positional.begin(), parsed->positional.end());
+    const std::vector<std::string> owned(names.begin(), names.end());
+    auto folder = pipeline::package::OutputFolder::open(*out, pipeline::package::OutputMode::Add, inputs, owned, "vitrine denoise");
+    if (!folder) return fail(folder.message());
 
     int status = kExitOk;
     for (const auto& in : parsed->positional) {
@@ -135,6 +138,7 @@ int run(std::span<const std::string> args) {
                     sigmaSource.c_str(), pipeline::denoise::denoiseProfileName(result->profile).c_str(), seconds,
                     raw ? " (RAW developed linearly: colour-correct it with --encoding linear)" : "");
     }
+    if (auto p = folder->publish(); !p) return fail(p.message());
     return status;
 }
 

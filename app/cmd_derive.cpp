@@ -4,6 +4,7 @@
 #include "command.h"
 #include "lod_args.h"
 
+#include "vitrine/pipeline/package/output_folder.h"
 #include "vitrine/pipeline/derive/derive.h"
 
 #include <algorithm>
@@ -94,10 +95,16 @@ int run(std::span<const std::string> args) {
         if (!f) return fail(f.message());
         s.read.unitToMm = *f;
     }
-    auto r = pipeline::derive::deriveModels(parsed->positional[0], *out, s, pipeline::stderrProgress());
+    // Derived models are added to a package (or a new folder): never to a folder Vitrine did not make.
+    const std::filesystem::path master = parsed->positional[0];
+    const std::string owned[] = {"derived/", "report.json"};
+    auto folder = pipeline::package::OutputFolder::open(*out, pipeline::package::OutputMode::Add, std::span(&master, 1), owned, "vitrine derive");
+    if (!folder) return fail(folder.message());
+    auto r = pipeline::derive::deriveModels(master, *out, s, pipeline::stderrProgress());
     if (!r) return fail(r.message());
     auto written = pipeline::derive::writeDerivedPackage(*out, *r, s);
     if (!written) return fail(written.message());
+    if (auto p = folder->publish(); !p) return fail(p.message());
     bool reached = true;
     std::printf("master %s: %zu triangles\n", r->masterPath.c_str(), r->masterTriangles);
     for (const auto& l : r->lods) {

@@ -4,6 +4,7 @@
 #include "command.h"
 #include "master_args.h"
 
+#include "vitrine/pipeline/package/output_folder.h"
 #include "vitrine/pipeline/master/master.h"
 
 #include <cstdio>
@@ -39,12 +40,19 @@ int run(std::span<const std::string> args) {
     if (!settings) return usage(settings.message());
     const pipeline::master::MasterSettings& s = *settings;
 
-    auto result = pipeline::master::buildMaster(a.positional[0], s, pipeline::stderrProgress());
+    // The output folder is checked before the work (package/output_folder.h), and the master is written
+    // into a staging folder that replaces it only when complete.
+    const std::filesystem::path scan = a.positional[0];
+    auto folder = pipeline::package::OutputFolder::open(*a.get("--out"), pipeline::package::OutputMode::Replace, std::span(&scan, 1), {},
+                                                        "vitrine master");
+    if (!folder) return usage(folder.message());
+    auto result = pipeline::master::buildMaster(scan, s, pipeline::stderrProgress());
     if (!result) {
         std::fprintf(stderr, "vitrine master: %s\n", result.message().c_str());
         return kExitUsage;
     }
-    auto w = pipeline::master::writeMasterPackage(*a.get("--out"), *result, s);
+    auto w = pipeline::master::writeMasterPackage(folder->dir(), *result, s);
+    if (w) w = folder->publish();
     if (!w) {
         std::fprintf(stderr, "vitrine master: %s\n", w.message().c_str());
         return kExitUsage;

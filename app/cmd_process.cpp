@@ -1,8 +1,9 @@
 // `vitrine process SCAN --out DIR`: the whole production chain for one artefact (DESIGN.md, "The flow"):
 // master -> derive -> bake (UV atlas, maps, mips) for every LoD -> pictures -> evidence -> report.html.
 // It only chains the stages (each also runs alone: master, derive, bake, render); the package is built in
-// a hidden staging folder beside DIR and renamed to DIR when complete, so a failed or killed run leaves no
-// half-written package and an existing package is replaced only by a complete one.
+// a hidden staging folder beside DIR and swapped into place when complete (package/output_folder.h), so a
+// failed or killed run leaves no half-written package, an earlier package is replaced only by a complete
+// one, and a folder Vitrine did not make is never replaced.
 #include "args.h"
 #include "command.h"
 #include "lod_args.h"
@@ -11,6 +12,7 @@
 
 #include "vitrine/mesh_readers.h"
 #include "vitrine/pipeline/derive/derive.h"
+#include "vitrine/pipeline/package/output_folder.h"
 #include "vitrine/pipeline/package/textured_lod.h"
 #include "vitrine/pipeline/report/image_metrics.h"
 #include "vitrine/pipeline/report/report_html.h"
@@ -19,7 +21,6 @@
 #include <chrono>
 #include <cstdio>
 #include <optional>
-#include <unistd.h>
 
 namespace vitrine::app {
 namespace {
@@ -37,7 +38,9 @@ The museum package of one artefact from its scan, with defaults that need no tun
   5. report.json (every figure, mm) and report.html (figures and pictures).
 Writes DIR/master.{glb,ply}, DIR/derived/*.glb, DIR/textures/*, DIR/pictures/*.png, DIR/report.{json,html}.
 
-  --out DIR               the package folder (replaced only when the new package is complete)
+  --out DIR               the package folder: a new or empty folder, or an earlier package, which is
+                          replaced only once the new one is complete (a folder of other files, or one
+                          holding the scan, is refused before any work)
   --lod NAME:N,...        derived levels (default mid,low,quad with the master's recommended budgets;
                           quad: as many faces as low's triangles; see vitrine derive --help)
   --size auto|N           texture side of every LoD's maps (default auto: A_n <= 2^(2n)/100 F_r)
@@ -48,41 +51,6 @@ that make the low-poly model look worse than without them, by 1 dB PSNR); 2 bad 
 )";
 
 using Clock = std::chrono::steady_clock;
-
-struct Staging {
-    std::filesystem::path dir;
-    bool keep = false;
-    ~Staging() {
-        std::error_code ec;
-        if (!keep && !dir.empty()) std::filesystem::remove_all(dir, ec);
-    }
-};
-
-// A hidden sibling of `out`: ".NAME.<what>-PID". (Built with append: GCC 12 -Wrestrict misfires on a
-// chain of operator+ here.)
-std::filesystem::path sibling(const std::filesystem::path& out, const char* what) {
-    std::string name(".");
-    name.append(out.filename().string()).append(".").append(what).append("-").append(std::to_string(::getpid()));
-    return out.parent_path() / name;
-}
-
-// Moves the finished staging folder to `out`, replacing an earlier package only once the new one is in place.
-Result<void> publish(const std::filesystem::path& staging, const std::filesystem::path& out) {
-    std::error_code ec;
-    std::filesystem::path old;
-    if (std::filesystem::exists(out, ec)) {
-        old = sibling(out, "old");
-        std::filesystem::rename(out, old, ec);
-        if (ec) return makeError(out.string() + ": cannot move the earlier package aside: " + ec.message());
-    }
-    std::filesystem::rename(staging, out, ec);
-    if (ec) {
-        if (!old.empty()) std::filesystem::rename(old, out, ec);
-        return makeError(out.string() + ": cannot move the new package into place: " + ec.message());
-    }
-    if (!old.empty()) std::filesystem::remove_all(old, ec);
-    return {};
-}
 
 void step(int n, int total, const char* what) { std::fprintf(stderr, "[%d/%d] %s\n", n, total, what); }
 
@@ -139,14 +107,15 @@ int run(std::span<const std::string> args) {
         pictureSize = *n;
     }
     const std::filesystem::path scan = a.positional[0];
-    const std::filesystem::path out = std::filesystem::absolute(*a.get("--out")).lexically_normal();
-    if (out.filename().empty()) return usage("--out: not a folder name: " + out.string());
+    // Every argument is checked before any work: the output folder too (output_folder.h: only a new, an
+    // empty or an earlier package folder may be replaced, never one holding the scan).
+    auto folder = pipeline::package::OutputFolder::open(*a.get("--out"), pipeline::package::OutputMode::Replace,
+                                                        std::span(&scan, 1), {}, "vitrine process");
+    if (!folder) return usage(folder.message());
+    const std::filesystem::path stage = folder->dir(); // the hidden staging folder the package is built in
     std::error_code ec;
-    std::filesystem::create_directories(out.parent_path(), ec);
-    Staging staging{sibling(out, "partial")};
-    std::filesystem::remove_all(staging.dir, ec);
-    std::filesystem::create_directories(staging.dir / "pictures", ec);
-    if (ec) return usage(staging.dir.string() + ": cannot create the staging folder: " + ec.message());
+    std::filesystem::create_directories(stage / "pictures", ec);
+    if (ec) return usage(stage.string() + ": cannot create the staging folder: " + ec.message());
     const auto t0 = Clock::now();
     const int steps = pictureSize > 0 ? 5 : 4;
     bool checksPassed = true;
@@ -155,20 +124,20 @@ int run(std::span<const std::string> args) {
     step(1, steps, "master model");
     auto master = pipeline::master::buildMaster(scan, *masterSettings, progress);
     if (!master) return usage(master.message());
-    if (auto w = pipeline::master::writeMasterPackage(staging.dir, *master, *masterSettings); !w) return usage(w.message());
+    if (auto w = pipeline::master::writeMasterPackage(stage, *master, *masterSettings); !w) return usage(w.message());
     checksPassed &= !master->remeshed || master->remesh.boundMet;
     std::optional<double> masterDeviationRange;
     if (master->remeshed) { // without a remesh the master is the repaired scan itself
-        auto r = writeMasterDeviation(staging.dir, *master);
+        auto r = writeMasterDeviation(stage, *master);
         if (!r) return usage(r.message());
         masterDeviationRange = *r;
     }
 
     step(2, steps, "derived models");
-    const auto masterGlb = staging.dir / "master.glb";
-    auto derived = pipeline::derive::deriveModels(masterGlb, staging.dir, deriveSettings, progress);
+    const auto masterGlb = stage / "master.glb";
+    auto derived = pipeline::derive::deriveModels(masterGlb, stage, deriveSettings, progress);
     if (!derived) return usage(derived.message());
-    if (auto w = pipeline::derive::writeDerivedPackage(staging.dir, *derived, deriveSettings); !w) return usage(w.message());
+    if (auto w = pipeline::derive::writeDerivedPackage(stage, *derived, deriveSettings); !w) return usage(w.message());
     for (const auto& l : derived->lods) checksPassed &= l.decimate.reachedBudget;
 
     // Pictures of the untextured models come before the bake replaces derived/<lod>.glb.
@@ -186,7 +155,7 @@ int run(std::span<const std::string> args) {
         camera = pictureCameraFor(b, pictureSize);
         auto shoot = [&](const std::filesystem::path& model, const std::string& file, PictureStyle style, const std::string& caption,
                          const std::string& section, double unit = 1.0) -> Result<ImageData> {
-            auto image = renderPicture(model, staging.dir / "pictures" / file, camera, style, unit);
+            auto image = renderPicture(model, stage / "pictures" / file, camera, style, unit);
             if (image) pictures.push_back({"pictures/" + file, caption, section});
             return image;
         };
@@ -202,11 +171,11 @@ int run(std::span<const std::string> args) {
             char caption[160];
             std::snprintf(caption, sizeof caption, "the master's signed deviation from the scan, blue -%.3g mm, white 0, red +%.3g mm (the bound)",
                           *masterDeviationRange, *masterDeviationRange);
-            if (auto r = shoot(staging.dir / "master_deviation.glb", "master_deviation.png", PictureStyle::Colours, caption, "Scan and master"); !r)
+            if (auto r = shoot(stage / "master_deviation.glb", "master_deviation.png", PictureStyle::Colours, caption, "Scan and master"); !r)
                 return usage(r.message());
         }
         for (const auto& l : derived->lods) {
-            const auto lod = staging.dir / "derived" / (l.spec.name + ".glb");
+            const auto lod = stage / "derived" / (l.spec.name + ".glb");
             auto plain = shoot(lod, l.spec.name + "_nomaps.png", PictureStyle::Shaded,
                                l.spec.name + " (" + std::to_string(l.mesh.faces.size()) + " triangles) without maps", "Derived models");
             if (!plain) return usage(plain.message());
@@ -214,7 +183,7 @@ int run(std::span<const std::string> args) {
             char caption[160];
             std::snprintf(caption, sizeof caption, "%s: signed deviation from the master, blue -%.3g mm, white 0, red +%.3g mm",
                           l.spec.name.c_str(), l.colourRangeMm, l.colourRangeMm);
-            if (auto r = shoot(staging.dir / "derived" / (l.spec.name + "_deviation.glb"), l.spec.name + "_deviation.png",
+            if (auto r = shoot(stage / "derived" / (l.spec.name + "_deviation.glb"), l.spec.name + "_deviation.png",
                                PictureStyle::Colours, caption, "Derived models");
                 !r)
                 return usage(r.message());
@@ -225,19 +194,19 @@ int run(std::span<const std::string> args) {
     std::vector<pipeline::package::TexturedLodResult> baked;
     bakeSettings.masterTriangles = master->master.faces.size();
     for (const auto& l : derived->lods) {
-        auto r = pipeline::package::bakeTexturedLod(master->master, l.mesh, l.spec.name, staging.dir, bakeSettings, progress);
+        auto r = pipeline::package::bakeTexturedLod(master->master, l.mesh, l.spec.name, stage, bakeSettings, progress);
         if (!r) return usage(r.message());
         baked.push_back(std::move(*r));
     }
-    if (auto w = pipeline::package::mergeBakeSection(staging.dir, baked, bakeSettings); !w) return usage(w.message());
+    if (auto w = pipeline::package::mergeBakeSection(stage, baked, bakeSettings); !w) return usage(w.message());
 
     if (pictureSize > 0) {
         step(5, steps, "pictures of the textured models and the evidence");
         std::optional<ImageData> lowMaps;
         for (const auto& l : derived->lods) {
-            const auto glb = staging.dir / "derived" / (l.spec.name + ".glb");
+            const auto glb = stage / "derived" / (l.spec.name + ".glb");
             const auto file = l.spec.name + "_maps.png";
-            if (auto image = renderPicture(glb, staging.dir / "pictures" / file, camera, PictureStyle::Shaded); !image) return usage(image.message());
+            if (auto image = renderPicture(glb, stage / "pictures" / file, camera, PictureStyle::Shaded); !image) return usage(image.message());
             pictures.push_back({"pictures/" + file, l.spec.name + " with its baked maps", "Textured models"});
             for (const char* map : {"diffuse", "normal", "height", "gloss", "occlusion"})
                 pictures.push_back({"textures/" + l.spec.name + "_" + map + ".png", l.spec.name + " " + map + " map (level 0)", "Maps"});
@@ -249,7 +218,7 @@ int run(std::span<const std::string> args) {
             if (!scene) return usage(scene.message());
             for (auto& m : scene->materials) m.occlusionTexture = {};
             const auto evidenceFile = l.spec.name + "_maps_evidence.png";
-            auto image = renderPicture(*scene, glb.string(), staging.dir / "pictures" / evidenceFile, camera, PictureStyle::Shaded);
+            auto image = renderPicture(*scene, glb.string(), stage / "pictures" / evidenceFile, camera, PictureStyle::Shaded);
             if (!image) return usage(image.message());
             pictures.push_back({"pictures/" + evidenceFile, l.spec.name + " with its maps but no occlusion map (the evidence render)",
                                 "Textured models"});
@@ -281,18 +250,18 @@ int run(std::span<const std::string> args) {
                                      entry(evidenceLod + " with maps", "pictures/" + evidenceLod + "_maps_evidence.png", *with) +
                                      "], \"maps_bring_closer\": " + (closer ? "true" : "false") + ", \"maps_hurt\": " + (hurt ? "true" : "false") +
                                      ", \"note\": \"the with-maps render leaves out the occlusion map: the master is rendered without ambient occlusion\"}";
-        if (auto w = pipeline::package::mergeReportSection(staging.dir, "evidence", evidence); !w) return usage(w.message());
+        if (auto w = pipeline::package::mergeReportSection(stage, "evidence", evidence); !w) return usage(w.message());
         std::printf("evidence (%s vs master): without maps PSNR %.2f dB, mean dE00 %.3f; with maps PSNR %.2f dB, mean dE00 %.3f%s\n",
                     evidenceLod.c_str(), without->psnrDb, without->meanDeltaE00, with->psnrDb, with->meanDeltaE00,
                     hurt ? "  (the maps make it WORSE: check the bake)" : closer ? "" : "  (no gain: the low-poly model already matches)");
     }
     char total[64];
     std::snprintf(total, sizeof total, "%.3f", std::chrono::duration<double>(Clock::now() - t0).count());
-    if (auto w = pipeline::package::mergeReportSection(staging.dir, "process", std::string(R"({"seconds": )") + total + "}"); !w)
+    if (auto w = pipeline::package::mergeReportSection(stage, "process", std::string(R"({"seconds": )") + total + "}"); !w)
         return usage(w.message());
-    if (auto w = pipeline::report::writeReportHtml(staging.dir, pictures); !w) return usage(w.message());
-    if (auto w = publish(staging.dir, out); !w) return usage(w.message());
-    staging.keep = true;
+    if (auto w = pipeline::report::writeReportHtml(stage, pictures); !w) return usage(w.message());
+    if (auto w = folder->publish(); !w) return usage(w.message());
+    const std::filesystem::path& out = folder->out();
 
     std::printf("master: %zu -> %zu faces, scan -> master max %.4f mm, master -> scan max %.4f mm\n", master->readFaces,
                 master->master.faces.size(), master->inputToMaster.max, master->masterToInput.max);
