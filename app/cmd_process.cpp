@@ -1,4 +1,4 @@
-// `vitrine process SCAN --out DIR`: the whole production chain for one artefact (DESIGN.md, "The flow"):
+// `vitrine process SCAN --out DIR`: the whole production chain for one artefact (docs/architecture.md, "The flow"):
 // master -> derive -> bake (UV atlas, maps, mips) for every LoD -> pictures -> evidence -> report.html.
 // It only chains the stages (each also runs alone: master, derive, bake, render); the package is built in
 // a hidden staging folder beside DIR and swapped into place when complete (package/output_folder.h), so a

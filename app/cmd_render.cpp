@@ -3,6 +3,7 @@
 #include "command.h"
 #include "render_args.h"
 
+#include "vitrine/pipeline/package/output_folder.h"
 #include "vitrine/colour.h"
 #include "vitrine/mesh_readers.h"
 #include "vitrine/renderer/scene_renderer.h"
@@ -244,6 +245,11 @@ int run(std::span<const std::string> args) {
         return kExitUsage;
     }
     const std::filesystem::path out = *a.get("--out");
+    const std::filesystem::path model = a.positional[0];
+    if (auto c = pipeline::package::checkOutputFile(out, std::span(&model, 1), "vitrine render"); !c) {
+        std::fprintf(stderr, "%s\n", c.message().c_str());
+        return kExitUsage;
+    }
     const std::string ext = out.extension().string();
     const bool wantsExr = settings->format == render::OutputFormat::Exr;
     if ((wantsExr && ext != ".exr") || (!wantsExr && ext != ".png")) {

@@ -9,7 +9,7 @@
 
 namespace vitrine::app {
 
-// CLI exit codes (STYLE.md, "Errors").
+// CLI exit codes (docs/architecture.md, "Errors and exit codes").
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitCheckFailed = 1; // a diff, a validation or a quality check failed
 inline constexpr int kExitUsage = 2;       // usage or input error

@@ -1,5 +1,5 @@
 // glTF 2.0 reader: tinygltf parses the JSON/GLB container; everything it hands over is validated here
-// before it enters the asset model (PLATFORM.md: tinygltf 2.7 accepts out-of-range indices).
+// before it enters the asset model (docs/platform.md: tinygltf 2.7 accepts out-of-range indices).
 #include "vitrine/gltf_reader.h"
 
 #include "gltf_accessor.h"

@@ -1,6 +1,6 @@
 # pipeline: headless stages (one .cpp per stage, each with its own Settings struct). No Vulkan.
 # Sources are globbed so that a new stage is a new file; CGAL stays in at most two .cpp files
-# (PLATFORM.md: a CGAL translation unit costs 20-70 s and 1.3 GB to compile).
+# (docs/platform.md: a CGAL translation unit costs 20-70 s and 1.3 GB to compile).
 file(GLOB_RECURSE VITRINE_PIPELINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(vitrine_pipeline STATIC ${VITRINE_PIPELINE_SOURCES})
 target_include_directories(vitrine_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -7,7 +7,7 @@ add_library(vitrine_renderer STATIC ${VITRINE_RENDERER_SOURCES})
 target_include_directories(vitrine_renderer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
 # Dear ImGui (Debian libimgui-dev 1.86): no CMake config; libimgui.a already holds the GLFW and
-# Vulkan backends (PLATFORM.md). XInput2 (libxi-dev) for multi-touch.
+# Vulkan backends (docs/platform.md). XInput2 (libxi-dev) for multi-touch.
 find_package(X11 REQUIRED)
 find_library(VITRINE_IMGUI_LIB NAMES libimgui.a imgui REQUIRED)
 find_library(VITRINE_STB_LIB NAMES stb REQUIRED) # libimgui.a uses stb (imgui.pc: Requires: stb)

@@ -393,7 +393,7 @@ Result<std::unique_ptr<SceneRenderer>> SceneRenderer::create(vk::Context& ctx, c
     try {
         if (settings.format != OutputFormat::Png8 && supportsBlendedAttachment(ctx, VK_FORMAT_R32G32B32A32_SFLOAT))
             impl->hdrFormat = VK_FORMAT_R32G32B32A32_SFLOAT; // full float precision for 16-bit and EXR output
-        // MSAA 4x where the device has it for both targets (lavapipe: 1x and 4x only, PLATFORM.md).
+        // MSAA 4x where the device has it for both targets (lavapipe: 1x and 4x only, docs/platform.md).
         const VkSampleCountFlags counts = ctx.properties().limits.framebufferColorSampleCounts &
                                           ctx.properties().limits.framebufferDepthSampleCounts;
         impl->samples = (counts & VK_SAMPLE_COUNT_4_BIT) && settings.msaa ? VK_SAMPLE_COUNT_4_BIT : VK_SAMPLE_COUNT_1_BIT;

@@ -6,7 +6,7 @@
 //      of the field above the light ray, weighted down with distance along it.
 //  [2] Schüler 2006, "Normal Mapping without Precomputed Tangents", ShaderX5 §2.6: the surface's
 //      derivatives dp/du, dp/dv from the screen-space derivatives of position and uv.
-// Units: heights are millimetres (DESIGN.md: a signed displacement along the low-poly normal,
+// Units: heights are millimetres (docs/architecture.md: a signed displacement along the low-poly normal,
 // height = offset + scale * R), so the uv shift per mm of height follows from dp/du, dp/dv in mm; no
 // artist-tuned "parallax scale". The reference (rendered) surface is height 0.
 // UV atlases (a derived model's chart atlas, pipeline/uv): a ray marched far across the map leaves its

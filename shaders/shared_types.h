@@ -1,7 +1,7 @@
 // Structures shared by GLSL and C++ (niagara style): one definition, std140 layout, vec4-aligned members.
 // Units: positions in metres (the renderer's world space), light intensity in lux (directional) or
 // candela (point, spot), radiance in W·sr⁻¹·m⁻² scaled so that a white Lambertian surface lit head-on by
-// pi lux has radiance 1 (DESIGN.md).
+// pi lux has radiance 1 (docs/architecture.md).
 #ifndef VITRINE_SHARED_TYPES_H
 #define VITRINE_SHARED_TYPES_H
 

@@ -1,7 +1,7 @@
 #version 460
 // Output pass: scene radiance (HDR target) -> display values. Calibrated mode writes the exact sRGB
 // encoding of clamp(2^EV * L, 0, 1) with no tone curve, so that measured colours reach the screen as
-// measured (DESIGN.md, "Radiometry in the renderer").
+// measured (docs/architecture.md, "Units and conventions").
 #extension GL_GOOGLE_include_directive : require
 #include "shared_types.h"
 #include "colour.glsl"

@@ -1,5 +1,5 @@
 // frame_bench: how long one 1920x1080 frame takes for a 100k-triangle model carrying all four of the
-// package's maps (diffuse, normal, height with parallax occlusion mapping, gloss; DESIGN.md), broken
+// package's maps (diffuse, normal, height with parallax occlusion mapping, gloss; docs/architecture.md), broken
 // down by pass with GPU timestamp queries (Vulkan 1.3 §18.5 "Timestamp Queries"), and the same scene
 // with KHR_materials_unlit as the floor: the cost of the shading model itself is the ratio.
 // A third run repeats the PBR scene with anisotropic filtering off (RenderSettings::maxAnisotropy 1).

@@ -1,5 +1,5 @@
 # bench_remesh: Vitrine's bounded isotropic remesher vs CGAL 5.5 isotropic_remeshing on the same input.
-# CGAL lives only in this one translation unit (PLATFORM.md: 20-70 s and 1.3 GB to compile).
+# CGAL lives only in this one translation unit (docs/platform.md: 20-70 s and 1.3 GB to compile).
 find_package(CGAL QUIET)
 if(CGAL_FOUND)
   add_executable(bench_remesh remesh_bench.cpp)

@@ -1,6 +1,6 @@
-// writeMaps: the baked maps into the package's textures folder (DESIGN.md, "Package layout").
+// writeMaps: the baked maps into the package's textures folder (docs/architecture.md, "Package layout").
 // Level 0 as PNG (vitrine::writeImage) and every level as KTX2 (vitrine::writeKtx2); each file atomic.
-// Diffuse is the only sRGB map (DESIGN.md, "Images").
+// Diffuse is the only sRGB map (docs/architecture.md, "Units and conventions").
 #include "vitrine/ktx2.h"
 #include "vitrine/pipeline/bake/bake.h"
 

@@ -108,6 +108,18 @@ bool isWithin(const fs::path& inner, const fs::path& outer) {
     return true;
 }
 
+Result<void> checkOutputFile(const fs::path& out, std::span<const fs::path> inputs, std::string_view command) {
+    const std::string who = std::string(command) + " --out " + quoted(out) + ": ";
+    std::error_code ec;
+    const fs::file_status st = fs::symlink_status(out, ec);
+    if (fs::is_directory(st)) return makeError(who + "is a folder; give a file name; nothing was written");
+    if (fs::is_symlink(st)) return makeError(who + "is a symbolic link: give the file itself; nothing was written");
+    const fs::path o = resolvedPath(out);
+    for (const fs::path& in : inputs)
+        if (resolvedPath(in) == o) return makeError(who + "is the input itself: writing it would destroy it; nothing was written");
+    return {};
+}
+
 FolderInspection inspectFolder(const fs::path& dir) {
     std::error_code ec;
     const fs::file_status st = fs::symlink_status(dir, ec);

@@ -140,7 +140,7 @@ void expectRef(const asset::TextureRef& a, const asset::TextureRef& b, const cha
 }
 #define EXPECT_VEC_NEAR(a, b, tol) EXPECT_NEAR(glm::distance(a, b), 0.0f, tol) << #a
 
-// The package layout of DESIGN.md: OUT/derived/low.glb, OUT/textures/low_*.ktx2.
+// The package layout (docs/architecture.md): OUT/derived/low.glb, OUT/textures/low_*.ktx2.
 struct Package {
     fs::path out, glb;
     asset::Scene scene;

@@ -19,7 +19,7 @@ TEST(StlReader, binaryBunnyWeldsToTheStanfordVertexCount) {
     ASSERT_TRUE(s) << s.message();
     const auto& p = prim(*s);
     EXPECT_EQ(p.triangleCount(), 69451u);
-    // PLATFORM.md: the full Stanford bunny has 34,834 vertices; welding must recover them.
+    // docs/platform.md: the full Stanford bunny has 34,834 vertices; welding must recover them.
     EXPECT_EQ(p.positions.size(), 34834u);
     ASSERT_EQ(p.normals.size(), p.positions.size());
     for (const auto& n : p.normals) ASSERT_NEAR(glm::length(n), 1.0f, 1e-4f);

@@ -86,6 +86,22 @@ TEST(OutputCli, everyFolderWriterRefusesAFileAndAForeignFolderBeforeAnyWork) {
     EXPECT_EQ(names(root), (std::vector<std::string>{"mine", "notes.txt", "scan.ply"}));
 }
 
+TEST(OutputCli, fileWritersRefuseAFolderAndTheirOwnInput) {
+    const fs::path root = test::scratchDir("cli_files");
+    fs::create_directories(root / "shots.png");
+    test::writeText(root / "shots.png" / "keep.txt", "keep");
+    test::writeText(root / "model.png", "not really a model");
+    std::string log;
+    EXPECT_EQ(vitrine("render " + q(root / "model.png") + " --out " + q(root / "shots.png"), &log), 2) << log;
+    EXPECT_NE(log.find("is a folder"), std::string::npos) << log;
+    EXPECT_EQ(vitrine("render " + q(root / "model.png") + " --out " + q(root / "model.png"), &log), 2) << log;
+    EXPECT_NE(log.find("is the input itself"), std::string::npos) << log;
+    EXPECT_EQ(test::readText(root / "model.png"), "not really a model");
+    EXPECT_EQ(vitrine("color calibrate " + q(root / "model.png") + " --out " + q(root / "model.png"), &log), 2) << log;
+    EXPECT_EQ(test::readText(root / "model.png"), "not really a model");
+    EXPECT_EQ(test::readText(root / "shots.png" / "keep.txt"), "keep");
+}
+
 TEST(OutputCli, stagesWriteIntoOnePackageAndMayReplaceIt) {
     const fs::path root = test::scratchDir("cli_stages");
     writeSphereScan(root / "scan.ply");

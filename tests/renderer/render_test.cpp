@@ -103,7 +103,7 @@ TEST_F(RenderTest, contextRunsVulkan13WithValidation) {
 }
 
 TEST_F(RenderTest, whiteLambertianLitHeadOnByPiLuxHasRadianceOne) {
-    // DESIGN.md: a white Lambertian surface lit head-on by pi lux has radiance 1.0 -> 255 in calibrated png8,
+    // docs/architecture.md: a white Lambertian surface lit head-on by pi lux has radiance 1.0 -> 255 in calibrated png8,
     // and every other albedo gives exactly the IEC 61966-2-1 encoding of itself.
     const std::vector<float> albedos{1.0f, 0.18f, 0.5f, 0.03f};
     const ImageData img = render(patches(albedos), headOn(64, 16));

@@ -7,7 +7,7 @@
 int main(int argc, char** argv) {
     // Every Vulkan context in a test has the Khronos validation layer on; any message fails the test.
     setenv("VITRINE_VALIDATION", "1", 0);
-    // The Vulkan loader complains without a private XDG_RUNTIME_DIR (PLATFORM.md).
+    // The Vulkan loader complains without a private XDG_RUNTIME_DIR (docs/platform.md).
     if (!std::getenv("XDG_RUNTIME_DIR")) {
         const std::filesystem::path dir = std::filesystem::path(VITRINE_TEST_OUTPUT_DIR) / "xdg-runtime";
         std::filesystem::create_directories(dir);

@@ -1,5 +1,5 @@
 #pragma once
-// Vitrine's asset model (DESIGN.md, "The asset model"): what every reader fills and every pipeline
+// Vitrine's asset model (docs/architecture.md, "The asset model"): what every reader fills and every pipeline
 // stage and the renderer consume. Readers validate on the way in; nothing downstream re-checks indices.
 //
 // Units: lengths in MILLIMETRES (positions, translations, camera clip planes, light ranges); the glTF

@@ -1,5 +1,5 @@
 #pragma once
-// Atomic outputs (DESIGN.md): every file is written under a temporary name in the same folder and
+// Atomic outputs (docs/architecture.md): every file is written under a temporary name in the same folder and
 // renamed over the final name only when complete, so a killed run never leaves a half-written file.
 #include "vitrine/result.h"
 

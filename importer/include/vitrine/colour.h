@@ -1,5 +1,5 @@
 #pragma once
-// Colour science shared by every module (DESIGN.md, "Units and conventions"):
+// Colour science shared by every module (docs/architecture.md, "Units and conventions"):
 //   scene-linear Rec.709/sRGB primaries, D65 white; display encoding is the exact IEC 61966-2-1 curve;
 //   ColorChecker references are CIELAB under D50, adapted to D65 with the Bradford transform;
 //   colour differences are CIEDE2000 (Sharma, Wu & Dalal 2005).

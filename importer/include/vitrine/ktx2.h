@@ -5,7 +5,7 @@
 // (linear-light diffuse, renormalised normals, Toksvig gloss) is the one that is sampled.
 //
 // Formats (vkFormat in the header, and a matching Basic Data Format Descriptor):
-//   R8G8B8A8_SRGB   diffuse (the only sRGB one: DESIGN.md, "Images")
+//   R8G8B8A8_SRGB   diffuse (the only sRGB one: docs/architecture.md)
 //   R8G8B8A8_UNORM, R8G8_UNORM, R8_UNORM, R16_UNORM, R16G16_UNORM, R16G16B16A16_UNORM   linear maps
 // Layout written (KTX 2.0 §3): header, level index (level 0 first), one Basic DFD block (KDF 1.3 §5:
 // RGBSDA, BT.709 primaries, sRGB or linear transfer, one sample per channel, sRGB alpha LINEAR),

@@ -1,5 +1,5 @@
 #pragma once
-// The one definition of the gloss/roughness mapping (DESIGN.md), shared by the baker and, through
+// The one definition of the gloss/roughness mapping (docs/architecture.md), shared by the baker and, through
 // shaders/material.glsl which mirrors it line for line, by the shader:
 //   perceptual roughness r = 1 - glossiness g   (KHR_materials_pbrSpecularGlossiness)
 //   GGX alpha            a = r^2                (Burley 2012, "Physically-Based Shading at Disney" §5.4)

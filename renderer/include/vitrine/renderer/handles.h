@@ -1,5 +1,5 @@
 #pragma once
-// Move-only RAII owners for Vulkan handles (STYLE.md). One template covers every object destroyed
+// Move-only RAII owners for Vulkan handles. One template covers every object destroyed
 // with vkDestroyX(device, handle, allocator); the instance and device themselves are owned by Context.
 #include <vulkan/vulkan.h>
 

@@ -1,5 +1,5 @@
 #pragma once
-// The models a `vitrine view MODEL` can switch between (DESIGN.md, "Package layout"):
+// The models a `vitrine view MODEL` can switch between (docs/architecture.md, "Package layout"):
 //   MODEL a package folder      -> OUT/master.glb, OUT/derived/mid.glb, OUT/derived/low.glb
 //   MODEL .../master.glb        -> the same, when derived/ lies beside it
 //   any other model file        -> that file alone, as "master"

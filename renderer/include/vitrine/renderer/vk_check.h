@@ -1,5 +1,5 @@
 #pragma once
-// VK_CHECK stays on in release builds (STYLE.md): a failed call throws VulkanError with file:line,
+// VK_CHECK stays on in release builds: a failed call throws VulkanError with file:line,
 // the call and the VkResult. VulkanError never leaves the renderer: every public renderer entry point
 // catches it and returns a Result. Expected results (SUBOPTIMAL, OUT_OF_DATE) are handled at the call.
 #include <vulkan/vulkan.h>

@@ -1,9 +1,9 @@
 #pragma once
-// The map baker (DESIGN.md, "bake: UV atlas -> hardening -> rays -> maps -> mips"): transfers the detail of
+// The map baker (docs/architecture.md, "The flow": UV atlas -> hardening -> rays -> maps -> mips): transfers the detail of
 // the master model onto a parameterised derived model as five texture maps with their mip chains.
 //
 // Units: lengths in MILLIMETRES (master and derived positions, heights, distances in the report).
-// Conventions (DESIGN.md, "Units and conventions"):
+// Conventions (docs/architecture.md, "Units and conventions"):
 //   - uv0 in glTF convention, (0,0) = top-left of the image; texel (x, y) covers uv [x/W, (x+1)/W] x [y/H,
 //   (y+1)/H];
 //   - normal map: tangent space of vitrine::computeTangents (the frame the renderer's shader builds), +Y up

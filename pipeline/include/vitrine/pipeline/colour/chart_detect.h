@@ -1,7 +1,7 @@
 #pragma once
 // Finds a ColorChecker Classic / Passport (24 patches) with no help (issue 8, "Finding the chart").
 // OpenCV's mcc detector (contrib, 4.6) proposes chart boxes; because of its known 4.6 bugs
-// (PLATFORM.md: corners at (0,0), small charts mislocated, wrong N6.5/N3.5 reference colours) its
+// (docs/platform.md: corners at (0,0), small charts mislocated, wrong N6.5/N3.5 reference colours) its
 // output is only a proposal: boxes with (0,0), non-finite, outside or non-convex corners are
 // rejected; each remaining box is tried in all eight corner labellings; the labelling is chosen
 // from the patch colours (the bottom row must darken from white to black and a linear fit must

@@ -6,7 +6,7 @@
 //       IEEE TIP 16(8) (the grey BM3D the colour version extends).
 //   [3] Lebrun 2012, "An Analysis and Implementation of the BM3D Image Denoising Method", IPOL 2:175
 //       (the parameter values, §3 and its reference code's defaults).
-// Pipeline order (DESIGN.md): RAW -> denoise -> colour correction, so the input is the camera's
+// Pipeline order (docs/architecture.md): RAW -> denoise -> colour correction, so the input is the camera's
 // (or file's) RGB as stored; noise sigma is in 8-bit units (0..255 scale) whatever the sample type.
 #include "vitrine/image.h"
 #include "vitrine/pipeline/progress.h"

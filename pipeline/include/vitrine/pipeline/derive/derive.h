@@ -1,5 +1,5 @@
 #pragma once
-// The derived-models stage (DESIGN.md): master -> mid-poly and low-poly LoDs by quadric decimation,
+// The derived-models stage (docs/architecture.md): master -> mid-poly and low-poly LoDs by quadric decimation,
 // each measured against the master (deviation.h). Outputs, in DIR/derived/:
 //   NAME.glb            the LoD (metres, like every glTF; vertex colours kept when the master has them)
 //   NAME_deviation.glb  the same surface, subdivided to about the master's density, with its signed

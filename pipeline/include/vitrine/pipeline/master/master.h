@@ -1,5 +1,5 @@
 #pragma once
-// The master stage (DESIGN.md): scan -> repair -> scale/align -> classify -> isotropic remesh ->
+// The master stage (docs/architecture.md): scan -> repair -> scale/align -> classify -> isotropic remesh ->
 // DIR/master.glb, DIR/master.ply, DIR/report.json. All lengths in millimetres; glTF in metres.
 // docs/report.md documents every field of report.json.
 #include "vitrine/mesh_readers.h"

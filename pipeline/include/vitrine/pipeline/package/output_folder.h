@@ -84,6 +84,11 @@ private:
     bool m_published = false;
 };
 
+// For a command that writes one named file (`render --out FILE.png`, `color calibrate --out P.json`):
+// refuses, before any work, a path that is a folder or a symbolic link, or that names one of `inputs`.
+// (An existing file the user names is replaced, atomically, as with any tool's -o.)
+Result<void> checkOutputFile(const std::filesystem::path& out, std::span<const std::filesystem::path> inputs, std::string_view command);
+
 // Paths equal after making them absolute, normal and resolving symbolic links of the existing part.
 std::filesystem::path resolvedPath(const std::filesystem::path& p);
 // True when `inner` is `outer` or lies below it (both resolved).

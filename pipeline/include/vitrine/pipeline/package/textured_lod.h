@@ -1,5 +1,5 @@
 #pragma once
-// The bake stage of the flow (DESIGN.md): a derived LoD becomes a museum-ready textured model.
+// The bake stage of the flow (docs/architecture.md): a derived LoD becomes a museum-ready textured model.
 //   UV atlas + hardening (pipeline/uv) -> map baking from the master (pipeline/bake) -> export:
 //   DIR/derived/<name>.glb   the LoD with uv0, hardened normals, MikkTSpace tangents and a material that
 //                            references the maps (embedded level-0 PNGs; every image's full KTX2 mip chain

@@ -1,5 +1,5 @@
 #pragma once
-// report.html: the human-readable face of report.json (DESIGN.md, "Package layout"). A curator opens
+// report.html: the human-readable face of report.json (docs/architecture.md, "Package layout"). A curator opens
 // it in any browser: a summary of the figures that matter (distances in mm and as % of the diagonal,
 // triangle counts, atlas and bake figures, the with/without-maps evidence), the pictures of every stage,
 // and then every field of report.json as nested tables. No script, no external resource: pictures are

@@ -1,5 +1,5 @@
 #pragma once
-// UV atlas and hardening for a derived model (the bake stage's first two steps, DESIGN.md; issue 7).
+// UV atlas and hardening for a derived model (the bake stage's first two steps: docs/architecture.md, docs/uv.md).
 //   1. Charts (charts.cpp): a semantic partition. Organic surfaces: variational region growing with a
 //      normal-cone bound (Cohen-Steiner et al. 2004 "Variational Shape Approximation" proxies, with
 //      the cone / disk-likeness budget of D-Charts, Julius et al. 2005); geometric (man-made)
