@@ -51,8 +51,8 @@ int calibrate(std::span<const std::string> args) {
     const auto& a = *parsed;
     if (a.positional.size() != 1) return usageError("calibrate takes exactly one IMAGE (see --help)");
     if (!a.get("--out")) return usageError("calibrate needs --out PROFILE.json");
-    const std::filesystem::path image = a.positional[0];
-    if (auto c = vitrine::pipeline::package::checkOutputFile(*a.get("--out"), std::span(&image, 1), "vitrine color calibrate"); !c)
+    const std::filesystem::path photo = a.positional[0];
+    if (auto c = vitrine::pipeline::package::checkOutputFile(*a.get("--out"), std::span(&photo, 1), "vitrine color calibrate"); !c)
         return usageError(c.message());
     pc::CalibrateSettings s;
     if (auto r = a.get("--reference")) {

@@ -35,7 +35,7 @@ Result<LodSet> findLods(const std::filesystem::path& model) {
     if (fs::is_directory(model, ec)) {
         folder = model;
         if (!fs::is_regular_file(model / "master.glb", ec))
-            return makeError(model.string() + ": a package folder must hold master.glb (docs/architecture.md, "Package layout")");
+            return makeError(model.string() + ": a package folder must hold master.glb (docs/architecture.md, package layout)");
         set.files[0] = model / "master.glb";
     } else {
         set.files[0] = model;
