@@ -97,6 +97,7 @@ int run(std::span<const std::string> args) {
     }
     // Derived models are added to a package (or a new folder): never to a folder Vitrine did not make.
     const std::filesystem::path master = parsed->positional[0];
+    if (std::error_code ec; !std::filesystem::is_regular_file(master, ec)) return fail(master.string() + ": no such file");
     const std::string owned[] = {"derived/", "report.json"};
     auto folder = pipeline::package::OutputFolder::open(*out, pipeline::package::OutputMode::Add, std::span(&master, 1), owned, "vitrine derive");
     if (!folder) return fail(folder.message());

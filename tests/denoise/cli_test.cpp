@@ -49,10 +49,11 @@ TEST(DenoiseCli, writesSixteenBitTiffsThatAreCleanerThanTheInput) {
     EXPECT_EQ(result->type, PixelType::U16);
     EXPECT_EQ(result->width, 96);
     EXPECT_GE(psnrDb(*result, clean) - psnrDb(noisy, clean), 5.0);
-    // No temporary file is left beside the output.
+    // No temporary file is left beside the output: the TIFF and the folder's manifest (output_folder.h).
     int files = 0;
-    for (const auto& e : fs::directory_iterator(dir / "out")) files += e.is_regular_file();
+    for (const auto& e : fs::directory_iterator(dir / "out")) files += e.is_regular_file() && e.path().filename() != ".vitrine-package";
     EXPECT_EQ(files, 1);
+    EXPECT_TRUE(fs::is_regular_file(dir / "out" / ".vitrine-package"));
 
     // --sigma auto estimates and says so.
     ASSERT_EQ(runVitrine("denoise " + (dir / "in.tif").string() + " --out " + (dir / "auto").string(), &out), 0) << out;

@@ -33,6 +33,8 @@ TEST(DeriveCli, usesMasterRecommendationsAndMergesIntoReport) {
     const auto master = writeSphere(dir, "master.ply");
     writeText(dir / "report.json", R"({"stage": "master", "units": "mm", "outputs": ["master.glb"],
         "master": {"faces": 5120, "classification": {"recommendations": {"mid_triangles": 2000, "low_triangles": 200}}}})");
+    // A master package as `vitrine master` leaves it: its manifest owns both files, so derive may add to it.
+    writeText(dir / ".vitrine-package", "vitrine-package 1 (vitrine test)\nmaster.ply\nreport.json\n");
     int rc = -1;
     const std::string out = run("derive " + master.string() + " --out " + dir.string() + " --samples 5000", &rc);
     ASSERT_EQ(rc, 0) << out;
@@ -72,17 +74,17 @@ TEST(DeriveCli, rejectsBadMethodAndBadLods) {
     const auto dir = scratchDir("derive_cli_bad");
     const auto master = writeSphere(dir, "sphere.ply");
     int rc = -1;
-    std::string out = run("derive " + master.string() + " --out " + dir.string() + " --method quads", &rc);
+    std::string out = run("derive " + master.string() + " --out " + (dir / "out").string() + " --method quads", &rc);
     EXPECT_EQ(rc, 2);
     EXPECT_NE(out.find("--method must be decimate or quad"), std::string::npos) << out;
     for (const char* lod : {"mid:abc", "top", "mid:2", "mid:100,mid:50"}) {
-        out = run("derive " + master.string() + " --out " + dir.string() + " --lod " + lod, &rc);
+        out = run("derive " + master.string() + " --out " + (dir / "out").string() + " --lod " + lod, &rc);
         EXPECT_EQ(rc, 2) << lod << ": " << out;
     }
-    out = run("derive " + (dir / "missing.ply").string() + " --out " + dir.string(), &rc);
+    out = run("derive " + (dir / "missing.ply").string() + " --out " + (dir / "out").string(), &rc);
     EXPECT_EQ(rc, 2);
     EXPECT_NE(out.find("missing.ply"), std::string::npos) << out;
-    EXPECT_FALSE(std::filesystem::exists(dir / "derived"));
+    EXPECT_FALSE(std::filesystem::exists(dir / "out"));
 }
 
 TEST(DeriveCli, compareReportsOffsetAndWritesColourMap) {

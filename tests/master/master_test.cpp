@@ -204,7 +204,7 @@ TEST(MasterCli, writesThePackageAndReportsTheBound) {
         ++entries;
         EXPECT_NE(e.path().filename().string().rfind(".master-staging", 0), 0u) << "staging folder left behind: " << e.path();
     }
-    EXPECT_EQ(entries, 3u); // master.glb, master.ply, report.json and nothing else
+    EXPECT_EQ(entries, 4u); // master.glb, master.ply, report.json, the .vitrine-package manifest and nothing else
 }
 
 TEST(MasterCli, badInputsExitTwoWithAMessageAndLeaveNoOutput) {

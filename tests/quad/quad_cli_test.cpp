@@ -30,13 +30,13 @@ TEST(QuadCli, deriveWritesQuadObjAndTriangulatedGlb) {
     const auto dir = scratchDir("quad_cli");
     ASSERT_TRUE(writePly(dir / "cube.ply", pipeline::master::toPrimitive(subdividedCube(100.0, 20))).ok());
     std::string out;
-    const int rc = runCommand(vitrineBinary().string() + " derive " + (dir / "cube.ply").string() + " --out " + dir.string() +
+    const int rc = runCommand(vitrineBinary().string() + " derive " + (dir / "cube.ply").string() + " --out " + (dir / "out").string() +
                                   " --method quad --lod mid:600,low:150 --samples 5000 2>&1",
                               &out);
     ASSERT_EQ(rc, 0) << out;
     for (const char* name : {"mid", "low"}) {
-        const auto obj = dir / "derived" / (std::string(name) + ".obj");
-        const auto glb = dir / "derived" / (std::string(name) + ".glb");
+        const auto obj = dir / "out" / "derived" / (std::string(name) + ".obj");
+        const auto glb = dir / "out" / "derived" / (std::string(name) + ".glb");
         ASSERT_TRUE(std::filesystem::exists(obj)) << obj;
         const auto sizes = objFaceSizes(obj);
         const double target = std::string(name) == "mid" ? 600 : 150;
@@ -47,9 +47,9 @@ TEST(QuadCli, deriveWritesQuadObjAndTriangulatedGlb) {
         EXPECT_EQ(triangles(obj), 2 * sizes[4] + sizes[3]) << name;
         EXPECT_EQ(triangles(glb), 2 * sizes[4] + sizes[3]) << name;
         // The deviation map: the same surface subdivided 1-to-4 (the cube master has 4,800 triangles).
-        EXPECT_GE(triangles(dir / "derived" / (std::string(name) + "_deviation.glb")), 4 * triangles(glb));
+        EXPECT_GE(triangles(dir / "out" / "derived" / (std::string(name) + "_deviation.glb")), 4 * triangles(glb));
     }
-    const std::string report = readText(dir / "derived/report.json");
+    const std::string report = readText(dir / "out" / "derived/report.json");
     for (const char* key : {"\"method\": \"quad\"", "\"quad_fraction\"", "\"quads\"", "\"obj_file\": \"derived/mid.obj\"", "\"hausdorff_mm\""})
         EXPECT_NE(report.find(key), std::string::npos) << key << "\n" << report;
 }
@@ -57,40 +57,40 @@ TEST(QuadCli, deriveWritesQuadObjAndTriangulatedGlb) {
 TEST(QuadCli, quadMethodRejectsMissingMaster) {
     const auto dir = scratchDir("quad_cli_bad");
     std::string out;
-    const int rc = runCommand(vitrineBinary().string() + " derive " + (dir / "missing.ply").string() + " --out " + dir.string() +
+    const int rc = runCommand(vitrineBinary().string() + " derive " + (dir / "missing.ply").string() + " --out " + (dir / "out").string() +
                                   " --method quad 2>&1",
                               &out);
     EXPECT_EQ(rc, 2);
     EXPECT_NE(out.find("missing.ply"), std::string::npos) << out;
-    EXPECT_FALSE(std::filesystem::exists(dir / "derived"));
+    EXPECT_FALSE(std::filesystem::exists(dir / "out" / "derived"));
 }
 
 TEST(QuadCli, curvatureWeightIsCheckedAndRecorded) {
     const auto dir = scratchDir("quad_cli_curvature");
     ASSERT_TRUE(writePly(dir / "cube.ply", pipeline::master::toPrimitive(subdividedCube(100.0, 10))).ok());
-    const std::string base = vitrineBinary().string() + " derive " + (dir / "cube.ply").string() + " --out " + dir.string();
+    const std::string base = vitrineBinary().string() + " derive " + (dir / "cube.ply").string() + " --out " + (dir / "out").string();
     std::string out;
     EXPECT_EQ(runCommand(base + " --method quad --curvature-weight 3 2>&1", &out), 2);
     EXPECT_NE(out.find("--curvature-weight must be in [0, 2]"), std::string::npos) << out;
     EXPECT_EQ(runCommand(base + " --curvature-weight 1 2>&1", &out), 2); // decimation has no orientation field
     EXPECT_NE(out.find("applies to --method quad"), std::string::npos) << out;
-    EXPECT_FALSE(std::filesystem::exists(dir / "derived"));
+    EXPECT_FALSE(std::filesystem::exists(dir / "out" / "derived"));
     ASSERT_EQ(runCommand(base + " --method quad --curvature-weight 1.5 --lod low:150 --samples 2000 2>&1", &out), 0) << out;
-    EXPECT_NE(readText(dir / "derived/report.json").find("\"curvature_weight\": 1.5"), std::string::npos);
+    EXPECT_NE(readText(dir / "out" / "derived/report.json").find("\"curvature_weight\": 1.5"), std::string::npos);
 }
 
 // The level named quad is quad-dominant beside decimated levels (as `vitrine process` writes them).
 TEST(QuadCli, aLevelNamedQuadIsQuadDominantBesideDecimatedOnes) {
     const auto dir = scratchDir("quad_cli_mixed");
     ASSERT_TRUE(writePly(dir / "cube.ply", pipeline::master::toPrimitive(subdividedCube(100.0, 20))).ok());
-    const std::string base = vitrineBinary().string() + " derive " + (dir / "cube.ply").string() + " --out " + dir.string() + " --samples 2000";
+    const std::string base = vitrineBinary().string() + " derive " + (dir / "cube.ply").string() + " --out " + (dir / "out").string() + " --samples 2000";
     std::string out;
     EXPECT_EQ(runCommand(base + " --lod mid:600,other 2>&1", &out), 2);
     EXPECT_NE(out.find("--lod other: needs a triangle count"), std::string::npos) << out;
     ASSERT_EQ(runCommand(base + " --lod mid:600,quad 2>&1", &out), 0) << out;
-    EXPECT_FALSE(std::filesystem::exists(dir / "derived/mid.obj")); // decimated: no quads to keep
-    EXPECT_TRUE(std::filesystem::exists(dir / "derived/quad.obj"));
-    const std::string report = readText(dir / "derived/report.json");
+    EXPECT_FALSE(std::filesystem::exists(dir / "out" / "derived/mid.obj")); // decimated: no quads to keep
+    EXPECT_TRUE(std::filesystem::exists(dir / "out" / "derived/quad.obj"));
+    const std::string report = readText(dir / "out" / "derived/report.json");
     EXPECT_NE(report.find("\"method\": \"decimate\""), std::string::npos) << report;
     EXPECT_NE(report.find("\"method\": \"quad\""), std::string::npos) << report;
     // The quad level's default budget: twice the low level's default (1 % of 4,800) as glTF triangles,
