@@ -21,11 +21,10 @@ float WorkView::sample(float u, float v) const {
 
 Window makeWindow(const MvsSettings& s) {
     Window w;
-    // Offsets -r, -r+step, ..., symmetric about the centre: r = 5, step 2 -> -5 -3 -1 1 3 5 [1].
+    // Offsets -r, -r+step, ..., symmetric about the centre (validateInput asks
+    // 2r to be a multiple of the step), whole pixels: r = 5, step 2 -> -5 -3 -1 1 3 5 [1].
     std::vector<float> axis;
     for (int o = -s.windowRadius; o <= s.windowRadius; o += s.windowStep) axis.push_back(float(o));
-    const float shift = 0.5f * (axis.front() + axis.back());
-    for (float& a : axis) a -= shift;
     const float spatialScale = 1.0f / (2.0f * s.sigmaSpatial * s.sigmaSpatial);
     for (float oy : axis)
         for (float ox : axis) {
@@ -34,16 +33,22 @@ Window makeWindow(const MvsSettings& s) {
             w.oy[size_t(i)] = oy;
             w.spatial[size_t(i)] = std::exp(-(ox * ox + oy * oy) * spatialScale);
         }
+    // Padded to a multiple of 4 with zero-weight samples at the centre, for the 4-lane sums.
+    while (w.count % 4) {
+        const int i = w.count++;
+        w.ox[size_t(i)] = w.oy[size_t(i)] = w.spatial[size_t(i)] = 0;
+    }
     w.colourScale = 1.0f / (2.0f * s.sigmaColor * s.sigmaColor);
     return w;
 }
 
 void makeRefPatch(const WorkView& ref, const Window& win, int x, int y, RefPatch& out) {
-    // The offsets are whole pixels; sample() clamps them to the image at the borders.
+    // The offsets are whole pixels (makeWindow), clamped to the image at the borders.
     const float centre = ref.image[size_t(y) * size_t(ref.width) + size_t(x)];
     float sw = 0;
     for (int i = 0; i < win.count; ++i) {
-        const float r = ref.sample(float(x) + win.ox[size_t(i)], float(y) + win.oy[size_t(i)]);
+        const int qx = std::clamp(x + int(win.ox[size_t(i)]), 0, ref.width - 1), qy = std::clamp(y + int(win.oy[size_t(i)]), 0, ref.height - 1);
+        const float r = ref.image[size_t(qy) * size_t(ref.width) + size_t(qx)];
         const float d = r - centre;
         const float w = win.spatial[size_t(i)] * std::exp(-d * d * win.colourScale);
         out.r[size_t(i)] = r;
@@ -96,25 +101,74 @@ float pairCost(const WorkView& ref, const Pair& pair, const Window& win, const R
     const float uc = Hc[0] / Hc[2], vc = Hc[1] / Hc[2];
     if (!(uc >= 0 && vc >= 0 && uc <= float(src.width - 1) && vc <= float(src.height - 1))) return kMaxCost;
 
-    // Coordinates first (a loop the compiler vectorises), then the gather, then the weighted sums.
+    // Coordinates and bilinear weights first (a loop without branches, which the compiler
+    // vectorises), then the gather of the four neighbours, then the weighted sums. The window's image
+    // is convex (hz > 0 at its corners), so when its corners are inside the source, every sample is,
+    // and only windows at the border take the clamped path.
     const int count = win.count;
-    alignas(32) float us[kMaxSamples], vs[kMaxSamples], ss[kMaxSamples];
-    for (int i = 0; i < count; ++i) {
-        const float hx = Hc[0] + win.ox[size_t(i)] * H0[0] + win.oy[size_t(i)] * H1[0];
-        const float hy = Hc[1] + win.ox[size_t(i)] * H0[1] + win.oy[size_t(i)] * H1[1];
-        const float hz = Hc[2] + win.ox[size_t(i)] * H0[2] + win.oy[size_t(i)] * H1[2];
-        const float iz = 1.0f / std::max(hz, 1e-6f);
-        us[i] = hx * iz;
-        vs[i] = hy * iz;
+    const float maxU = float(src.width - 1), maxV = float(src.height - 1);
+    const int lastX = src.width - 2, lastY = src.height - 2;
+    alignas(32) float fus[kMaxSamples], fvs[kMaxSamples], ss[kMaxSamples];
+    alignas(32) int xs[kMaxSamples], ys[kMaxSamples];
+    bool inside = true;
+    {
+        const float r = win.ox[0]; // the window is square: corners at (+-r, +-r)
+        for (int c = 0; c < 4; ++c) {
+            const float ox = c & 1 ? -r : r, oy = c & 2 ? -r : r;
+            const float hz = Hc[2] + ox * H0[2] + oy * H1[2];
+            if (!(hz > 0)) return kMaxCost;
+            const float u = (Hc[0] + ox * H0[0] + oy * H1[0]) / hz, v = (Hc[1] + ox * H0[1] + oy * H1[1]) / hz;
+            inside = inside && u >= 0 && v >= 0 && u < float(lastX) + 1.0f && v < float(lastY) + 1.0f;
+        }
     }
-    for (int i = 0; i < count; ++i) ss[i] = src.sample(us[i], vs[i]);
-    float ms = 0, mss = 0, mrs = 0;
-    for (int i = 0; i < count; ++i) {
-        const float w = patch.w[size_t(i)], s = ss[i];
-        ms += w * s;
-        mss += w * s * s;
-        mrs += w * s * patch.r[size_t(i)];
+    if (inside) {
+        for (int i = 0; i < count; ++i) {
+            const float hx = Hc[0] + win.ox[size_t(i)] * H0[0] + win.oy[size_t(i)] * H1[0];
+            const float hy = Hc[1] + win.ox[size_t(i)] * H0[1] + win.oy[size_t(i)] * H1[1];
+            const float hz = Hc[2] + win.ox[size_t(i)] * H0[2] + win.oy[size_t(i)] * H1[2];
+            const float iz = 1.0f / hz;
+            const float u = hx * iz, v = hy * iz;
+            const int x0 = int(u), y0 = int(v);
+            fus[i] = u - float(x0);
+            fvs[i] = v - float(y0);
+            xs[i] = x0;
+            ys[i] = y0;
+        }
+    } else {
+        for (int i = 0; i < count; ++i) {
+            const float hx = Hc[0] + win.ox[size_t(i)] * H0[0] + win.oy[size_t(i)] * H1[0];
+            const float hy = Hc[1] + win.ox[size_t(i)] * H0[1] + win.oy[size_t(i)] * H1[1];
+            const float hz = Hc[2] + win.ox[size_t(i)] * H0[2] + win.oy[size_t(i)] * H1[2];
+            const float iz = 1.0f / std::max(hz, 1e-6f);
+            const float u = std::min(std::max(hx * iz, 0.0f), maxU), v = std::min(std::max(hy * iz, 0.0f), maxV);
+            const int x0 = std::min(int(u), lastX), y0 = std::min(int(v), lastY);
+            fus[i] = u - float(x0);
+            fvs[i] = v - float(y0);
+            xs[i] = x0;
+            ys[i] = y0;
+        }
     }
+    const float* img = src.image.data();
+    const int stride = src.width;
+    for (int i = 0; i < count; ++i) {
+        const float* p = img + ptrdiff_t(ys[i]) * stride + xs[i];
+        const float top = p[0] + fus[i] * (p[1] - p[0]);
+        const float bottom = p[stride] + fus[i] * (p[stride + 1] - p[stride]);
+        ss[i] = top + fvs[i] * (bottom - top);
+    }
+    // Four partial sums (count is a multiple of 4, makeWindow): a fixed summation order that the
+    // compiler can still vectorise without reassociating floats.
+    float ms4[4] = {0, 0, 0, 0}, mss4[4] = {0, 0, 0, 0}, mrs4[4] = {0, 0, 0, 0};
+    for (int i = 0; i < count; i += 4)
+        for (int l = 0; l < 4; ++l) {
+            const float w = patch.w[size_t(i + l)], s = ss[i + l];
+            ms4[l] += w * s;
+            mss4[l] += w * s * s;
+            mrs4[l] += w * s * patch.r[size_t(i + l)];
+        }
+    const float ms = (ms4[0] + ms4[1]) + (ms4[2] + ms4[3]);
+    const float mss = (mss4[0] + mss4[1]) + (mss4[2] + mss4[3]);
+    const float mrs = (mrs4[0] + mrs4[1]) + (mrs4[2] + mrs4[3]);
     const float varS = mss - ms * ms;
     if (varS < kMinVar) return kMaxCost;
     const float ncc = (mrs - patch.mean * ms) / std::sqrt(patch.var * varS);

@@ -61,7 +61,8 @@ void filterAndOutput(const SweepJob& job, const PlaneMap& map, DepthMap& out) {
     out.depth.assign(size_t(w) * size_t(h), 0.0f);
     out.normal.assign(size_t(w) * size_t(h) * 3, 0.0f);
     out.cost.assign(size_t(w) * size_t(h), kMaxCost);
-    const int needed = std::min<int>(s.filterMinConsistentViews, int(job.srcDepths.size()));
+    // As with top-k: with few sources, ask at most half of them (at least one) to agree.
+    const int needed = std::min<int>(s.filterMinConsistentViews, std::max<int>(1, int(job.srcDepths.size()) / 2));
     tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
         RefPatch patch;
         for (int y = rows.begin(); y < rows.end(); ++y)

@@ -88,7 +88,8 @@ private:
 };
 
 // --- cost.cpp -------------------------------------------------------------------------------------
-// The window offsets and spatial weights of the settings; at most kMaxSamples samples.
+// The window offsets and spatial weights of the settings; at most kMaxSamples samples, a multiple of
+// 4 (padded with zero weights).
 inline constexpr int kMaxSamples = 64;
 struct Window {
     int count = 0;

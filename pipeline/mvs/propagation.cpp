@@ -67,7 +67,8 @@ float hypothesisCost(const SweepJob& job, const RefPatch& patch, int x, int y, f
                  reprojectionError(*job.ref, job.pairs[size_t(k)], *job.srcDepths[size_t(k)], X, float(x), float(y), s.geometricMaxError);
         costs[k] = c;
     }
-    return topKMean(costs, count, s.topK);
+    // With few sources, a point is often seen by only some of them: at most half (rounded up) count.
+    return topKMean(costs, count, std::min(s.topK, (count + 1) / 2));
 }
 
 void randomInitialise(const SweepJob& job, PlaneMap& map) {

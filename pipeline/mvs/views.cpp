@@ -48,8 +48,8 @@ Result<void> validateInput(const std::vector<View>& views, const std::vector<std
     if (sources.size() != views.size())
         return makeError("mvs: " + std::to_string(views.size()) + " views but " + std::to_string(sources.size()) + " source lists");
     // Settings.
-    if (s.windowRadius < 1 || s.windowStep < 1 || s.windowStep > 2 * s.windowRadius)
-        return makeError("mvs: settings: windowRadius must be >= 1 and windowStep in [1, 2*windowRadius]");
+    if (s.windowRadius < 1 || s.windowStep < 1 || (2 * s.windowRadius) % s.windowStep != 0)
+        return makeError("mvs: settings: windowRadius must be >= 1 and 2*windowRadius a multiple of windowStep");
     const int axis = 2 * s.windowRadius / s.windowStep + 1;
     if (axis * axis > kMaxSamples)
         return makeError("mvs: settings: the window has " + std::to_string(axis * axis) + " samples, more than " +

@@ -53,6 +53,7 @@ struct MvsSettings {
     float sigmaSpatial = 5.0f;      // bilateral weight on distance, px ([3]: the window radius)
     int maxSourceViews = 8;         // the best-scored sources used per reference view
     int topK = 3;                   // per pixel, the cost is the mean of the k best source views [1]
+                                    // (k at most half the view's sources, rounded up)
     // Search ([1], [2]).
     int iterations = 6;             // photometric red-black sweeps (each = red pass + black pass)
     int geometricIterations = 2;    // extra sweeps whose cost adds the geometric term ([3] §4.3)
@@ -60,7 +61,7 @@ struct MvsSettings {
     float geometricMaxError = 3.0f; // px, truncation of that error ([3]: 3)
     // Filtering ([3] §4.4).
     float filterMaxCost = 0.8f;               // 1 - NCC (top-k mean) above this is removed
-    int filterMinConsistentViews = 2;         // clamped to the view's number of sources
+    int filterMinConsistentViews = 2;         // at most half the view's sources (at least 1) are asked
     float filterMaxReprojectionError = 1.0f;  // px, forward-backward, for a source to agree
     float filterMaxRelativeDepthDiff = 0.01f; // |z_src - z_projected| / z_projected, for a source to agree
     float filterMinTriangulationAngleDeg = 1.0f; // a source agreeing at a smaller angle does not count
