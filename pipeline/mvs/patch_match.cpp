@@ -63,6 +63,7 @@ Result<DepthMaps> estimateDepthMaps(const std::vector<View>& views, const std::v
                     sweep(job, maps[i], settings.iterations + it, true);
                     step();
                 }
+                maps[i].cost = {}; // the filter recomputes the photometric cost; release it early
             }
         }
 

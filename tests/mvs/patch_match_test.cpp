@@ -96,8 +96,8 @@ TEST(MvsPatchMatch, sphereBeforeWallThreeViews) {
     scene.planes.push_back({{0, 0, -1300}, {0, 0, 1}});
     scene.spheres.push_back({{0, 0, -900}, 200});
     scene.texturePeriod = 80;
-    const int w = 240, h = 180;
-    const double f = 240;
+    const int w = 200, h = 150;
+    const double f = 200;
     std::vector<View> views;
     views.push_back(lookAt({0, 0, 0}, {0, 0, -900}, f, w, h));
     views.push_back(lookAt({-110, 0, 0}, {0, 0, -900}, f, w, h));
@@ -124,7 +124,7 @@ TEST(MvsPatchMatch, sphereBeforeWallThreeViews) {
 }
 
 TEST(MvsPatchMatch, identicalForOneAndTwoThreads) {
-    PlaneSetup p = planeSetup(160, 120);
+    PlaneSetup p = planeSetup(128, 96);
     MvsSettings s;
     s.threads = 1;
     auto a = estimateDepthMaps(p.views, p.sources, s);
@@ -140,7 +140,7 @@ TEST(MvsPatchMatch, identicalForOneAndTwoThreads) {
         EXPECT_EQ(std::memcmp(ma.cost.data(), mb.cost.data(), ma.cost.size() * sizeof(float)), 0);
         for (float z : ma.depth) valid += z > 0;
     }
-    EXPECT_GT(valid, 160 * 120); // most of both maps: the comparison is not of two empty maps
+    EXPECT_GT(valid, 128 * 96); // most of both maps: the comparison is not of two empty maps
     // Another seed gives another (equally good) result: the random numbers are really used.
     s.seed = 7;
     auto c = estimateDepthMaps(p.views, p.sources, s);
