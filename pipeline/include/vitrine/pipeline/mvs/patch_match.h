@@ -55,7 +55,7 @@ struct MvsSettings {
     int topK = 3;                   // per pixel, the cost is the mean of the k best source views [1]
                                     // (k at most half the view's sources, rounded up)
     // Search ([1], [2]).
-    int iterations = 6;             // photometric red-black sweeps (each = red pass + black pass)
+    int iterations = 4;             // photometric red-black sweeps (each = red pass + black pass); [2]: 3, [3]: 5
     int geometricIterations = 2;    // extra sweeps whose cost adds the geometric term ([3] §4.3)
     float geometricWeight = 0.3f;   // weight of the forward-backward reprojection error ([3]: 0.3)
     float geometricMaxError = 3.0f; // px, truncation of that error ([3]: 3)
