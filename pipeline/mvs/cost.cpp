@@ -118,7 +118,8 @@ float pairCost(const WorkView& ref, const Pair& pair, const Window& win, const R
             const float hz = Hc[2] + ox * H0[2] + oy * H1[2];
             if (!(hz > 0)) return kMaxCost;
             const float u = (Hc[0] + ox * H0[0] + oy * H1[0]) / hz, v = (Hc[1] + ox * H0[1] + oy * H1[1]) / hz;
-            inside = inside && u >= 0 && v >= 0 && u < float(lastX) + 1.0f && v < float(lastY) + 1.0f;
+            // A margin of 0.01 px keeps float rounding of the inner samples inside [0, side - 1).
+            inside = inside && u >= 0.01f && v >= 0.01f && u < float(lastX) + 0.99f && v < float(lastY) + 0.99f;
         }
     }
     if (inside) {
