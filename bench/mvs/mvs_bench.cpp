@@ -16,6 +16,7 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -153,6 +154,28 @@ int main(int argc, char** argv) {
         return 1;
     }
     const Accuracy aAll = measure(allMaps->maps[0], truths[0], f, baseline);
+    // Where the N-view outliers are: the share of them within 6 px of an object's outline in the truth
+    // (occlusion and contact edges), and the share of all pixels there.
+    int outliers = 0, outliersAtEdges = 0, covisible = 0, covisibleAtEdges = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const size_t p = size_t(y) * size_t(w) + size_t(x);
+            if (!truths[0].covisible[p]) continue;
+            bool edge = false;
+            for (int dy = -6; dy <= 6 && !edge; ++dy)
+                for (int dx = -6; dx <= 6 && !edge; ++dx) {
+                    const int qx = x + dx, qy = y + dy;
+                    if (qx < 0 || qy < 0 || qx >= w || qy >= h) continue;
+                    edge = truths[0].object[size_t(qy) * size_t(w) + size_t(qx)] != truths[0].object[p];
+                }
+            ++covisible;
+            covisibleAtEdges += edge;
+            const float z = allMaps->maps[0].depth[p];
+            if (z > 0 && f * baseline * std::abs(1.0 / z - 1.0 / truths[0].depth[p]) > 1.0) {
+                ++outliers;
+                outliersAtEdges += edge;
+            }
+        }
 
     // OpenCV StereoSGBM on the pair: 8-bit images, view 0 left (the source is at +x, so its image
     // content moves left: the left image's disparity is positive).
@@ -191,6 +214,8 @@ int main(int argc, char** argv) {
     print("vitrine patchmatch, pair:", aPair, cpuPair, wallPair);
     print(("vitrine patchmatch, " + std::to_string(nViews) + " views:").c_str(), aAll, cpuAll, wallAll);
     print("opencv StereoSGBM, pair:", aSgbm, cpuSgbm, wallSgbm);
+    std::printf("%d-view outliers (> 1 px) within 6 px of an object outline: %d of %d (%.0f %%; such pixels are %.0f %% of all)\n", nViews,
+                outliersAtEdges, outliers, 100.0 * outliersAtEdges / std::max(1, outliers), 100.0 * covisibleAtEdges / std::max(1, covisible));
     const double mp = double(w) * h / 1e6;
     std::printf("vitrine CPU-seconds per megapixel per source view: pair %.1f, %d views %.1f (%zu view-source pairs)\n",
                 cpuPair / (2 * mp), nViews, cpuAll / (double(sourceCount) * mp), sourceCount);
