@@ -174,3 +174,18 @@ TEST(MvsPatchMatch, downscalesAboveMaxImageSize) {
     EXPECT_LE(a.medianPx, 0.25);
     EXPECT_GE(a.completeness, 0.8);
 }
+
+TEST(MvsPatchMatch, sourceExposureDoesNotMatter) {
+    // NCC is invariant to gain and offset: a source photographed darker and with a lifted black
+    // (0.6 g + 0.1) matches as well as the original. A cost on raw grey-level differences would not.
+    PlaneSetup p = planeSetup(160, 120);
+    for (float& g : p.views[1].image) g = 0.6f * g + 0.1f;
+    auto maps = estimateDepthMaps(p.views, p.sources);
+    ASSERT_TRUE(maps.ok()) << maps.message();
+    const double baseline = distance(cameraCentre(p.views[0]), cameraCentre(p.views[1]));
+    const Accuracy a = measure(maps->maps[0], truthFor(p.scene, p.views, 0), p.views[0].fx, baseline);
+    print("plane, darker source:", a);
+    EXPECT_LE(a.medianPx, 0.2);
+    EXPECT_GE(a.completeness, 0.85);
+    EXPECT_LE(a.outliers, 0.02);
+}
