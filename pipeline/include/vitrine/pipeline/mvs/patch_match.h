@@ -79,6 +79,7 @@ struct DepthMap {
     double fx = 0, fy = 0, cx = 0, cy = 0; // the intrinsics at this resolution
     std::vector<float> depth;              // camera-frame z, mm; 0 = invalid; row-major
     std::vector<float> normal;             // unit, camera frame, facing the camera (n . ray < 0); xyz per pixel; 0 where invalid
+                                           // (COLMAP's .bin holds the x plane, then y, then z: its writer reorders)
     std::vector<float> cost;               // photometric cost 1 - NCC (top-k mean) in [0,2]; 2 where invalid
 };
 struct DepthMaps {
