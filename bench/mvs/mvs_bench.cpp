@@ -1,5 +1,5 @@
 // PatchMatch stereo benchmark (issue 14; docs/mvs.md, "Measured").
-//   mvs_bench [--size WxH] [--threads N] [--views N] [--geometric SWEEPS] [--iterations SWEEPS]
+//   mvs_bench [--size WxH] [--threads N] [--views N] [--geometric SWEEPS] [--iterations SWEEPS] [--per-pixel-sources M]
 //   (the sweep counts default to MvsSettings')
 // Renders a scene (two textured spheres before a wall, a tilted floor) into N parallel cameras on a
 // horizontal line (default 4, 640x480 px, f = image width, 90 mm apart), the first two a rectified
@@ -46,7 +46,7 @@ void print(const char* name, const Accuracy& a, double cpu, double wall) {
 } // namespace
 
 int main(int argc, char** argv) {
-    int w = 640, h = 480, threads = 0, nViews = 4, geometric = -1, iterations = -1;
+    int w = 640, h = 480, threads = 0, nViews = 4, geometric = -1, iterations = -1, perPixel = -1;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--size" && i + 1 < argc && std::sscanf(argv[i + 1], "%dx%d", &w, &h) == 2) ++i;
@@ -54,8 +54,9 @@ int main(int argc, char** argv) {
         else if (a == "--views" && i + 1 < argc) nViews = std::atoi(argv[++i]);
         else if (a == "--geometric" && i + 1 < argc) geometric = std::atoi(argv[++i]);
         else if (a == "--iterations" && i + 1 < argc) iterations = std::atoi(argv[++i]);
+        else if (a == "--per-pixel-sources" && i + 1 < argc) perPixel = std::atoi(argv[++i]);
         else {
-            std::fprintf(stderr, "usage: mvs_bench [--size WxH] [--threads N] [--views N (>= 2)] [--geometric SWEEPS] [--iterations SWEEPS]\n");
+            std::fprintf(stderr, "usage: mvs_bench [--size WxH] [--threads N] [--views N (>= 2)] [--geometric SWEEPS] [--iterations SWEEPS] [--per-pixel-sources M]\n");
             return 2;
         }
     }
@@ -128,6 +129,7 @@ int main(int argc, char** argv) {
     settings.threads = threads;
     if (geometric >= 0) settings.geometricIterations = geometric;
     if (iterations > 0) settings.iterations = iterations;
+    if (perPixel >= 0) settings.perPixelSources = perPixel;
 
     // Vitrine on the rectified pair.
     const std::vector<View> pair(views.begin(), views.begin() + 2);

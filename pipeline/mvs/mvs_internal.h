@@ -63,6 +63,7 @@ Pair makePair(const WorkView& ref, const WorkView& src, int srcIndex);
 struct PlaneMap {
     int width = 0, height = 0;
     std::vector<float> depth, nx, ny, nz, cost;
+    std::vector<std::uint64_t> sources; // per pixel, the sources its hypotheses are scored on (propagation.cpp)
     void allocate(int w, int h);
     V3 normal(size_t i) const { return {nx[i], ny[i], nz[i]}; }
 };
@@ -132,8 +133,13 @@ struct SweepJob {
     const MvsSettings* settings = nullptr;
 };
 // The cost of hypothesis (depth, n) at (x,y): top-k mean over the sources of the photometric cost, plus
-// the weighted, truncated reprojection error in the geometric stage.
-float hypothesisCost(const SweepJob& job, const RefPatch& patch, int x, int y, float depth, V3 n, bool geometric);
+// the weighted, truncated reprojection error in the geometric stage. Only the sources whose bit is set
+// in `mask` (bit k = job.pairs[k]) are scored; their costs go to perSource[k] when it is given.
+inline constexpr std::uint64_t kAllSources = ~std::uint64_t(0);
+float hypothesisCost(const SweepJob& job, const RefPatch& patch, int x, int y, float depth, V3 n, bool geometric,
+                     std::uint64_t mask = kAllSources, float* perSource = nullptr);
+// The bits of the m sources of lowest cost.
+std::uint64_t bestSources(const float* perSource, int count, int m);
 void randomInitialise(const SweepJob& job, PlaneMap& map);
 // Recomputes every pixel's cost (at the start of a stage, whose cost function differs).
 void computeCosts(const SweepJob& job, PlaneMap& map, bool geometric);

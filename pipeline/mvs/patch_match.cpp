@@ -64,6 +64,7 @@ Result<DepthMaps> estimateDepthMaps(const std::vector<View>& views, const std::v
                     step();
                 }
                 maps[i].cost = {}; // the filter recomputes the photometric cost; release it early
+                maps[i].sources = {};
             }
         }
 

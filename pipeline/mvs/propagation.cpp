@@ -54,21 +54,36 @@ bool usable(const WorkView& v, float depth, V3 n, V3 ray) {
 
 } // namespace
 
-float hypothesisCost(const SweepJob& job, const RefPatch& patch, int x, int y, float depth, V3 n, bool geometric) {
+float hypothesisCost(const SweepJob& job, const RefPatch& patch, int x, int y, float depth, V3 n, bool geometric, std::uint64_t mask,
+                     float* perSource) {
     const MvsSettings& s = *job.settings;
     float costs[64];
     const int count = std::min<int>(int(job.pairs.size()), 64);
     const bool geo = geometric && !job.srcDepths.empty();
     const V3 X = depth * job.ref->ray(float(x), float(y));
+    int scored = 0;
     for (int k = 0; k < count; ++k) {
+        if (!(mask >> k & 1)) continue;
         float c = pairCost(*job.ref, job.pairs[size_t(k)], job.window, patch, x, y, depth, n);
         if (geo)
             c += s.geometricWeight *
                  reprojectionError(*job.ref, job.pairs[size_t(k)], *job.srcDepths[size_t(k)], X, float(x), float(y), s.geometricMaxError);
-        costs[k] = c;
+        if (perSource) perSource[k] = c;
+        costs[scored++] = c;
     }
+    if (scored == 0) return kMaxCost;
     // With few sources, a point is often seen by only some of them: at most half (rounded up) count.
-    return topKMean(costs, count, std::min(s.topK, (count + 1) / 2));
+    return topKMean(costs, scored, std::min(s.topK, (count + 1) / 2));
+}
+
+std::uint64_t bestSources(const float* perSource, int count, int m) {
+    // The m lowest costs; ties go to the lower index (the better-scored source), deterministically.
+    int order[64];
+    for (int k = 0; k < count; ++k) order[k] = k;
+    std::stable_sort(order, order + count, [&](int a, int b) { return perSource[a] < perSource[b]; });
+    std::uint64_t mask = 0;
+    for (int k = 0; k < std::min(m, count); ++k) mask |= std::uint64_t(1) << order[k];
+    return mask;
 }
 
 void randomInitialise(const SweepJob& job, PlaneMap& map) {
@@ -95,7 +110,9 @@ void computeCosts(const SweepJob& job, PlaneMap& map, bool geometric) {
             for (int x = 0; x < v.width; ++x) {
                 const size_t i = size_t(y) * size_t(v.width) + size_t(x);
                 makeRefPatch(v, job.window, x, y, patch);
-                map.cost[i] = hypothesisCost(job, patch, x, y, map.depth[i], map.normal(i), geometric);
+                float perSource[64];
+                map.cost[i] = hypothesisCost(job, patch, x, y, map.depth[i], map.normal(i), geometric, kAllSources, perSource);
+                map.sources[i] = bestSources(perSource, int(job.pairs.size()), job.settings->perPixelSources);
             }
     });
 }
@@ -105,6 +122,14 @@ void sweep(const SweepJob& job, PlaneMap& map, int sweepIndex, bool geometric) {
     const int w = v.width, h = v.height;
     const float scale = std::ldexp(1.0f, -sweepIndex); // halves every sweep [1] §3.3
     const float invRange = 1.0f / v.depthMin - 1.0f / v.depthMax;
+    // Per-pixel source subsets (docs/mvs.md, "Per-pixel sources"): from the second sweep on, with more
+    // sources than perPixelSources, the hypotheses are scored on the sources that were best for the
+    // pixel's plane; when the plane moves far, it is scored on all of them again and the subset renewed.
+    // The stored cost is the top-k over the pixel's subset (over all sources in the first sweep).
+    const int nPairs = int(job.pairs.size());
+    const int m = job.settings->perPixelSources;
+    const bool subsets = m > 0 && nPairs > m;
+    const bool useSubsets = subsets && sweepIndex >= 1;
     for (int colour = 0; colour < 2; ++colour) {
         tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
             RefPatch patch;
@@ -115,13 +140,18 @@ void sweep(const SweepJob& job, PlaneMap& map, int sweepIndex, bool geometric) {
                     const V3 ray = v.ray(float(x), float(y));
                     float bestCost = map.cost[i], bestDepth = map.depth[i];
                     V3 bestN = map.normal(i);
+                    const std::uint64_t mask = useSubsets ? map.sources[i] : kAllSources;
+                    float perSource[64], bestPerSource[64];
+                    bool changed = false;
                     auto consider = [&](float depth, V3 n) {
                         if (!usable(v, depth, n, ray)) return;
-                        const float c = hypothesisCost(job, patch, x, y, depth, n, geometric);
+                        const float c = hypothesisCost(job, patch, x, y, depth, n, geometric, mask, perSource);
                         if (c < bestCost) {
                             bestCost = c;
                             bestDepth = depth;
                             bestN = n;
+                            changed = true;
+                            if (subsets && !useSubsets) std::copy(perSource, perSource + nPairs, bestPerSource);
                         }
                     };
                     // Propagation: the lowest-cost neighbour of each region, its plane carried to this ray.
@@ -174,6 +204,13 @@ void sweep(const SweepJob& job, PlaneMap& map, int sweepIndex, bool geometric) {
                     consider(curDepth, pertN);
                     consider(pertD, pertN);
                     consider(fineD, fineN);
+                    // A plane that moved far (1 % in depth or 10 deg) may be seen best by other sources:
+                    // score it on all and renew the subset. A small refinement step keeps the subset.
+                    const bool far = changed && (std::abs(bestDepth - map.depth[i]) > 0.01f * map.depth[i] ||
+                                                 dot(bestN, map.normal(i)) < 0.985f);
+                    if (far && useSubsets)
+                        bestCost = hypothesisCost(job, patch, x, y, bestDepth, bestN, geometric, kAllSources, bestPerSource);
+                    if (changed && subsets && (far || !useSubsets)) map.sources[i] = bestSources(bestPerSource, nPairs, m);
                     map.depth[i] = bestDepth;
                     map.nx[i] = bestN.x;
                     map.ny[i] = bestN.y;

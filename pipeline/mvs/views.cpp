@@ -57,6 +57,8 @@ Result<void> validateInput(const std::vector<View>& views, const std::vector<std
     if (!(s.sigmaColor > 0) || !(s.sigmaSpatial > 0)) return makeError("mvs: settings: sigmaColor and sigmaSpatial must be > 0");
     if (s.maxSourceViews < 1 || s.maxSourceViews > 64) return makeError("mvs: settings: maxSourceViews must be in [1, 64]");
     if (s.topK < 1) return makeError("mvs: settings: topK must be >= 1");
+    if (s.perPixelSources != 0 && s.perPixelSources < s.topK)
+        return makeError("mvs: settings: perPixelSources must be 0 (all) or >= topK");
     if (s.iterations < 1 || s.iterations > 30) return makeError("mvs: settings: iterations must be in [1, 30]");
     if (s.geometricIterations < 0 || s.geometricIterations > 30) return makeError("mvs: settings: geometricIterations must be in [0, 30]");
     if (!(s.geometricWeight >= 0) || !(s.geometricMaxError > 0)) return makeError("mvs: settings: bad geometric weight or max error");
@@ -175,6 +177,7 @@ void PlaneMap::allocate(int w, int h) {
     ny.assign(n, 0.0f);
     nz.assign(n, -1.0f);
     cost.assign(n, kMaxCost);
+    sources.assign(n, kAllSources);
 }
 
 } // namespace vitrine::pipeline::mvs::detail

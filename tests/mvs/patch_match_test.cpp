@@ -189,3 +189,51 @@ TEST(MvsPatchMatch, sourceExposureDoesNotMatter) {
     EXPECT_GE(a.completeness, 0.85);
     EXPECT_LE(a.outliers, 0.02);
 }
+
+TEST(MvsPatchMatch, perPixelSourceSubsetsOnFiveViews) {
+    // Five views of the plane, four sources each, perPixelSources 3: from the second sweep on, each
+    // pixel scores its candidates on its own three best sources. The result must stay as accurate as
+    // scoring all four, and byte-identical across thread counts (the subsets are per pixel). Fewer
+    // sweeps than the default keep the test short.
+    Scene scene;
+    scene.planes.push_back({{0, 0, -1000}, {0.35, 0.2, 1.0}});
+    scene.texturePeriod = 80;
+    const int w = 96, h = 72;
+    std::vector<View> views;
+    const double xs[5] = {0, 60, -60, 120, -120};
+    for (int i = 0; i < 5; ++i) {
+        views.push_back(lookAt({xs[i], 15.0 * (i % 2), 0}, {0, 0, -1000}, w, w, h));
+        render(scene, views.back(), 40u + unsigned(i));
+    }
+    setRanges(views, scene);
+    std::vector<std::vector<SourceView>> sources(5);
+    for (int i = 0; i < 5; ++i)
+        for (int j = 0; j < 5; ++j)
+            if (j != i) sources[size_t(i)].push_back({j, 1.0 / (1.0 + std::abs(xs[i] - xs[j]))});
+    MvsSettings s;
+    s.iterations = 3;
+    s.geometricIterations = 1;
+    s.perPixelSources = 3;
+    s.threads = 1;
+    auto one = estimateDepthMaps(views, sources, s);
+    s.threads = 2;
+    auto two = estimateDepthMaps(views, sources, s);
+    s.perPixelSources = 0;
+    auto all = estimateDepthMaps(views, sources, s);
+    ASSERT_TRUE(one.ok() && two.ok() && all.ok());
+    for (size_t v = 0; v < 5; ++v) {
+        EXPECT_EQ(std::memcmp(one->maps[v].depth.data(), two->maps[v].depth.data(), one->maps[v].depth.size() * sizeof(float)), 0);
+        EXPECT_EQ(std::memcmp(one->maps[v].normal.data(), two->maps[v].normal.data(), one->maps[v].normal.size() * sizeof(float)), 0);
+    }
+    EXPECT_NE(std::memcmp(one->maps[0].depth.data(), all->maps[0].depth.data(), one->maps[0].depth.size() * sizeof(float)), 0)
+        << "the subsets changed nothing: are they used?";
+    const Truth truth = truthFor(scene, views, 0);
+    const Accuracy sub = measure(one->maps[0], truth, w, 60), full = measure(all->maps[0], truth, w, 60);
+    print("5 views, subsets:", sub);
+    print("5 views, all sources:", full);
+    EXPECT_LE(sub.medianPx, 0.2);
+    EXPECT_GE(sub.completeness, 0.85);
+    EXPECT_LE(sub.outliers, 0.02);
+    EXPECT_LE(sub.medianPx, 1.5 * full.medianPx + 0.01);
+    EXPECT_GE(sub.completeness, full.completeness - 0.03);
+}

@@ -54,6 +54,8 @@ struct MvsSettings {
     int maxSourceViews = 8;         // the best-scored sources used per reference view
     int topK = 3;                   // per pixel, the cost is the mean of the k best source views [1]
                                     // (k at most half the view's sources, rounded up)
+    int perPixelSources = 4;        // from the 2nd sweep, a pixel scores candidates on the sources best for its
+                                    // current plane, this many (>= topK; 0 = always all); docs/mvs.md
     // Search ([1], [2]).
     int iterations = 4;             // photometric red-black sweeps (each = red pass + black pass); [2]: 3, [3]: 5
     int geometricIterations = 2;    // extra sweeps whose cost adds the geometric term ([3] §4.3)
