@@ -1,5 +1,7 @@
 #include "args.h"
 
+#include "vitrine/checked.h"
+
 #include <charconv>
 #include <cmath>
 
@@ -67,7 +69,37 @@ Result<int> parseInt(const std::string& text, const std::string& what) {
     int v = 0;
     const char* end = text.data() + text.size();
     auto [p, ec] = std::from_chars(text.data(), end, v);
-    if (text.empty() || ec != std::errc() || p != end) return makeError(what + ": '" + text + "' is not an integer");
+    if (text.empty() || ec != std::errc() || p != end) {
+        // from_chars<int> refuses out-of-range text ("1e20", "99999999999") without undefined behaviour;
+        // say which it was, so that "--iterations 1e20" reads as a range problem, not a typo.
+        double d = 0;
+        auto [q, dec] = std::from_chars(text.data(), end, d);
+        if (!text.empty() && dec == std::errc() && q == end && std::isfinite(d) && d == std::trunc(d))
+            return makeError(what + ": '" + text + "' is out of the integer range");
+        return makeError(what + ": '" + text + "' is not an integer");
+    }
+    return v;
+}
+
+Result<double> parseNumber(const std::string& text, const std::string& what, double lo, double hi) {
+    auto v = parseNumber(text, what);
+    if (!v) return v;
+    if (*v < lo || *v > hi)
+        return makeError(what + ": " + text + " is outside [" + formatNumber(lo) + ", " + formatNumber(hi) + "]");
+    return v;
+}
+
+Result<int> parseInt(const std::string& text, const std::string& what, int lo, int hi) {
+    auto v = parseInt(text, what);
+    if (!v) {
+        double d = 0; // "1e20": an integer beyond int; say the range rather than "out of the integer range"
+        auto [q, ec] = std::from_chars(text.data(), text.data() + text.size(), d);
+        if (!text.empty() && ec == std::errc() && q == text.data() + text.size() && std::isfinite(d) && d == std::trunc(d))
+            return makeError(what + ": " + text + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+        return v;
+    }
+    if (*v < lo || *v > hi)
+        return makeError(what + ": " + text + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     return v;
 }
 

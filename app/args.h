@@ -33,6 +33,9 @@ Result<ParsedArgs> parseArgs(std::span<const std::string> args, std::span<const 
 // Number parsing that rejects trailing junk, NaN and infinities; `what` names the value in messages.
 Result<double> parseNumber(const std::string& text, const std::string& what);
 Result<int> parseInt(const std::string& text, const std::string& what);
+// The same, also refusing values outside [lo, hi] with a message that states the range.
+Result<double> parseNumber(const std::string& text, const std::string& what, double lo, double hi);
+Result<int> parseInt(const std::string& text, const std::string& what, int lo, int hi);
 // "1,2,3" -> {1,2,3}; `count` > 0 requires exactly that many values.
 Result<std::vector<double>> parseNumberList(const std::string& text, const std::string& what, size_t count = 0);
 // Splits on a separator; keeps empty fields.

@@ -3,6 +3,8 @@
 
 #include "vitrine/mesh_readers.h"
 
+#include <type_traits>
+
 namespace vitrine::app {
 namespace {
 
@@ -57,10 +59,10 @@ std::string_view masterOptionsHelp() {
   --uniform               uniform edge length (no curvature adaptation)
   --max-distance MM       bound on the distance to the scan (default: the classification's,
                           min(0.05 mm, diagonal/4000)); 0 disables the bound
-  --iterations N          remeshing iterations (default 5)
+  --iterations N          remeshing iterations, 0-100 (default 5)
   --feature-angle DEG     dihedral angle of sharp features (default 45)
   --no-remesh             repair, scale and classify only
-  --max-hole-edges N      fill holes up to N boundary edges (default 200)
+  --max-hole-edges N      fill holes up to N boundary edges, at most 10000000 (default 200)
   --floater-fraction F    remove components smaller than F x the bounding-box diagonal (default 0.05)
 )";
 }
@@ -73,24 +75,33 @@ Result<pipeline::master::MasterSettings> parseMasterSettings(const ParsedArgs& a
         if (!mm) return makeError("--units: " + mm.message());
         s.read.unitToMm = *mm;
     }
+    // Every value is range-checked here: a double outside an integer's range is undefined behaviour
+    // when converted (vitrine/checked.h), and --edge 1e-9 is refused by remesh() from the scan's area.
+    constexpr double kMaxLengthMm = 1e6; // 1 km: no artefact is larger
     std::string error;
-    auto number = [&](const char* name, double& out, double min) -> bool {
+    auto number = [&](const char* name, double& out, double lo, double hi) -> bool {
         if (auto v = a.get(name)) {
-            auto x = parseNumber(*v, name);
+            auto x = parseNumber(*v, name, lo, hi);
             if (!x) { error = x.message(); return false; }
-            if (*x < min) { error = std::string(name) + " must be >= " + std::to_string(min); return false; }
             out = *x;
         }
         return true;
     };
-    double iterations = 5, holeEdges = 200;
-    if (!number("--edge", s.remesh.targetEdge, 1e-9) || !number("--min-edge", s.remesh.minEdge, 0) ||
-        !number("--max-edge", s.remesh.maxEdge, 0) || !number("--max-distance", s.remesh.maxDistance, 0) ||
-        !number("--iterations", iterations, 0) || !number("--feature-angle", s.remesh.featureAngleDeg, 0) ||
-        !number("--max-hole-edges", holeEdges, 0) || !number("--floater-fraction", s.repair.floaterFraction, 0))
+    auto integer = [&](const char* name, auto& out, int lo, int hi) -> bool {
+        if (auto v = a.get(name)) {
+            auto x = parseInt(*v, name, lo, hi);
+            if (!x) { error = x.message(); return false; }
+            out = std::remove_reference_t<decltype(out)>(*x);
+        }
+        return true;
+    };
+    if (!number("--edge", s.remesh.targetEdge, 0, kMaxLengthMm) || !number("--min-edge", s.remesh.minEdge, 0, kMaxLengthMm) ||
+        !number("--max-edge", s.remesh.maxEdge, 0, kMaxLengthMm) || !number("--max-distance", s.remesh.maxDistance, 0, kMaxLengthMm) ||
+        !integer("--iterations", s.remesh.iterations, 0, 100) || !number("--feature-angle", s.remesh.featureAngleDeg, 0, 180) ||
+        !integer("--max-hole-edges", s.repair.maxHoleEdges, 0, 10'000'000) ||
+        !number("--floater-fraction", s.repair.floaterFraction, 0, 1))
         return makeError(error);
-    s.remesh.iterations = int(iterations);
-    s.repair.maxHoleEdges = size_t(holeEdges);
+    if (a.has("--edge") && !(s.remesh.targetEdge > 0)) return makeError("--edge must be > 0 mm");
     s.remesh.adaptive = !a.has("--uniform");
     s.remeshEnabled = !a.has("--no-remesh");
     for (const auto& text : a.all("--scale")) {

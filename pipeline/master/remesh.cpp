@@ -3,6 +3,7 @@
 
 #include "halfedge_mesh.h"
 #include "vitrine/pipeline/master/aabb_tree.h"
+#include "vitrine/checked.h"
 
 #include <tbb/parallel_for.h>
 
@@ -370,6 +371,23 @@ Result<TriMesh> remesh(const TriMesh& input, const RemeshSettings& settings, Rem
     if (settings.minEdge < 0 || settings.maxEdge < 0 || (settings.maxEdge > 0 && settings.minEdge > settings.maxEdge))
         return makeError("remesh: minimum edge length exceeds the maximum");
     if (settings.iterations < 0 || settings.iterations > 100) return makeError("remesh: iterations must be 0-100");
+    // Each split pass quadruples the faces until edges reach the target, so an absurd edge (--edge 1e-9)
+    // exhausts memory instead of failing. An isotropic mesh of edge L has about A / (sqrt(3)/4 L^2)
+    // faces (equilateral triangles); edges up to 4/3 of the longest target survive the splits (Botsch &
+    // Kobbelt §3), so with that edge this is the fewest faces the result can have: refusing it above the
+    // limit never refuses a remesh that would fit.
+    {
+        double area = 0;
+        for (const auto& f : input.faces)
+            area += 0.5 * glm::length(glm::cross(input.positions[f[1]] - input.positions[f[0]], input.positions[f[2]] - input.positions[f[0]]));
+        const double longest = settings.adaptive && settings.maxEdge > 0 ? std::max(settings.maxEdge, settings.targetEdge) : settings.targetEdge;
+        const double kept = 4.0 / 3.0 * longest;
+        const double faces = area / (std::sqrt(3.0) / 4.0 * kept * kept);
+        if (!(faces <= double(kMaxRemeshFaces)))
+            return makeError("remesh: an edge length of " + formatNumber(longest) + " mm on a surface of " + formatNumber(area) +
+                             " mm^2 would give about " + (faces < 1e15 ? std::to_string(std::llround(faces)) : formatNumber(faces)) + " faces, over the limit of " +
+                             std::to_string(kMaxRemeshFaces) + " (choose a longer edge)");
+    }
     auto hm = detail::HalfedgeMesh::build(input);
     if (!hm) return hm.error();
     RemeshReport local;

@@ -20,6 +20,10 @@
 
 namespace vitrine::pipeline::master {
 
+// remesh() refuses settings whose edge length would give more faces than this for the input's area
+// (about 200 bytes a face in the half-edge mesh: 10 GB); the message states the estimated count.
+inline constexpr size_t kMaxRemeshFaces = 50'000'000;
+
 struct RemeshSettings {
     double targetEdge = 0;       // mm; required (> 0). The uniform target and the default maxEdge.
     double minEdge = 0;          // mm; 0: targetEdge / 4

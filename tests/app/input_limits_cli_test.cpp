@@ -1,0 +1,96 @@
+// Hostile command-line values and input files as a user passes them: every one must end with exit 2
+// and a message naming the option or the file and the problem, quickly, never with exit 3 ("internal
+// error") or an exhausted machine. The inputs are generated here, a few hundred bytes each.
+#include "testsupport.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+using namespace vitrine;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+    int code = -1;
+    std::string output;
+    double seconds = 0;
+};
+
+CliRun runVitrine(const std::string& args) {
+    CliRun r;
+    const auto t0 = std::chrono::steady_clock::now();
+    r.code = test::runCommand(test::vitrineBinary().string() + " " + args, &r.output);
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return r;
+}
+
+// A closed axis-aligned cube of side `mm` as ASCII STL: 12 facets, surface 6 mm^2 per mm^2 of side.
+std::string cubeStl(double mm) {
+    const double v[8][3] = {{0, 0, 0}, {mm, 0, 0}, {mm, mm, 0}, {0, mm, 0}, {0, 0, mm}, {mm, 0, mm}, {mm, mm, mm}, {0, mm, mm}};
+    const int f[12][3] = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
+                          {1, 2, 6}, {1, 6, 5}, {2, 3, 7}, {2, 7, 6}, {3, 0, 4}, {3, 4, 7}};
+    std::string s = "solid cube\n";
+    for (const auto& t : f) {
+        s += " facet normal 0 0 0\n  outer loop\n";
+        for (int k : t)
+            s += "   vertex " + std::to_string(v[k][0]) + " " + std::to_string(v[k][1]) + " " + std::to_string(v[k][2]) + "\n";
+        s += "  endloop\n endfacet\n";
+    }
+    return s + "endsolid cube\n";
+}
+
+fs::path writeCube(const std::string& dirName) {
+    const fs::path dir = test::scratchDir(dirName);
+    test::writeText(dir / "cube.stl", cubeStl(10));
+    return dir;
+}
+
+} // namespace
+
+// app/master_args.cpp: "--iterations 1e20" and "--max-hole-edges 1e30" were cast double -> int/size_t
+// (undefined behaviour); they are now refused with the allowed range.
+TEST(InputLimitsCli, masterRefusesIntegerOptionsOutOfRange) {
+    const fs::path dir = writeCube("limits_master_args");
+    const std::string scan = (dir / "cube.stl").string(), out = " --out " + (dir / "m").string();
+    struct Case {
+        const char* args;
+        const char* message;
+    } cases[] = {
+        {"--iterations 1e20", "--iterations: 1e20 is outside [0, 100]"},
+        {"--iterations 101", "--iterations: 101 is outside [0, 100]"},
+        {"--iterations 2.5", "--iterations: '2.5' is not an integer"},
+        {"--max-hole-edges 1e30", "--max-hole-edges: 1e30 is outside [0, 10000000]"},
+        {"--max-hole-edges -1", "--max-hole-edges: -1 is outside [0, 10000000]"},
+        {"--feature-angle 1e300", "--feature-angle: 1e300 is outside [0, 180]"},
+        {"--floater-fraction 2", "--floater-fraction: 2 is outside [0, 1]"},
+        {"--edge 0", "--edge must be > 0 mm"},
+        {"--edge nan", "--edge: 'nan' is not a finite number"},
+    };
+    for (const auto& c : cases) {
+        const CliRun r = runVitrine("master " + scan + out + " " + c.args);
+        EXPECT_EQ(r.code, 2) << c.args << "\n" << r.output;
+        EXPECT_NE(r.output.find(c.message), std::string::npos) << c.args << " printed:\n" << r.output;
+        EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
+    }
+    EXPECT_FALSE(fs::exists(dir / "m" / "master.glb"));
+}
+
+// `--edge 1e-9` made every split pass quadruple the faces until memory ran out. The remesher now
+// estimates the face count from the scan's area (600 mm^2 for the 10 mm cube) and refuses it, saying
+// the count: at 1e-3 mm that is 600 / (sqrt(3)/4 (4/3 1e-3)^2) = 7.8e8 faces, over 5e7.
+TEST(InputLimitsCli, masterRefusesAnEdgeThatWouldGiveAnAbsurdFaceCount) {
+    const fs::path dir = writeCube("limits_master_edge");
+    const std::string base = "master " + (dir / "cube.stl").string() + " --out " + (dir / "m").string();
+    CliRun r = runVitrine(base + " --edge 1e-3");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("cube.stl: remesh: an edge length of 0.001 mm on a surface of 600 mm^2 would give about 779422863 faces"),
+              std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("over the limit of 50000000"), std::string::npos) << r.output;
+    EXPECT_LT(r.seconds, 30.0) << "the refusal must come before any remeshing";
+    // A sensible edge on the same cube still remeshes: 2 mm gives about 600 / (0.433 * 4) = 346 faces.
+    r = runVitrine(base + " --edge 2 --max-distance 0");
+    EXPECT_EQ(r.code, 0) << r.output;
+    EXPECT_TRUE(fs::exists(dir / "m" / "master.glb")) << r.output;
+}
