@@ -1,5 +1,8 @@
 // `vitrine`: one executable, one subcommand per pipeline stage or viewer mode.
+#include "args.h"
 #include "command.h"
+
+#include "vitrine/image.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -15,6 +18,38 @@ void registerCommand(const Command& command) { table().push_back(command); }
 const std::vector<Command>& commands() { return table(); }
 
 } // namespace vitrine::app
+
+// --max-megapixels N: every command reads images (photos, glTF/OBJ textures, KTX2 chains, environment
+// maps), and the limit is one setting of the image reader (vitrine/image.h), so it is taken here for
+// all of them rather than by each command's parser.
+static constexpr const char* kMaxMegapixelsHelp =
+    "\nevery command also accepts:\n"
+    "  --max-megapixels N      refuse images above N megapixels (default 268.4 = 16384 x 16384; at most 1073.7,\n"
+    "                          32768 x 32768)\n";
+
+static vitrine::Result<void> takeMaxMegapixels(std::vector<std::string>& args) {
+    const std::string name = "--max-megapixels";
+    for (size_t i = 0; i < args.size(); ++i) {
+        std::string value;
+        size_t n = 1;
+        if (args[i] == name) {
+            if (i + 1 >= args.size()) return vitrine::makeError("option '" + name + "' needs a value");
+            value = args[i + 1];
+            n = 2;
+        } else if (args[i].rfind(name + "=", 0) == 0) {
+            value = args[i].substr(name.size() + 1);
+        } else {
+            continue;
+        }
+        constexpr double kMaxMegapixels = 32768.0 * 32768.0 / 1e6; // the per-side limit, squared
+        auto mp = vitrine::app::parseNumber(value, name, 1e-6, kMaxMegapixels);
+        if (!mp) return mp.error();
+        vitrine::setMaxImagePixels(std::max<size_t>(1, size_t(*mp * 1e6))); // in range: defined
+        args.erase(args.begin() + std::ptrdiff_t(i), args.begin() + std::ptrdiff_t(i + n));
+        --i;
+    }
+    return {};
+}
 
 static void printHelp() {
     std::printf("vitrine: museum artefacts from scans and photographs to measured, light 3D models\n\n"
@@ -35,8 +70,12 @@ int main(int argc, char** argv) {
         if (c.name != name) continue;
         std::vector<std::string> args(argv + 2, argv + argc);
         if (std::find(args.begin(), args.end(), "--help") != args.end()) {
-            std::printf("%.*s", int(c.usage.size()), c.usage.data());
+            std::printf("%.*s%s", int(c.usage.size()), c.usage.data(), kMaxMegapixelsHelp);
             return kExitOk;
+        }
+        if (auto r = takeMaxMegapixels(args); !r) {
+            std::fprintf(stderr, "vitrine %s: %s\n", argv[1], r.message().c_str());
+            return kExitUsage;
         }
         try {
             return c.run(args);

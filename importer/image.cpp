@@ -6,6 +6,9 @@
 #include <OpenImageIO/imageio.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <limits>
 #include <cmath>
 #include <cstring>
 
@@ -42,20 +45,42 @@ void ImageData::set(int x, int y, int c, float v) {
     }
 }
 
+static std::atomic<size_t> g_maxImagePixels{kDefaultMaxImagePixels};
+
+void setMaxImagePixels(size_t pixels) { g_maxImagePixels = pixels; }
+size_t maxImagePixels() { return g_maxImagePixels; }
+
+Result<void> checkImageSize(const std::string& name, long long width, long long height, long long channels,
+                            size_t sampleBytes) {
+    if (width <= 0 || height <= 0 || channels <= 0) return makeError(name + ": image has no pixels");
+    const std::string size = std::to_string(width) + "x" + std::to_string(height) + "x" + std::to_string(channels);
+    if (width > kMaxImageSide || height > kMaxImageSide || channels > 16)
+        return makeError(name + ": image size " + size + " is beyond the limit of " + std::to_string(kMaxImageSide) +
+                         " per side and 16 channels");
+    // No overflow: each factor is at most 32768, 16 or 8.
+    const size_t pixels = size_t(width) * size_t(height), limit = maxImagePixels();
+    const size_t bytes = pixels * size_t(channels) * sampleBytes;
+    char megapixels[32];
+    std::snprintf(megapixels, sizeof megapixels, "%.4g", double(limit) / 1e6);
+    if (pixels > limit)
+        return makeError(name + ": image size " + size + " is " + std::to_string(pixels) + " pixels, over the limit of " +
+                         megapixels + " megapixels (--max-megapixels raises it)");
+    if (limit > std::numeric_limits<size_t>::max() / 16 || bytes > limit * 16)
+        return makeError(name + ": image size " + size + " decodes to " + std::to_string(bytes) + " bytes, over the limit of " +
+                         std::to_string(limit * 16) + " bytes (16 bytes a pixel of " + megapixels +
+                         " megapixels; --max-megapixels raises it)");
+    return {};
+}
+
 namespace {
 
 Result<ImageData> readFrom(OIIO::ImageInput* in, const std::string& name) {
     const OIIO::ImageSpec& spec = in->spec();
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
-        return makeError(name + ": image has no pixels");
-    if (spec.width > kMaxImageSide || spec.height > kMaxImageSide || spec.nchannels > 16)
-        return makeError(name + ": image size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + "x" +
-                         std::to_string(spec.nchannels) + " is beyond the limit of " + std::to_string(kMaxImageSide) +
-                         " per side");
     PixelType type = PixelType::F32;
     OIIO::TypeDesc td = OIIO::TypeDesc::FLOAT;
     if (spec.format == OIIO::TypeDesc::UINT8) type = PixelType::U8, td = OIIO::TypeDesc::UINT8;
     else if (spec.format == OIIO::TypeDesc::UINT16) type = PixelType::U16, td = OIIO::TypeDesc::UINT16;
+    if (auto ok = checkImageSize(name, spec.width, spec.height, spec.nchannels, bytesPerSample(type)); !ok) return ok.error();
     ImageData img(spec.width, spec.height, spec.nchannels, type);
     if (!in->read_image(0, 0, 0, spec.nchannels, td, img.bytes.data()))
         return makeError(name + ": cannot decode image: " + in->geterror());

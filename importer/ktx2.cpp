@@ -202,6 +202,8 @@ Result<Ktx2Image> readKtx2(const std::filesystem::path& path) {
     if (width == 0 || height == 0 || width > std::uint32_t(kMaxImageSide) || height > std::uint32_t(kMaxImageSide))
         return fail("dimensions " + std::to_string(width) + "x" + std::to_string(height) + " out of range (1.." +
                     std::to_string(kMaxImageSide) + " per side)");
+    // The shared pixel limit (image.h): level 0 is the largest allocation.
+    if (auto ok = checkImageSize(name + ": KTX2", width, height, f->channels, bytesPerSample(f->type)); !ok) return ok.error();
     // levelCount 0 means "the loader generates the mips"; only level 0 is stored (§3.7).
     const std::uint32_t levelCount = std::max<std::uint32_t>(levelCountField, 1);
     const std::uint32_t maxLevels = 1 + std::uint32_t(std::floor(std::log2(std::max(width, height))));

@@ -60,9 +60,8 @@ Result<CameraImage> readRaw(const std::filesystem::path& path) {
     if (int rc = raw->open_file(name.c_str()); rc != LIBRAW_SUCCESS)
         return makeError(name + ": cannot open RAW file: " + libraw_strerror(rc));
     const auto& s = raw->imgdata.sizes;
-    if (s.width <= 0 || s.height <= 0 || s.width > kMaxImageSide || s.height > kMaxImageSide)
-        return makeError(name + ": RAW image size " + std::to_string(s.width) + "x" + std::to_string(s.height) +
-                         " is outside 1.." + std::to_string(kMaxImageSide));
+    // The shared pixel limit (image.h), for the developed 16-bit RGB image.
+    if (auto ok = checkImageSize(name, s.width, s.height, 3, 2); !ok) return ok.error();
     if (int rc = raw->unpack(); rc != LIBRAW_SUCCESS) return makeError(name + ": cannot unpack RAW data: " + libraw_strerror(rc));
     if (int rc = raw->dcraw_process(); rc != LIBRAW_SUCCESS)
         return makeError(name + ": cannot develop RAW data: " + libraw_strerror(rc));
@@ -84,10 +83,8 @@ Result<CameraImage> readOiio(const std::filesystem::path& path, InputEncoding en
     auto in = OIIO::ImageInput::open(name);
     if (!in) return makeError(name + ": cannot read image: " + OIIO::geterror());
     const OIIO::ImageSpec& spec = in->spec();
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) return makeError(name + ": image has no pixels");
-    if (spec.width > kMaxImageSide || spec.height > kMaxImageSide || spec.nchannels > 16)
-        return makeError(name + ": image size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
-                         " is beyond the limit of " + std::to_string(kMaxImageSide) + " per side");
+    // The shared pixel limit (image.h); samples are read as float or 16-bit below.
+    if (auto ok = checkImageSize(name, spec.width, spec.height, spec.nchannels, 4); !ok) return ok.error();
     const bool isFloat = spec.format.basetype == OIIO::TypeDesc::FLOAT || spec.format.basetype == OIIO::TypeDesc::HALF ||
                          spec.format.basetype == OIIO::TypeDesc::DOUBLE;
     if (encoding == InputEncoding::Auto) {

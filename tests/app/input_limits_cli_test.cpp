@@ -94,3 +94,31 @@ TEST(InputLimitsCli, masterRefusesAnEdgeThatWouldGiveAnAbsurdFaceCount) {
     EXPECT_EQ(r.code, 0) << r.output;
     EXPECT_TRUE(fs::exists(dir / "m" / "master.glb")) << r.output;
 }
+
+// --max-megapixels is taken by every command and sets the image reader's one limit (vitrine/image.h):
+// `vitrine noise` on a 20-byte PPM header claiming 32768^2 is refused by the default, a real 100 x 50
+// PNG (5000 pixels) is refused under --max-megapixels 0.004 and measured without it.
+TEST(InputLimitsCli, maxMegapixelsIsOneSettingForEveryImageCommand) {
+    const fs::path dir = test::scratchDir("limits_megapixels");
+    test::writeText(dir / "huge.ppm", "P6\n32768 32768\n255\n");
+    CliRun r = runVitrine("noise " + (dir / "huge.ppm").string());
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find((dir / "huge.ppm").string() + ": image size 32768x32768x3 is 1073741824 pixels, over the limit of 268.4 megapixels"),
+              std::string::npos) << r.output;
+    EXPECT_LT(r.seconds, 10.0);
+
+    std::string ppm = "P6\n100 50\n255\n";
+    for (int i = 0; i < 100 * 50; ++i) ppm += std::string{char(40 + i % 7), char(90), char(140 + i % 5)};
+    test::writeText(dir / "small.ppm", ppm);
+    r = runVitrine("noise " + (dir / "small.ppm").string() + " --max-megapixels 0.004");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("small.ppm: image size 100x50x3 is 5000 pixels, over the limit of 0.004 megapixels"), std::string::npos) << r.output;
+    r = runVitrine("denoise " + (dir / "small.ppm").string() + " --out " + (dir / "d.png").string() + " --max-megapixels=0.004");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("small.ppm: image size 100x50x3 is 5000 pixels"), std::string::npos) << r.output;
+    r = runVitrine("noise " + (dir / "small.ppm").string() + " --max-megapixels 5000");
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("--max-megapixels: 5000 is outside"), std::string::npos) << r.output;
+    r = runVitrine("noise " + (dir / "small.ppm").string());
+    EXPECT_EQ(r.code, 0) << r.output;
+}

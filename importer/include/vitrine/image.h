@@ -33,8 +33,23 @@ struct ImageData {
     void set(int x, int y, int c, float v); // U8/U16: clamps to [0,1] and rounds to nearest
 };
 
-// Largest image accepted by any reader (per side), so that a corrupt header cannot ask for terabytes.
+// Largest image accepted by any reader (per side).
 inline constexpr int kMaxImageSide = 32768;
+
+// The pixel limit every image reader checks on the header, before it allocates anything, so that a
+// corrupt or hostile header cannot ask for gigabytes (a 32768^2 x 16-channel float header is 68 GB).
+// One process-wide setting shared by readImage, readImageFromMemory (glTF textures), the KTX2 reader
+// and the colour stage's camera reader; `--max-megapixels N` (every vitrine command, app/main.cpp)
+// sets it. The default, 16384 x 16384 = 268435456 pixels (268 megapixels), is the largest texture the
+// bake stage writes and above any camera's photographs.
+inline constexpr size_t kDefaultMaxImagePixels = size_t(16384) * 16384;
+void setMaxImagePixels(size_t pixels);
+size_t maxImagePixels();
+// Accepts a header of width x height x channels samples of `sampleBytes` each, or says why not, naming
+// `name`: sides 1..kMaxImageSide, 1..16 channels, at most maxImagePixels() pixels, and at most
+// maxImagePixels() x 16 decoded bytes (four float channels a pixel), which bounds what one image costs.
+Result<void> checkImageSize(const std::string& name, long long width, long long height, long long channels,
+                            size_t sampleBytes);
 
 // Reads PNG, JPEG, TIFF, EXR, HDR, ... through OpenImageIO. Keeps 8/16-bit integer images as they are,
 // everything else becomes F32. Errors name the file and the problem.
