@@ -1,5 +1,8 @@
 #include "gltf_accessor.h"
 
+#include "vitrine/checked.h"
+
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -114,10 +117,40 @@ Result<const tinygltf::Accessor*> accessorAt(const tinygltf::Model& model, int i
     return &a;
 }
 
+// Charges `elements` x `bytesEach` output bytes (and, without a bufferView, `elements` zero-filled
+// elements) before anything is allocated.
+Result<void> charge(DecodeBudget& budget, size_t elements, size_t bytesEach, bool zeroFilled, const std::string& name) {
+    if (zeroFilled && elements > budget.maxZeroFilled - std::min(budget.zeroFilled, budget.maxZeroFilled))
+        return makeError(name + ": has no bufferView (" + std::to_string(elements) +
+                         " zero elements from no data); accessors without a bufferView may hold " +
+                         std::to_string(budget.maxZeroFilled) + " elements in all");
+    size_t bytes = 0, total = 0;
+    if (!checkedMul(elements, bytesEach, bytes) || !checkedAdd(budget.bytes, bytes, total) || total > budget.maxBytes)
+        return makeError(name + ": decoding its " + std::to_string(elements) + " elements would bring the accessors' decoded data to " +
+                         (total ? std::to_string(total) : std::string("more than 2^64")) + " bytes, over the limit of " +
+                         std::to_string(budget.maxBytes) + " bytes (" + budget.rule + ")");
+    if (zeroFilled) budget.zeroFilled += elements;
+    budget.bytes = total;
+    return {};
+}
+
+std::uint32_t decodeIndex(const unsigned char* p, int type) {
+    if (type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE) return p[0];
+    if (type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) {
+        std::uint16_t v;
+        std::memcpy(&v, p, 2);
+        return v;
+    }
+    std::uint32_t v;
+    std::memcpy(&v, p, 4);
+    return v;
+}
+
 } // namespace
 
 Result<std::vector<float>> readFloats(const tinygltf::Model& model, int index, int components,
-                                      std::initializer_list<int> allowed, size_t maxCount, const std::string& what) {
+                                      std::initializer_list<int> allowed, size_t maxCount, DecodeBudget& budget,
+                                      const std::string& what) {
     auto acc = accessorAt(model, index, maxCount, what);
     if (!acc) return acc.error();
     const tinygltf::Accessor& a = **acc;
@@ -133,10 +166,16 @@ Result<std::vector<float>> readFloats(const tinygltf::Model& model, int index, i
         return makeError(name + ": integer attribute must be normalized here");
     const size_t cs = componentSize(a.componentType), elem = cs * components;
 
+    // Every source is located (its elements must lie in the buffer) and the output charged to the file's
+    // budget before the output is allocated: the file's bytes, not its claims, bound what is allocated.
+    Result<View> view = View{};
+    if (a.bufferView >= 0) {
+        view = locate(model, a.bufferView, a.byteOffset, a.count, elem, true, name);
+        if (!view) return view.error();
+    }
+    if (auto ok = charge(budget, a.count, sizeof(float) * size_t(components), a.bufferView < 0, name); !ok) return ok.error();
     std::vector<float> out(a.count * components, 0.0f);
     if (a.bufferView >= 0) { // without a bufferView the base values are zeros (§3.6.2.3)
-        auto view = locate(model, a.bufferView, a.byteOffset, a.count, elem, true, name);
-        if (!view) return view.error();
         for (size_t i = 0; i < a.count; ++i)
             for (int c = 0; c < components; ++c)
                 out[i * components + c] = decode(view->data + i * view->stride + c * cs, a.componentType, a.normalized);
@@ -154,7 +193,8 @@ Result<std::vector<float>> readFloats(const tinygltf::Model& model, int index, i
         auto vv = locate(model, sp.values.bufferView, size_t(std::max(0, sp.values.byteOffset)), size_t(sp.count), elem, false, name + " sparse values");
         if (!vv) return vv.error();
         for (int k = 0; k < sp.count; ++k) {
-            const auto target = size_t(decode(iv->data + size_t(k) * ics, sp.indices.componentType, false));
+            // As an integer: a float holds indices exactly only up to 2^24.
+            const size_t target = decodeIndex(iv->data + size_t(k) * ics, sp.indices.componentType);
             if (target >= a.count)
                 return makeError(name + ": sparse index " + std::to_string(target) + " is beyond count " + std::to_string(a.count));
             for (int c = 0; c < components; ++c)
@@ -167,7 +207,7 @@ Result<std::vector<float>> readFloats(const tinygltf::Model& model, int index, i
 }
 
 Result<std::vector<std::uint32_t>> readIndices(const tinygltf::Model& model, int index, size_t maxCount,
-                                               const std::string& what) {
+                                               DecodeBudget& budget, const std::string& what) {
     auto acc = accessorAt(model, index, maxCount, what);
     if (!acc) return acc.error();
     const tinygltf::Accessor& a = **acc;
@@ -180,16 +220,9 @@ Result<std::vector<std::uint32_t>> readIndices(const tinygltf::Model& model, int
     const size_t cs = componentSize(a.componentType);
     auto view = locate(model, a.bufferView, a.byteOffset, a.count, cs, false, name);
     if (!view) return view.error();
+    if (auto ok = charge(budget, a.count, sizeof(std::uint32_t), false, name); !ok) return ok.error();
     std::vector<std::uint32_t> out(a.count);
-    for (size_t i = 0; i < a.count; ++i) {
-        const unsigned char* p = view->data + i * cs;
-        if (cs == 1) out[i] = p[0];
-        else if (cs == 2) {
-            std::uint16_t v;
-            std::memcpy(&v, p, 2);
-            out[i] = v;
-        } else std::memcpy(&out[i], p, 4);
-    }
+    for (size_t i = 0; i < a.count; ++i) out[i] = decodeIndex(view->data + i * cs, a.componentType);
     return out;
 }
 

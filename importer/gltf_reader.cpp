@@ -4,6 +4,7 @@
 
 #include "gltf_accessor.h"
 #include "vitrine/atomic_file.h"
+#include "vitrine/checked.h"
 #include "vitrine/ktx2.h"
 #include "vitrine/tangents.h"
 
@@ -11,6 +12,8 @@
 #include <tiny_gltf.h>
 
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -22,7 +25,8 @@ namespace {
 
 struct FsContext {
     fs::path root;        // canonical folder of the .gltf/.glb
-    size_t maxBytes = 0;
+    size_t maxBytes = 0;  // per file
+    size_t maxTotalBytes = 0, totalBytes = 0; // all reads together
     std::string firstError;
 };
 
@@ -62,8 +66,14 @@ bool fsReadWholeFile(std::vector<unsigned char>* out, std::string* err, const st
     };
     if (!insideRoot(ctx->root, path))
         return fail("URI '" + fs::path(path).lexically_relative(ctx->root).string() + "' leaves the asset's folder " + ctx->root.string());
+    std::error_code ec;
+    const auto size = fs::file_size(path, ec);
+    if (!ec && size > ctx->maxTotalBytes - std::min(ctx->totalBytes, ctx->maxTotalBytes))
+        return fail("URI '" + fs::path(path).lexically_relative(ctx->root).string() + "' would bring the external files read to " +
+                    std::to_string(ctx->totalBytes + size) + " bytes, over the limit of " + std::to_string(ctx->maxTotalBytes));
     auto data = readFile(path, ctx->maxBytes);
     if (!data) return fail(data.message());
+    ctx->totalBytes += data->size();
     out->assign(data->begin(), data->end());
     return true;
 }
@@ -91,6 +101,15 @@ double number(const tinygltf::Value& obj, const char* key, double fallback) {
     return v.IsNumber() || v.IsInt() ? v.GetNumberAsDouble() : fallback;
 }
 
+// An integer-valued key (an index, a texCoord): absent is `fallback`; a non-number, a fraction or a value
+// outside [lo, hi] is an error (converting such a double to int is undefined behaviour).
+Result<int> integer(const tinygltf::Value& obj, const char* key, int fallback, int lo, int hi, const std::string& what) {
+    if (!obj.IsObject() || !obj.Has(key)) return fallback;
+    const auto& v = obj.Get(key);
+    if (!(v.IsNumber() || v.IsInt())) return makeError(what + ": '" + key + "' is not a number");
+    return checkedInt<int>(v.GetNumberAsDouble(), lo, hi, what + ": '" + std::string(key) + "'");
+}
+
 template <int N> glm::vec<N, float> vecN(const tinygltf::Value& obj, const char* key, glm::vec<N, float> fallback) {
     if (!obj.IsObject() || !obj.Has(key)) return fallback;
     const auto& v = obj.Get(key);
@@ -102,7 +121,8 @@ template <int N> glm::vec<N, float> vecN(const tinygltf::Value& obj, const char*
 
 class Reader {
 public:
-    Reader(const tinygltf::Model& m, const GltfReadOptions& o, std::string file) : model(m), options(o), file(std::move(file)) {}
+    Reader(const tinygltf::Model& m, const GltfReadOptions& o, std::string file, gltf::DecodeBudget b)
+        : model(m), options(o), file(std::move(file)), budget(std::move(b)) {}
 
     Result<asset::Scene> run(ImageCapture& images);
 
@@ -112,6 +132,7 @@ private:
     std::string file;
     asset::Scene scene;
     size_t totalTriangles = 0;
+    gltf::DecodeBudget budget;
 
     Error fail(const std::string& what) const { return makeError(file + ": " + what); }
 
@@ -185,9 +206,9 @@ Result<asset::TextureRef> Reader::textureRef(int index, int texCoord, const tiny
         ref.transform.rotation = float(number(t, "rotation", 0.0));
         ref.transform.scale = vecN<2>(t, "scale", glm::vec2(1.0f));
         if (t.Has("texCoord")) {
-            const int tc = int(number(t, "texCoord", 0));
-            if (tc < 0 || tc > 1) return fail(what + ": KHR_texture_transform texCoord " + std::to_string(tc) + " is not supported");
-            ref.transform.texCoord = tc;
+            auto tc = integer(t, "texCoord", 0, 0, 1, what + ": KHR_texture_transform");
+            if (!tc) return fail(tc.message() + " (TEXCOORD_0 or _1 are supported)");
+            ref.transform.texCoord = *tc;
         }
     }
     return ref;
@@ -200,7 +221,11 @@ Result<asset::TextureRef> Reader::textureRefFromValue(const tinygltf::Value& v, 
         const auto& e = v.Get("extensions");
         for (const auto& key : e.Keys()) ext[key] = e.Get(key);
     }
-    return textureRef(int(number(v, "index", -1)), int(number(v, "texCoord", 0)), ext, 1.0f, what);
+    auto index = integer(v, "index", -1, 0, std::numeric_limits<int>::max(), what + ": texture reference");
+    if (!index) return fail(index.message());
+    auto texCoord = integer(v, "texCoord", 0, 0, 1, what + ": texture reference");
+    if (!texCoord) return fail(texCoord.message() + " (TEXCOORD_0 or _1 are supported)");
+    return textureRef(*index, *texCoord, ext, 1.0f, what);
 }
 
 Result<void> Reader::readMaterial(const tinygltf::Material& m, int index) {
@@ -312,7 +337,7 @@ Result<void> Reader::readPrimitive(const tinygltf::Primitive& p, const std::stri
     auto pos = p.attributes.find("POSITION");
     if (pos == p.attributes.end()) return fail(what + ": has no POSITION attribute");
     asset::Primitive prim;
-    auto positions = readFloats(model, pos->second, 3, {F}, options.maxVertices, file + ": " + what + " POSITION");
+    auto positions = readFloats(model, pos->second, 3, {F}, options.maxVertices, budget, file + ": " + what + " POSITION");
     if (!positions) return positions.error();
     const size_t n = positions->size() / 3;
     prim.positions.resize(n);
@@ -322,7 +347,7 @@ Result<void> Reader::readPrimitive(const tinygltf::Primitive& p, const std::stri
     auto attribute = [&](const char* name, int comps, std::initializer_list<int> types) -> Result<std::vector<float>> {
         auto it = p.attributes.find(name);
         if (it == p.attributes.end()) return std::vector<float>{};
-        auto v = readFloats(model, it->second, comps, types, options.maxVertices, file + ": " + what + " " + name);
+        auto v = readFloats(model, it->second, comps, types, options.maxVertices, budget, file + ": " + what + " " + name);
         if (!v) return v.error();
         if (v->size() / comps != n)
             return fail(what + ": " + name + " has " + std::to_string(v->size() / comps) + " elements but POSITION has " + std::to_string(n));
@@ -359,7 +384,7 @@ Result<void> Reader::readPrimitive(const tinygltf::Primitive& p, const std::stri
 
     std::vector<std::uint32_t> idx;
     if (p.indices >= 0) {
-        auto r = readIndices(model, p.indices, options.maxVertices * 8, file + ": " + what);
+        auto r = readIndices(model, p.indices, options.maxVertices * 8, budget, file + ": " + what);
         if (!r) return r.error();
         idx = std::move(*r);
     } else {
@@ -406,10 +431,11 @@ Result<void> Reader::readNodes() {
         node.mesh = n.mesh;
         node.camera = n.camera;
         if (auto it = n.extensions.find("KHR_lights_punctual"); it != n.extensions.end()) {
-            const int light = int(number(it->second, "light", -1));
-            if (light < 0 || size_t(light) >= model.lights.size())
-                return fail(what + ": KHR_lights_punctual light " + std::to_string(light) + " does not exist");
-            node.light = light;
+            auto light = integer(it->second, "light", -1, -1, std::numeric_limits<int>::max(), what + ": KHR_lights_punctual");
+            if (!light) return fail(light.message());
+            if (*light < 0 || size_t(*light) >= model.lights.size())
+                return fail(what + ": KHR_lights_punctual light " + std::to_string(*light) + " does not exist");
+            node.light = *light;
         }
         for (int c : n.children) {
             if (c < 0 || size_t(c) >= count) return fail(what + ": child " + std::to_string(c) + " does not exist");
@@ -597,7 +623,7 @@ Result<asset::Scene> readGltf(const fs::path& path, const GltfReadOptions& optio
     const fs::path absolute = fs::absolute(path, ec);
     const fs::path root = ec ? fs::path() : fs::weakly_canonical(absolute.parent_path(), ec);
     if (ec || root.empty()) return makeError(file + ": cannot resolve the file's folder: " + ec.message());
-    FsContext fsctx{root, options.maxFileBytes, {}};
+    FsContext fsctx{root, options.maxFileBytes, options.maxExternalBytes, 0, {}};
     ImageCapture images;
     tinygltf::TinyGLTF loader;
     loader.SetFsCallbacks({&fsFileExists, &fsExpand, &fsReadWholeFile, &fsWriteWholeFile, &fsctx});
@@ -618,7 +644,18 @@ Result<asset::Scene> readGltf(const fs::path& path, const GltfReadOptions& optio
         while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
         return makeError(file + ": not a valid glTF file: " + (err.empty() ? "parse error" : err));
     }
-    Reader reader(model, options, file);
+    // The accessors' budget, from the bytes the file really holds (glTF 2.0 §3.6: every accessor reads
+    // a buffer; its declared counts are claims).
+    gltf::DecodeBudget budget;
+    size_t inputBytes = bytes->size();
+    for (const auto& b : model.buffers) inputBytes += b.data.size();
+    constexpr size_t kFloor = size_t(64) << 20;
+    budget.maxBytes = options.maxDecodedBytes ? options.maxDecodedBytes
+                                              : (inputBytes > (SIZE_MAX - kFloor) / 16 ? SIZE_MAX : 16 * inputBytes + kFloor);
+    budget.rule = options.maxDecodedBytes ? "the reader's stated limit"
+                                          : "16 x the " + std::to_string(inputBytes) + " bytes of the file and its buffers, plus 64 MiB";
+    budget.maxZeroFilled = options.maxZeroFilledElements;
+    Reader reader(model, options, file, std::move(budget));
     return reader.run(images);
 }
 

@@ -22,10 +22,20 @@
 
 namespace vitrine {
 
+// Limits that keep what a file can make the reader allocate proportional to the file's bytes (the
+// file itself, its external buffers and images), whatever counts its JSON claims:
 struct GltfReadOptions {
     size_t maxFileBytes = size_t(2) << 30;     // .glb / .gltf file and each external buffer
+    size_t maxExternalBytes = size_t(4) << 30; // all external buffers and images read, together (a URI
+                                               // may be referenced many times; each read counts)
     size_t maxVertices = size_t(1) << 28;      // per primitive
     size_t maxTotalTriangles = size_t(1) << 28;
+    // Accessors' decoded data in all (floats and indices, bytes). 0: 16 x the bytes of the file and its
+    // buffers, plus 64 MiB (a primitive may share another's accessors; 16 sharings of every byte fit).
+    size_t maxDecodedBytes = 0;
+    // Elements of accessors without a bufferView (zeros, glTF 2.0 §3.6.2.3), in all: 2^20 (48 MiB as
+    // VEC3 floats), as they cost no bytes of the file.
+    size_t maxZeroFilledElements = size_t(1) << 20;
     bool loadImages = true;                    // false: textures keep their indices, images stay empty
 };
 
