@@ -2,6 +2,7 @@
 // binary_big_endian. The whole file is read into memory and parsed in one pass per element, which
 // loads a multi-million-triangle scan in about a second.
 #include "vitrine/atomic_file.h"
+#include "vitrine/checked.h"
 #include "vitrine/colour.h"
 #include "vitrine/mesh_readers.h"
 
@@ -71,6 +72,7 @@ public:
     bool ok() const { return m_ok; }
     bool atEnd() { if (m_format == Format::Ascii) skipSpace(); return m_p >= m_end; }
     const char* where() const { return m_p; }
+    size_t remaining() const { return size_t(m_end - m_p); }
 
     double read(Type t) {
         if (m_format == Format::Ascii) return readAscii(t);
@@ -222,17 +224,25 @@ Result<asset::Scene> readPly(const std::filesystem::path& path, const MeshReadOp
     const bool hasColours = ir >= 0 && ig >= 0 && ib >= 0;
     const bool hasUv = iu >= 0 && iv >= 0;
 
-    // Binary sizes: every item takes at least its fixed properties' bytes, so the counts must fit.
-    if (format != Format::Ascii) {
+    // Every item takes at least its fixed properties' bytes (binary), or one character and a separator per
+    // property (ascii, a list's count included), so the counts must fit in what follows the header:
+    // the header's claims never size an allocation beyond what the file holds (issue 16).
+    {
+        const size_t left = d.size() - pos;
         size_t minBytes = 0;
+        bool wraps = false;
         for (const auto& e : elements) {
             size_t per = 0;
-            for (const auto& p : e.props) per += p.list ? typeSize(p.countType) : typeSize(p.type);
-            minBytes += per * e.count;
+            for (const auto& p : e.props) per += format == Format::Ascii ? 2 : p.list ? typeSize(p.countType) : typeSize(p.type);
+            size_t bytes = 0;
+            wraps |= !checkedMul(per, e.count, bytes) || !checkedAdd(minBytes, bytes, minBytes);
         }
-        if (minBytes > d.size() - pos)
-            return fail("truncated binary PLY: the header's element counts need at least " + std::to_string(minBytes) +
-                        " bytes of data but only " + std::to_string(d.size() - pos) + " follow the header");
+        // ascii: the last value needs no separator after it
+        if (wraps || (format == Format::Ascii ? minBytes > left + 1 : minBytes > left))
+            return fail(std::string(format == Format::Ascii ? "truncated ascii PLY" : "truncated binary PLY") +
+                        ": the header's element counts need at least " + (wraps ? std::string("2^64") : std::to_string(minBytes)) +
+                        (format == Format::Ascii ? " characters" : " bytes") + " of data but only " + std::to_string(left) +
+                        " follow the header");
     }
 
     asset::Primitive prim;
@@ -257,14 +267,18 @@ Result<asset::Scene> readPly(const std::filesystem::path& path, const MeshReadOp
                 }
                 const double nd = body.read(p.countType);
                 if (!body.ok()) break;
-                if (nd < 0 || nd > 1e6) return fail("element '" + e.name + "' " + std::to_string(i) + ": list length " + std::to_string(nd) + " is absurd");
+                if (nd < 0 || nd > 1e6) return fail("element '" + e.name + "' " + std::to_string(i) + ": list length " + formatNumber(nd) + " is absurd");
                 const size_t n = size_t(nd);
+                // Each entry takes its type's bytes (binary) or a character and a separator (ascii).
+                if (format == Format::Ascii ? n > (body.remaining() + 1) / 2 : n > body.remaining() / typeSize(p.type))
+                    return fail("element '" + e.name + "' " + std::to_string(i) + ": truncated: a list of " + std::to_string(n) +
+                                " entries runs past the end of the file (" + std::to_string(body.remaining()) + " bytes left)");
                 if (isFace && int(k) == faceList) {
                     poly.resize(n);
                     for (size_t j = 0; j < n; ++j) {
                         const double vi = body.read(p.type);
                         if (!(vi >= 0 && vi < double(vertexEl->count)))
-                            return body.ok() ? fail("face " + std::to_string(i) + ": vertex index " + std::to_string((long long)vi) +
+                            return body.ok() ? fail("face " + std::to_string(i) + ": vertex index " + formatNumber(vi) +
                                                     " is out of range (" + std::to_string(vertexEl->count) + " vertices)")
                                              : fail("truncated data in face " + std::to_string(i));
                         poly[j] = std::uint32_t(vi);
