@@ -2,6 +2,7 @@
 // before it enters the asset model (PLATFORM.md: tinygltf 2.7 accepts out-of-range indices).
 #include "vitrine/gltf_reader.h"
 
+#include "confine.h"
 #include "gltf_accessor.h"
 #include "vitrine/atomic_file.h"
 #include "vitrine/checked.h"
@@ -30,15 +31,7 @@ struct FsContext {
     std::string firstError;
 };
 
-bool insideRoot(const fs::path& root, const fs::path& p) {
-    std::error_code ec;
-    const fs::path c = fs::weakly_canonical(p, ec);
-    if (ec) return false;
-    auto r = root.begin(), q = c.begin();
-    for (; r != root.end(); ++r, ++q)
-        if (q == c.end() || *r != *q) return false;
-    return true;
-}
+bool insideRoot(const fs::path& root, const fs::path& p) { return detail::insideFolder(root, p); }
 
 bool fsFileExists(const std::string& path, void* user) {
     auto* ctx = static_cast<FsContext*>(user);

@@ -1,5 +1,6 @@
 // Wavefront OBJ + MTL reader (the "Advanced Visualizer" appendix B1/B2 formats as commonly written by
 // photogrammetry tools: MeshLab, RealityCapture, Metashape). One primitive per material used.
+#include "confine.h"
 #include "vitrine/atomic_file.h"
 #include "vitrine/colour.h"
 #include "vitrine/mesh_readers.h"
@@ -73,9 +74,57 @@ struct MtlResult {
     std::map<std::string, int> byName;
 };
 
+// A file named by the OBJ or its MTL, relative to `folder` (backslashes taken as '/', as Windows tools write
+// them), confined to `root`, the OBJ's canonical folder (confine.h: the glTF reader's rule for URIs).
+Result<std::filesystem::path> confined(const std::filesystem::path& root, const std::filesystem::path& folder, std::string name,
+                                       const std::string& what) {
+    std::replace(name.begin(), name.end(), '\\', '/');
+    const std::filesystem::path p = folder / name;
+    if (!detail::insideFolder(root, p)) return makeError(what + " '" + name + "' leaves the OBJ's folder " + root.string());
+    return p;
+}
+
+bool isFile(const std::filesystem::path& p) {
+    std::error_code ec;
+    return std::filesystem::is_regular_file(p, ec);
+}
+
+// map_Kd's options (Wavefront MTL, "Options for texture map statements") and how many values each
+// takes; -o, -s and -t take one to three numbers. What follows the options is the file name, spaces
+// and all.
+std::string textureFileName(std::string_view rest) {
+    static const std::map<std::string_view, int> kArgs = {{"-blendu", 1}, {"-blendv", 1}, {"-bm", 1}, {"-boost", 1},
+                                                          {"-cc", 1},     {"-clamp", 1},  {"-imfchan", 1}, {"-mm", 2},
+                                                          {"-texres", 1}, {"-type", 1},   {"-o", -3},  {"-s", -3}, {"-t", -3}};
+    Cursor c{rest};
+    for (;;) {
+        const size_t at = c.i;
+        const std::string_view w = c.word();
+        auto it = kArgs.find(w);
+        if (w.empty() || it == kArgs.end()) {
+            c.i = at;
+            break;
+        }
+        if (it->second > 0) {
+            for (int k = 0; k < it->second; ++k) c.word();
+        } else { // up to three numbers
+            for (int k = 0; k < -it->second; ++k) {
+                const size_t before = c.i;
+                double v;
+                if (!c.number(v)) {
+                    c.i = before;
+                    break;
+                }
+            }
+        }
+    }
+    return std::string(c.rest());
+}
+
 // Parses one .mtl file into scene materials (metal-rough; Ns is mapped to roughness as
 // r = sqrt(2 / (Ns + 2)), the Blinn-Phong <-> Beckmann/GGX correspondence of Walter et al. 2007 §5.2).
-Result<void> readMtl(const std::filesystem::path& path, asset::Scene& scene, MtlResult& out, const MeshReadOptions& options) {
+Result<void> readMtl(const std::filesystem::path& path, const std::filesystem::path& root, asset::Scene& scene, MtlResult& out,
+                     const MeshReadOptions& options) {
     auto data = readFile(path, size_t(64) << 20);
     if (!data) return data.error();
     const std::string_view text(data->data(), data->size());
@@ -117,18 +166,14 @@ Result<void> readMtl(const std::filesystem::path& path, asset::Scene& scene, Mtl
             if (!c.number(v[0]) || !std::isfinite(v[0])) return bad("Pm needs a number");
             m->metallicFactor = float(std::clamp(v[0], 0.0, 1.0));
         } else if (k == "map_Kd") {
-            // Options (-s, -o, -bm ...) may precede the file name; the name is the last word(s). Take
-            // the last token that names an existing file, else the last token.
-            std::string rest(c.rest());
-            std::vector<std::string> toks;
-            Cursor t{rest};
-            for (auto w = t.word(); !w.empty(); w = t.word()) toks.emplace_back(w);
-            if (toks.empty()) return bad("map_Kd without a file name");
-            std::string file = toks.back();
-            std::replace(file.begin(), file.end(), '\\', '/');
-            const auto texPath = path.parent_path() / file;
+            // Options (-s, -o, -bm ...) may precede the file name; the rest of the line is the name,
+            // which may hold spaces.
+            const std::string file = textureFileName(c.rest());
+            if (file.empty()) return bad("map_Kd without a file name");
+            auto texPath = confined(root, path.parent_path(), file, "map_Kd");
+            if (!texPath) return bad(texPath.message());
             if (!options.loadImages) continue;
-            auto img = readImage(texPath);
+            auto img = readImage(*texPath);
             if (!img) return bad("map_Kd: " + img.message());
             asset::Texture tex;
             tex.image = int(scene.images.size());
@@ -153,6 +198,11 @@ Result<asset::Scene> readObj(const std::filesystem::path& path, const MeshReadOp
     if (data->empty()) return fail(0, "empty file");
     const std::string_view text(data->data(), data->size());
 
+    // Files the OBJ names must stay in its folder (confine.h).
+    std::error_code ec;
+    const std::filesystem::path folder = std::filesystem::absolute(path, ec).parent_path();
+    const std::filesystem::path root = ec ? std::filesystem::path() : std::filesystem::weakly_canonical(folder, ec);
+    if (ec || root.empty()) return fail(0, "cannot resolve the file's folder: " + ec.message());
     asset::Scene scene;
     MtlResult mtl;
     std::vector<glm::vec3> v;
@@ -247,9 +297,23 @@ Result<asset::Scene> readObj(const std::filesystem::path& path, const MeshReadOp
             auto it = mtl.byName.find(m);
             cur = &builders[it == mtl.byName.end() ? -1 : it->second]; // unknown materials fall back to the default
         } else if (k == "mtllib") {
-            const std::string file(c.rest());
-            auto r = readMtl(path.parent_path() / file, scene, mtl, options);
-            if (!r) return r.error();
+            // "mtllib a.mtl b.mtl" names several files (B1 spec); a name with spaces is the whole rest of
+            // the line when that names a file.
+            const std::string rest(c.rest());
+            if (rest.empty()) return fail(lineNo, "mtllib without a file name");
+            std::vector<std::string> files{rest};
+            auto whole = confined(root, folder, rest, "mtllib");
+            if (!whole || !isFile(*whole)) {
+                files.clear();
+                Cursor w{rest};
+                for (auto f = w.word(); !f.empty(); f = w.word()) files.emplace_back(f);
+            }
+            for (const auto& f : files) {
+                auto mtlPath = confined(root, folder, f, "mtllib");
+                if (!mtlPath) return fail(lineNo, mtlPath.message());
+                auto r = readMtl(*mtlPath, root, scene, mtl, options);
+                if (!r) return r.error();
+            }
         }
         // o, g, s, l, p and other statements do not change the geometry we keep.
     }
