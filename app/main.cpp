@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <new>
 
 namespace vitrine::app {
 
@@ -79,6 +80,13 @@ int main(int argc, char** argv) {
         }
         try {
             return c.run(args);
+        } catch (const std::bad_alloc&) {
+            // Every reader bounds its allocations by its input's size or a stated limit (issue 16), so
+            // running out of memory means the input, though valid, is too large for this machine: an
+            // input error (exit 2), not a bug.
+            std::fprintf(stderr, "vitrine %s: out of memory: the input is too large for this machine's memory "
+                                 "(try a smaller scan or image, or --max-megapixels for images)\n", argv[1]);
+            return kExitUsage;
         } catch (const std::exception& e) { // last line of defence: a bug, not bad input
             std::fprintf(stderr, "vitrine %s: internal error: %s\n", argv[1], e.what());
             return 3;

@@ -35,7 +35,7 @@ Result<ColourProfile> loadProfile(const std::filesystem::path& path) {
     if (!j.contains("vitrine_colour_profile") || j["vitrine_colour_profile"] != 1)
         return makeError(name + ": not a Vitrine colour profile (version 1)");
     ColourProfile p;
-    if (!j.contains("method") || !j["method"].is_string()) return makeError(name + ": 'method' is missing");
+    if (!j.contains("method") || !j["method"].is_string()) return makeError(name + ": 'method' is missing or not a string");
     auto m = parseFitMethod(j["method"].get<std::string>());
     if (!m || !m.value()) return makeError(name + ": " + (m ? std::string("method 'auto' is not a fitted model") : m.message()));
     p.model.method = **m;
@@ -57,10 +57,21 @@ Result<ColourProfile> loadProfile(const std::filesystem::path& path) {
     if (!tone.is_number() || !(tone.get<double>() > 0.1 && tone.get<double>() < 10))
         return makeError(name + ": 'tone_exponent' must be a number in (0.1, 10)");
     p.model.toneExponent = tone.get<double>();
-    auto enc = parseInputEncoding(j.value("input_encoding", std::string("auto")));
-    if (!enc) return makeError(name + ": " + enc.message());
+    // j.value(key, std::string) throws nlohmann::type_error for a non-string, which ended as exit 3
+    // ("internal error"); every key's type is checked and a wrong one named instead.
+    auto text = [&](const char* key, const std::string& fallback) -> Result<std::string> {
+        if (!j.contains(key)) return fallback;
+        if (!j[key].is_string()) return makeError(name + ": '" + key + "' must be a string, not " + j[key].type_name());
+        return j[key].get<std::string>();
+    };
+    auto encName = text("input_encoding", "auto");
+    if (!encName) return encName.error();
+    auto enc = parseInputEncoding(*encName);
+    if (!enc) return makeError(name + ": 'input_encoding': " + enc.message());
     p.encoding = *enc;
-    p.reference = j.value("reference", std::string());
+    auto reference = text("reference", "");
+    if (!reference) return reference.error();
+    p.reference = *reference;
     return p;
 }
 

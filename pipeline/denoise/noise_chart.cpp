@@ -162,7 +162,10 @@ Result<SavedNoise> readNoiseReport(const std::filesystem::path& path) {
         return d;
     };
     SavedNoise out;
-    out.chart = j.value("chart", false);
+    // j.value("chart", false) threw nlohmann::type_error for a non-boolean (exit 3, "internal error").
+    if (j.contains("chart") && !j["chart"].is_boolean())
+        return makeError(path.string() + ": 'chart' must be true or false, not " + std::string(j["chart"].type_name()));
+    out.chart = j.contains("chart") && j["chart"].get<bool>();
     if (out.chart) {
         auto sigma = number(j.value("sigma_chart", nlohmann::json()), "sigma_chart");
         if (!sigma) return sigma.error();

@@ -122,3 +122,54 @@ TEST(InputLimitsCli, maxMegapixelsIsOneSettingForEveryImageCommand) {
     r = runVitrine("noise " + (dir / "small.ppm").string());
     EXPECT_EQ(r.code, 0) << r.output;
 }
+
+// JSON inputs with a key of the wrong type: `j.value(key, fallback)` threw nlohmann::type_error, which
+// main() reported as exit 3 "internal error". Now exit 2, naming the file and the key.
+TEST(InputLimitsCli, jsonInputsWithWrongTypesAreInputErrors) {
+    const fs::path dir = test::scratchDir("limits_json");
+    test::writeText(dir / "img.ppm", "P6\n2 2\n255\n" + std::string(12, char(100)));
+    const std::string profile = R"({"vitrine_colour_profile":1,"method":"linear","gains":[1,1,1],
+        "matrix":[1,0,0,0,1,0,0,0,1],"tone_exponent":1,)";
+    test::writeText(dir / "enc.json", profile + R"("input_encoding":5})");
+    test::writeText(dir / "ref.json", profile + R"("reference":["x"]})");
+    test::writeText(dir / "method.json", R"({"vitrine_colour_profile":1,"method":7})");
+    struct Case {
+        const char* file;
+        const char* message;
+    } cases[] = {
+        {"enc.json", "enc.json: 'input_encoding' must be a string, not number"},
+        {"ref.json", "ref.json: 'reference' must be a string, not array"},
+        {"method.json", "method.json: 'method' is missing or not a string"},
+    };
+    for (const auto& c : cases) {
+        const CliRun r = runVitrine("color apply " + (dir / "img.ppm").string() + " --profile " + (dir / c.file).string() +
+                                    " --out " + (dir / "out").string());
+        EXPECT_EQ(r.code, 2) << c.file << "\n" << r.output;
+        EXPECT_NE(r.output.find(c.message), std::string::npos) << r.output;
+    }
+    test::writeText(dir / "noise.json", R"({"chart":"yes","sigma_estimate":2})");
+    const CliRun r = runVitrine("denoise " + (dir / "img.ppm").string() + " --out " + (dir / "d").string() + " --noise-report " +
+                                (dir / "noise.json").string());
+    EXPECT_EQ(r.code, 2) << r.output;
+    EXPECT_NE(r.output.find("noise.json: 'chart' must be true or false, not string"), std::string::npos) << r.output;
+}
+
+// Out of memory is an input too large for the machine, not a bug: exit 2 with a message (it was exit 3
+// "internal error: std::bad_alloc"). A header of 16384 x 16384 x 3 (805 MB, within the pixel limit) under
+// a 900 MB address-space limit (the binary's libraries take over 300 MB of it).
+TEST(InputLimitsCli, outOfMemoryIsAnInputErrorNotAnInternalOne) {
+#if defined(__SANITIZE_ADDRESS__)
+    // A build-configuration limit, not missing data: ASan reserves terabytes of shadow address space
+    // (no ulimit -v possible) and aborts on out-of-memory instead of throwing std::bad_alloc.
+    GTEST_SKIP() << "AddressSanitizer builds cannot produce std::bad_alloc";
+#endif
+    const fs::path dir = test::scratchDir("limits_oom");
+    test::writeText(dir / "big.ppm", "P6\n16384 16384\n255\n");
+    std::string out;
+    const int code = test::runCommand("bash -c 'ulimit -v 900000; exec " + test::vitrineBinary().string() + " noise " +
+                                          (dir / "big.ppm").string() + "'",
+                                      &out);
+    EXPECT_EQ(code, 2) << out;
+    EXPECT_NE(out.find("vitrine noise: out of memory: the input is too large for this machine's memory"), std::string::npos) << out;
+    EXPECT_EQ(out.find("internal error"), std::string::npos) << out;
+}
