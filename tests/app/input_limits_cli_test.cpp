@@ -173,3 +173,27 @@ TEST(InputLimitsCli, outOfMemoryIsAnInputErrorNotAnInternalOne) {
     EXPECT_NE(out.find("vitrine noise: out of memory: the input is too large for this machine's memory"), std::string::npos) << out;
     EXPECT_EQ(out.find("internal error"), std::string::npos) << out;
 }
+
+// The readers' refusals reach the user as exit 2 with the reader's message, for every scan format.
+TEST(InputLimitsCli, hostileScansEndWithExit2AndTheReadersMessage) {
+    const fs::path dir = test::scratchDir("limits_scans");
+    test::writeText(dir / "zeros.gltf", R"({"asset":{"version":"2.0"},"meshes":[{"primitives":[{"attributes":{"POSITION":0}}]}],
+        "accessors":[{"componentType":5126,"count":268435456,"type":"VEC3"}]})");
+    test::writeText(dir / "claims.ply", "ply\nformat ascii 1.0\nelement vertex 100\nproperty float x\nproperty float y\n"
+                                        "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n");
+    test::writeText(dir / "escape.obj", "mtllib ../../../../../../../../etc/passwd\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    struct Case {
+        const char* file;
+        const char* message;
+    } cases[] = {
+        {"zeros.gltf", "zeros.gltf: mesh 0 primitive 0 POSITION: accessor 0: has no bufferView (268435456 zero elements"},
+        {"claims.ply", "claims.ply: truncated ascii PLY: the header's element counts need at least 602 characters of data but only 6 follow"},
+        {"escape.obj", "escape.obj line 1: mtllib '../../../../../../../../etc/passwd' leaves the OBJ's folder"},
+    };
+    for (const auto& c : cases) {
+        const CliRun r = runVitrine("master " + (dir / c.file).string() + " --out " + (dir / "m").string());
+        EXPECT_EQ(r.code, 2) << c.file << "\n" << r.output;
+        EXPECT_NE(r.output.find(c.message), std::string::npos) << r.output;
+        EXPECT_LT(r.seconds, 10.0) << c.file;
+    }
+}
