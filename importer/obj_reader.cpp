@@ -9,6 +9,7 @@
 #include <charconv>
 #include <cmath>
 #include <map>
+#include <set>
 #include <string_view>
 #include <unordered_map>
 
@@ -72,6 +73,10 @@ struct Builder {
 
 struct MtlResult {
     std::map<std::string, int> byName;
+    // Each MTL file is read, and each texture decoded, once however often it is named: a few bytes of
+    // "mtllib big.mtl" or "map_Kd big.png" lines must not decode the same image again and again.
+    std::set<std::filesystem::path> mtlRead;
+    std::map<std::filesystem::path, int> textureByPath;
 };
 
 // A file named by the OBJ or its MTL, relative to `folder` (backslashes taken as '/', as Windows tools write
@@ -173,12 +178,19 @@ Result<void> readMtl(const std::filesystem::path& path, const std::filesystem::p
             auto texPath = confined(root, path.parent_path(), file, "map_Kd");
             if (!texPath) return bad(texPath.message());
             if (!options.loadImages) continue;
+            std::error_code ec;
+            const std::filesystem::path key = std::filesystem::weakly_canonical(*texPath, ec);
+            if (auto it = out.textureByPath.find(key); !ec && it != out.textureByPath.end()) {
+                m->baseColorTexture.texture = it->second;
+                continue;
+            }
             auto img = readImage(*texPath);
             if (!img) return bad("map_Kd: " + img.message());
             asset::Texture tex;
             tex.image = int(scene.images.size());
             scene.images.push_back(std::move(*img));
             m->baseColorTexture.texture = int(scene.textures.size());
+            if (!ec) out.textureByPath[key] = m->baseColorTexture.texture;
             scene.textures.push_back(tex);
         }
     }
@@ -311,6 +323,8 @@ Result<asset::Scene> readObj(const std::filesystem::path& path, const MeshReadOp
             for (const auto& f : files) {
                 auto mtlPath = confined(root, folder, f, "mtllib");
                 if (!mtlPath) return fail(lineNo, mtlPath.message());
+                std::error_code ec;
+                if (!mtl.mtlRead.insert(std::filesystem::weakly_canonical(*mtlPath, ec)).second && !ec) continue;
                 auto r = readMtl(*mtlPath, root, scene, mtl, options);
                 if (!r) return r.error();
             }

@@ -73,3 +73,22 @@ TEST(ObjPaths, fileNamesWithSpacesAreRead) {
     EXPECT_EQ(r->materials[2].name, "green");
     ASSERT_EQ(r->meshes[0].primitives.size(), 2u);
 }
+
+// Naming one MTL or one texture many times reads and decodes it once: 200 "mtllib" lines and 50 materials
+// sharing one map_Kd give one image and one texture (each repetition decoded the image again).
+TEST(ObjPaths, repeatedMtllibAndTexturesAreReadOnce) {
+    const fs::path dir = test::scratchDir("limits_obj_repeat");
+    test::writeText(dir / "t.ppm", ppm4x4());
+    std::string mtl;
+    for (int i = 0; i < 50; ++i) mtl += "newmtl m" + std::to_string(i) + "\nmap_Kd t.ppm\n";
+    test::writeText(dir / "r.mtl", mtl);
+    std::string obj;
+    for (int i = 0; i < 200; ++i) obj += "mtllib r.mtl\n";
+    test::writeText(dir / "r.obj", obj + kTriangle + "usemtl m7\nf 1/1 2/2 3/3\n");
+    auto r = readObj(dir / "r.obj");
+    ASSERT_TRUE(r.ok()) << r.message();
+    EXPECT_EQ(r->materials.size(), 50u);
+    EXPECT_EQ(r->images.size(), 1u);
+    EXPECT_EQ(r->textures.size(), 1u);
+    EXPECT_EQ(r->materials[49].baseColorTexture.texture, 0);
+}
