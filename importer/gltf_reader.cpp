@@ -595,7 +595,7 @@ Result<asset::Scene> Reader::run(ImageCapture& images) {
         if (l.range > 0) light.range = float(l.range * asset::kMetresToMm);
         light.innerConeAngle = float(l.spot.innerConeAngle);
         light.outerConeAngle = float(l.spot.outerConeAngle);
-        if (!std::isfinite(light.intensity) || light.intensity < 0 || light.outerConeAngle <= light.innerConeAngle && light.type == asset::Light::Type::Spot)
+        if (!std::isfinite(light.intensity) || light.intensity < 0 || (light.outerConeAngle <= light.innerConeAngle && light.type == asset::Light::Type::Spot))
             return fail("light " + std::to_string(i) + ": intensity must be >= 0 and outerConeAngle > innerConeAngle");
         scene.lights.push_back(light);
     }

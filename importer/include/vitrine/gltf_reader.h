@@ -13,7 +13,9 @@
 // Positions, translations, clip planes, light ranges, volume thickness / attenuation distance and height
 // scale / offset are converted from metres to millimetres.
 // Everything is validated: accessor and buffer-view bounds, index values, attribute types, image and
-// buffer references, URIs (none may leave the asset's folder), counts and sizes. Any problem is an
+// buffer references, URIs (none may leave the asset's folder), counts and sizes (GltfReadOptions: what
+// the accessors decode in all is bounded by the bytes of the file and its buffers; images go through
+// the shared pixel limit of image.h). Any problem is an
 // error naming the file and the element ("scene.glb: accessor 3: ..."); there is no partial load.
 #include "vitrine/asset.h"
 #include "vitrine/result.h"

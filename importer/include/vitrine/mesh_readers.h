@@ -8,7 +8,10 @@
 //
 // Every reader validates on the way in and returns an error naming the file and the problem, never a
 // partial mesh: empty or truncated files, NaN/Inf coordinates, indices out of range, element counts
-// that the file size cannot hold, malformed lines. Polygons are triangulated as fans. When a file
+// that the file size cannot hold, malformed lines. No count a file claims sizes an allocation before it
+// is checked against the bytes that follow (PLY: a character and a separator per ascii value, the
+// type's bytes per binary one, for elements and lists; STL: 50 bytes a triangle); OBJ has no counts,
+// its arrays grow with the lines read. Polygons are triangulated as fans. When a file
 // has no normals, smooth area-weighted normals are computed (asset::computeVertexNormals).
 #include "vitrine/asset.h"
 #include "vitrine/result.h"
@@ -38,6 +41,10 @@ Result<asset::Scene> readPly(const std::filesystem::path& path, const MeshReadOp
 // Wavefront OBJ: v (with optional r g b vertex colours), vt, vn, f (polygons, negative = relative
 // indices, v/vt/vn forms), usemtl, mtllib. MTL: Kd, d, Ns/Pr, Pm, map_Kd (textures become materials
 // with a base-colour texture). Corners with different vt/vn are split into separate vertices.
+// The files mtllib and map_Kd name must resolve inside the OBJ's folder (symbolic links and ".."
+// resolved; the glTF reader's rule for URIs), else the read fails naming the line; names may hold
+// spaces (map_Kd: the rest of the line after the MTL options). Each MTL and texture is read once.
+// Image files go through the shared pixel limit (image.h, --max-megapixels).
 Result<asset::Scene> readObj(const std::filesystem::path& path, const MeshReadOptions& options = {});
 
 // Dispatch by extension (case-insensitive). Unknown extensions are an error.
