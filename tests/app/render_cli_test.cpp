@@ -44,6 +44,7 @@ TEST(RenderCli, rendersTheSampleScanToPngOfTheRequestedSize) {
 }
 
 TEST(RenderCli, writesSixteenBitPngAndLinearExr) {
+    ASSERT_TRUE(test::requireFile(kBox, "assimp-testmodels"));
     const fs::path dir = test::scratchDir("cli_formats");
     std::string out;
     ASSERT_EQ(runVitrine("render " + kBox + " --size 32x24 --format png16 --out " + (dir / "b16.png").string(), &out), 0) << out;
@@ -59,6 +60,7 @@ TEST(RenderCli, writesSixteenBitPngAndLinearExr) {
 }
 
 TEST(RenderCli, usesTheFilesCameraOrAnOrbit) {
+    ASSERT_TRUE(test::requireFile(kBox, "assimp-testmodels"));
     const fs::path dir = test::scratchDir("cli_camera");
     std::string out;
     EXPECT_EQ(runVitrine("render " + kBox + " --size 32x24 --camera orbit:45,30 --out " + (dir / "a.png").string(), &out), 0) << out;

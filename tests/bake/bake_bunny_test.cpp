@@ -16,7 +16,9 @@ using namespace vitrine;
 using namespace vitrine::pipeline;
 
 TEST(BakeBunny, decimatedAtlasedBunnyBakesWithUnderOnePercentMisses) {
-    auto scene = readStl(vitrine::test::sourceDir() / "tests/node_modules/stl-models/objects/bunny.bin.stl");
+    const auto path = vitrine::test::sourceDir() / "tests/node_modules/stl-models/objects/bunny.bin.stl";
+    ASSERT_TRUE(vitrine::test::requireFile(path, "stl-models"));
+    auto scene = readStl(path);
     ASSERT_TRUE(scene.ok()) << scene.message();
     auto master = master::meshFromScene(*scene);
     ASSERT_TRUE(master.ok()) << master.message();

@@ -139,8 +139,10 @@ TEST(ColourCli, failsLoudlyWithExitCode2OnBadInput) {
          "not a JSON colour profile"},
         {"color frobnicate", "unknown subcommand"},
     };
-    if (std::filesystem::exists(coffee))
-        cases.push_back({"color calibrate " + quoted(coffee) + " --out " + quoted(dir / "p.json"), "no ColorChecker"});
+    // A real photograph without a chart (skimage's coffee cup): the detector must find none. A missing
+    // file fails the test; it must not silently drop the case.
+    ASSERT_TRUE(test::requireFile(coffee, "python3-skimage"));
+    cases.push_back({"color calibrate " + quoted(coffee) + " --out " + quoted(dir / "p.json"), "no ColorChecker"});
     for (const auto& c : cases) {
         EXPECT_EQ(test::runCommand(vitrineCmd() + " " + c.args, &out), 2) << c.args << "\n" << out;
         EXPECT_NE(out.find(c.message), std::string::npos) << c.args << "\n" << out;

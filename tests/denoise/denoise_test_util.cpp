@@ -17,7 +17,9 @@ std::filesystem::path vitrineBin() { return test::vitrineBinary(); }
 std::filesystem::path scratch(const std::string& name) { return test::scratchDir("denoise/" + name); }
 
 std::filesystem::path skimageImage(const std::string& name) {
-    return std::filesystem::path("/usr/lib/python3/dist-packages/skimage/data") / (name + ".png");
+    const auto path = std::filesystem::path("/usr/lib/python3/dist-packages/skimage/data") / (name + ".png");
+    EXPECT_TRUE(test::requireFile(path, "python3-skimage")); // missing: the test that reads it fails
+    return path;
 }
 
 ImageData cropFloat(const ImageData& in, int x0, int y0, int w, int h, int channels) {

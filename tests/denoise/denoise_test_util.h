@@ -13,7 +13,8 @@ std::filesystem::path sharedData();
 std::filesystem::path vitrineBin();
 std::filesystem::path scratch(const std::string& name); // a fresh, empty folder
 
-// Debian python3-skimage's sample images (scripts/setup.sh installs the package).
+// Debian python3-skimage's sample images (scripts/setup.sh installs the package); a missing one is a
+// test failure naming the file and the package (test::requireFile).
 std::filesystem::path skimageImage(const std::string& name);
 
 // A crop of an image as F32 in [0,1], `channels` 1 (first channel) or 3.

@@ -66,7 +66,10 @@ inline TriMesh wavyGrid(double w, double h, int n, double amp) {
 }
 
 inline TriMesh loadBunny() {
-    auto scene = readStl(sourceDir() / "tests/node_modules/stl-models/objects/bunny.bin.stl");
+    const auto path = sourceDir() / "tests/node_modules/stl-models/objects/bunny.bin.stl";
+    EXPECT_TRUE(requireFile(path, "stl-models")); // missing: the test fails, naming the npm package
+    auto scene = readStl(path);
+    EXPECT_TRUE(scene.ok()) << (scene ? "" : scene.message());
     if (!scene) return {};
     auto m = pipeline::master::meshFromScene(*scene);
     return m ? *m : TriMesh{};

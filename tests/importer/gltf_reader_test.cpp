@@ -15,6 +15,13 @@ namespace {
 
 const fs::path kModels = "/usr/share/assimp/models/glTF2";
 
+// A file of Debian's assimp-testmodels, checked: a missing one fails the test, naming the package (a
+// reader test of a broken file would otherwise pass on "no such file").
+fs::path model(const std::string& name) {
+    EXPECT_TRUE(test::requireFile(kModels / name, "assimp-testmodels"));
+    return kModels / name;
+}
+
 std::string base64(const std::vector<unsigned char>& in) {
     static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     std::string out;
@@ -190,16 +197,21 @@ TEST(GltfReader, rejectsAssimpMalformedSamples) {
     for (const char* f : {"IndexOutOfRange/IndexOutOfRange.gltf", "IndexOutOfRange/AllIndicesOutOfRange.gltf",
                           "MissingBin/BoxTextured.gltf", "RecursiveNodes/RecursiveNodes.gltf",
                           "BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb", "IncorrectVertexArrays/Cube.gltf"}) {
-        auto r = readGltf(kModels / f);
+        ASSERT_TRUE(test::requireFile(kModels / f, "assimp-testmodels"));
+        auto r = readGltf(model(f));
         EXPECT_FALSE(r.ok()) << f << " loaded";
-        if (!r.ok()) EXPECT_NE(r.message().find((kModels / f).string()), std::string::npos) << r.message();
+        if (r.ok()) continue;
+        EXPECT_NE(r.message().find((kModels / f).string()), std::string::npos) << r.message();
+        // Rejected for what is broken inside the file, not because it could not be found or opened.
+        EXPECT_EQ(r.message().find("no such file"), std::string::npos) << r.message();
+        EXPECT_EQ(r.message().find("cannot open"), std::string::npos) << r.message();
     }
 }
 
 TEST(GltfReader, loadsBoxTexturedWithItsImage) {
     for (const char* f : {"BoxTextured-glTF/BoxTextured.gltf", "BoxTextured-glTF-Binary/BoxTextured.glb",
                           "BoxTextured-glTF-Embedded/BoxTextured.gltf"}) {
-        auto r = readGltf(kModels / f);
+        auto r = readGltf(model(f));
         ASSERT_TRUE(r.ok()) << f << ": " << r.message();
         ASSERT_EQ(r->images.size(), 1u) << f;
         EXPECT_EQ(r->images[0].width, 211) << f; // CesiumLogoFlat.png is 211 x 211
@@ -212,12 +224,12 @@ TEST(GltfReader, loadsBoxTexturedWithItsImage) {
 }
 
 TEST(GltfReader, readsSpecularGlossinessAndTextureTransform) {
-    auto sg = readGltf(kModels / "BoxTextured-glTF-pbrSpecularGlossiness/BoxTextured.gltf");
+    auto sg = readGltf(model("BoxTextured-glTF-pbrSpecularGlossiness/BoxTextured.gltf"));
     ASSERT_TRUE(sg.ok()) << sg.message();
     EXPECT_EQ(sg->materials[0].workflow, asset::Workflow::SpecularGlossiness);
     EXPECT_TRUE(sg->materials[0].diffuseTexture.valid());
 
-    auto tt = readGltf(kModels / "textureTransform/TextureTransformTest.gltf");
+    auto tt = readGltf(model("textureTransform/TextureTransformTest.gltf"));
     ASSERT_TRUE(tt.ok()) << tt.message();
     int transformed = 0;
     for (const auto& m : tt->materials) transformed += !m.baseColorTexture.transform.isIdentity();

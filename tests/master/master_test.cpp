@@ -19,7 +19,11 @@ using namespace vitrine::pipeline::master;
 
 namespace {
 using test::fromPrimitive;
-std::filesystem::path bunny() { return std::filesystem::path(VITRINE_NODE_MODULES) / "stl-models/objects/bunny.bin.stl"; }
+std::filesystem::path bunny() {
+    const auto p = std::filesystem::path(VITRINE_NODE_MODULES) / "stl-models/objects/bunny.bin.stl";
+    EXPECT_TRUE(test::requireFile(p, "stl-models"));
+    return p;
+}
 std::string vitrineCmd() { return "'" + test::vitrineBinary().string() + "'"; }
 nlohmann::json readJson(const std::filesystem::path& p) {
     std::ifstream f(p);

@@ -185,6 +185,7 @@ TEST(GltfWriter, bunnyInMetresPassesTheKhronosValidator) {
     const auto dir = test::scratchDir("glb_bunny");
     MeshReadOptions o;
     o.unitToMm = 1000.0;
+    ASSERT_TRUE(test::requireFile(nodeModules() / "stl-models/objects/bunny.bin.stl", "stl-models"));
     auto s = readScene(nodeModules() / "stl-models/objects/bunny.bin.stl", o);
     ASSERT_TRUE(s) << s.message();
     auto& p = s->meshes[0].primitives[0];

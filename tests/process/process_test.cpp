@@ -272,6 +272,7 @@ TEST(Process, coloredBumpySphereEndToEnd) {
 TEST(ProcessGearwheel, geometricChartsAndMapsThatDoNotHurt) {
     const auto dir = test::scratchDir("process_gear");
     std::string out;
+    ASSERT_TRUE(test::requireFile(nodeModules() / "stl-models/objects/gearwheel.bin.stl", "stl-models"));
     ASSERT_EQ(vitrine("process " + q(nodeModules() / "stl-models/objects/gearwheel.bin.stl") + " --out " + q(dir / "pkg") + " --picture-size 384",
                       &out),
               0)

@@ -198,7 +198,9 @@ TEST_F(RenderTest, materialGridMatchesGolden) {
 }
 
 TEST_F(RenderTest, texturedBoxMatchesGolden) {
-    auto scene = readGltf("/usr/share/assimp/models/glTF2/BoxTextured-glTF/BoxTextured.gltf");
+    const std::filesystem::path file = "/usr/share/assimp/models/glTF2/BoxTextured-glTF/BoxTextured.gltf";
+    ASSERT_TRUE(test::requireFile(file, "assimp-testmodels"));
+    auto scene = readGltf(file);
     ASSERT_TRUE(scene.ok()) << scene.message();
     RenderSettings r = studio(200, 150);
     r.camera.azimuthDeg = 35;
@@ -207,7 +209,9 @@ TEST_F(RenderTest, texturedBoxMatchesGolden) {
 }
 
 TEST_F(RenderTest, specGlossBoxMatchesGolden) {
-    auto scene = readGltf("/usr/share/assimp/models/glTF2/BoxTextured-glTF-pbrSpecularGlossiness/BoxTextured.gltf");
+    const std::filesystem::path file = "/usr/share/assimp/models/glTF2/BoxTextured-glTF-pbrSpecularGlossiness/BoxTextured.gltf";
+    ASSERT_TRUE(test::requireFile(file, "assimp-testmodels"));
+    auto scene = readGltf(file);
     ASSERT_TRUE(scene.ok()) << scene.message();
     RenderSettings r = studio(200, 150);
     r.camera.azimuthDeg = -35;
@@ -303,7 +307,8 @@ TEST_F(RenderTest, goldenToleranceCatchesATwoPercentColourChange) {
     const auto d = test::compareImages(shifted, *golden, tol.maxChannelDiff);
     EXPECT_TRUE(d.fractionOver > tol.maxFractionOver || d.meanDiff > tol.maxMeanDiff)
         << "a 2 % shift passes: " << d.fractionOver * 100 << " % of pixels over, mean diff " << d.meanDiff;
-    EXPECT_FALSE(test::matchesGolden("material_grid", shifted));
+    // matchesGolden itself fails on it too; not in update mode, where it would write the shifted image.
+    if (test::goldenUpdateMode() == test::GoldenUpdate::Off) EXPECT_FALSE(test::matchesGolden("material_grid", shifted));
 }
 
 TEST_F(RenderTest, reportsBadCameraSizeAndEnvironment) {

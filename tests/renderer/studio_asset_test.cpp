@@ -2,13 +2,13 @@
 // holds exactly the built-in studio (renderer/environment.cpp, studioEnvironment), so `--env studio` and
 // `--env assets/studio/studio.exr` light a scene alike, and other tools can use the same studio.
 // VITRINE_UPDATE_GOLDENS=1 rewrites the file from the code (scripts/update-goldens.sh StudioAsset).
+#include "golden.h"
 #include "testsupport.h"
 
 #include "vitrine/renderer/environment.h"
 
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 
 namespace vitrine {
 namespace {
@@ -16,9 +16,14 @@ namespace {
 TEST(StudioAsset, fileInAssetsIsTheBuiltInStudioExactly) {
     const ImageData built = render::studioEnvironment();
     const auto path = test::sourceDir() / "assets/studio/studio.exr";
-    if (const char* u = std::getenv("VITRINE_UPDATE_GOLDENS"); u && *u == '1') {
+    switch (test::goldenUpdateMode()) {
+    case test::GoldenUpdate::RefusedUnderCi: FAIL() << test::goldenUpdateRefused(path.string()).message();
+    case test::GoldenUpdate::Write:
         std::filesystem::create_directories(path.parent_path());
         ASSERT_TRUE(writeImage(path, built));
+        test::reportGoldenWritten(path, "the built-in studio");
+        break;
+    case test::GoldenUpdate::Off: break;
     }
     auto file = readImage(path);
     ASSERT_TRUE(file) << file.message();

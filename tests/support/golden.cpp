@@ -3,10 +3,29 @@
 #include "testsupport.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <limits>
 
 namespace vitrine::test {
+
+GoldenUpdate goldenUpdateMode() {
+    const char* update = std::getenv("VITRINE_UPDATE_GOLDENS");
+    if (!update || std::string(update) != "1") return GoldenUpdate::Off;
+    return underCi() ? GoldenUpdate::RefusedUnderCi : GoldenUpdate::Write;
+}
+
+::testing::AssertionResult goldenUpdateRefused(const std::string& what) {
+    return ::testing::AssertionFailure() << "VITRINE_UPDATE_GOLDENS=1 is set, but golden updates are not allowed under CI (CI="
+                                         << std::getenv("CI") << "): " << what
+                                         << " was not rewritten. Goldens change only through scripts/update-goldens.sh on a "
+                                            "developer machine; unset VITRINE_UPDATE_GOLDENS in the CI environment.";
+}
+
+void reportGoldenWritten(const std::filesystem::path& path, const std::string& change) {
+    std::printf("golden written: %s (%s)\n", path.string().c_str(), change.c_str());
+    std::fflush(stdout);
+}
 
 ImageDiff compareImages(const ImageData& a, const ImageData& b, int channelTolerance) {
     ImageDiff d;
@@ -53,11 +72,24 @@ static ImageData diffImage(const ImageData& a, const ImageData& b) {
 
 ::testing::AssertionResult matchesGolden(const std::string& name, const ImageData& image, const ImageTolerance& tol) {
     const auto goldenPath = sourceDir() / "tests" / "goldens" / (name + ".png");
-    const char* update = std::getenv("VITRINE_UPDATE_GOLDENS");
-    if (update && std::string(update) == "1") {
+    switch (goldenUpdateMode()) {
+    case GoldenUpdate::RefusedUnderCi: return goldenUpdateRefused(goldenPath.string());
+    case GoldenUpdate::Write: {
+        std::string change = "new";
+        if (auto old = readImage(goldenPath)) {
+            const ImageDiff d = compareImages(image, *old, tol.maxChannelDiff);
+            char text[160];
+            if (d.sizeMismatch) std::snprintf(text, sizeof text, "size changed");
+            else std::snprintf(text, sizeof text, "%.4f %% of pixels beyond %d/255, mean diff %.4f/255 from the one replaced",
+                               d.fractionOver * 100.0, tol.maxChannelDiff, d.meanDiff);
+            change = text;
+        }
         auto w = writeImage(goldenPath, image);
         if (!w) return ::testing::AssertionFailure() << w.message();
-        return ::testing::AssertionSuccess() << "golden updated: " << goldenPath;
+        reportGoldenWritten(goldenPath, change);
+        return ::testing::AssertionSuccess() << "golden written: " << goldenPath;
+    }
+    case GoldenUpdate::Off: break;
     }
     const auto failDir = outputDir() / "goldens";
     const auto actualPath = failDir / (name + ".actual.png");

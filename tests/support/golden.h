@@ -1,12 +1,16 @@
 #pragma once
 // Golden-image comparison for render tests (in the manner of Filament's renderdiff).
 // Goldens live in tests/goldens/NAME.png and change only through scripts/update-goldens.sh, which
-// sets VITRINE_UPDATE_GOLDENS=1; then matchesGolden() writes the golden instead of comparing.
+// sets VITRINE_UPDATE_GOLDENS=1; then matchesGolden() writes the golden instead of comparing, and prints
+// the path of every golden it wrote (with how much it changed), so that a variable leaking into the
+// environment cannot rewrite goldens unnoticed. Under CI (CI=true, testsupport.h underCi()) updates are
+// refused: the comparison fails with a message saying so, and nothing is written.
 // On a failed comparison the render and an amplified difference image are written to
 // build/.../test-output/goldens/ and their paths are part of the failure message.
 #include "vitrine/image.h"
 
 #include <gtest/gtest.h>
+#include <filesystem>
 #include <string>
 
 namespace vitrine::test {
@@ -29,6 +33,15 @@ struct ImageDiff {
     double psnr = 0;          // dB over RGB(A), 8-bit scale; infinity for identical images
     bool sizeMismatch = false;
 };
+
+enum class GoldenUpdate { Off, Write, RefusedUnderCi };
+// What VITRINE_UPDATE_GOLDENS=1 asks for in this environment.
+GoldenUpdate goldenUpdateMode();
+// The failure message of a golden update refused under CI, naming `what` (a golden or another file the
+// update would rewrite).
+::testing::AssertionResult goldenUpdateRefused(const std::string& what);
+// Prints "golden written: PATH (...)" on stdout; `change` says how it differs from the file it replaced.
+void reportGoldenWritten(const std::filesystem::path& path, const std::string& change);
 
 ImageDiff compareImages(const ImageData& a, const ImageData& b, int channelTolerance);
 

@@ -32,6 +32,21 @@ fs::path scratchDir(const std::string& name) {
     return p;
 }
 
+::testing::AssertionResult requireFile(const fs::path& path, const std::string& package) {
+    std::error_code ec;
+    if (fs::is_regular_file(path, ec) && std::ifstream(path, std::ios::binary)) return ::testing::AssertionSuccess();
+    const bool npm = path.string().find("node_modules") != std::string::npos;
+    return ::testing::AssertionFailure() << "missing test data: " << path.string() << " (from the " << (npm ? "npm" : "Debian")
+                                         << " package " << package << ", which scripts/setup.sh installs)";
+}
+
+bool underCi() {
+    const char* v = std::getenv("CI");
+    if (!v) return false;
+    const std::string s(v);
+    return s == "true" || s == "1" || s == "TRUE" || s == "True" || s == "yes";
+}
+
 int Csv::column(const std::string& name) const {
     for (size_t i = 0; i < header.size(); ++i)
         if (header[i] == name) return int(i);

@@ -1,6 +1,8 @@
 #pragma once
 // Paths and small helpers every test binary shares. The paths come from the environment that
 // tests/CMakeLists.txt sets for ctest (VITRINE_SOURCE_DIR, VITRINE_SHARED_DATA, VITRINE_TEST_OUTPUT).
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <map>
 #include <string>
@@ -12,6 +14,17 @@ std::filesystem::path sourceDir();      // the repository root
 std::filesystem::path sharedDataDir();  // ../shared/data (reference colour data)
 std::filesystem::path outputDir();      // build/test-output: renders and diffs of failed tests
 std::filesystem::path vitrineBinary();  // the built `vitrine` executable
+// A file a test reads from an installed package (Debian's assimp-testmodels or python3-skimage, the npm
+// packages in tests/node_modules): success when it is a readable regular file, else a failure that names
+// the file and the package providing it. Missing test data fails a test; it never passes or skips it.
+//   ASSERT_TRUE(test::requireFile(path, "assimp-testmodels"));
+::testing::AssertionResult requireFile(const std::filesystem::path& path, const std::string& package);
+
+// Whether the environment says this is a CI run (CI set to "true" or "1", as GitHub Actions, GitLab CI
+// and most other CI services set it). Under CI, a test that cannot run fails instead of skipping, and
+// golden images are never rewritten (golden.h).
+bool underCi();
+
 // A fresh, empty folder under outputDir() for one test (removed and re-created on each call).
 std::filesystem::path scratchDir(const std::string& name);
 

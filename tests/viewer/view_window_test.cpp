@@ -27,7 +27,18 @@ using namespace vitrine;
 
 namespace {
 
-const fs::path kBox = "/usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb"; // assimp-testmodels
+const fs::path kBoxPath = "/usr/share/assimp/models/glTF2/BoxTextured-glTF-Binary/BoxTextured.glb";
+
+// The test models, each call checked: a missing file fails the test that reads it, naming its package.
+fs::path box() {
+    EXPECT_TRUE(test::requireFile(kBoxPath, "assimp-testmodels"));
+    return kBoxPath;
+}
+fs::path bunnyStl() {
+    const fs::path p = test::sourceDir() / "tests/node_modules/stl-models/objects/bunny.bin.stl";
+    EXPECT_TRUE(test::requireFile(p, "stl-models"));
+    return p;
+}
 
 // One Xvfb per test process, started with -displayfd so that the server itself picks a free display
 // number (ctest runs tests in parallel; xvfb-run -a can race for the same number). Killed at exit.
@@ -44,10 +55,17 @@ public:
         }
     }
     const std::string& display() const { return m_display; } // ":N", empty when none could start
+    bool installed() const { return m_installed; }
+    const std::string& problem() const { return m_problem; }  // why none runs, when display() is empty
 
 private:
     XServer() {
-        if (test::runCommand("command -v Xvfb >/dev/null") != 0) return;
+        if (test::runCommand("command -v Xvfb >/dev/null") != 0) {
+            m_problem = "Xvfb is not installed (Debian package xvfb; scripts/setup.sh installs it)";
+            return;
+        }
+        m_installed = true;
+        m_problem = "Xvfb is installed but did not start (it gave no display number on -displayfd)";
         int fds[2];
         if (pipe(fds) != 0) return;
         m_pid = fork();
@@ -67,13 +85,14 @@ private:
         char c;
         while (poll(&pfd, 1, 15000) > 0 && read(fds[0], &c, 1) == 1 && c != '\n') number += c;
         close(fds[0]);
-        if (!number.empty()) m_display = ":" + number;
+        if (!number.empty()) m_display = ":" + number, m_problem.clear();
     }
     pid_t m_pid = -1;
-    std::string m_display;
+    bool m_installed = false;
+    std::string m_display, m_problem;
 };
 
-// "DISPLAY=:N " when an X server runs, else empty (the test skips).
+// "DISPLAY=:N " when an X server runs, else empty (REQUIRE_X fails or skips the test).
 std::string xvfb() {
     const std::string& d = XServer::get().display();
     return d.empty() ? std::string() : "DISPLAY=" + d + " ";
@@ -101,9 +120,16 @@ int swapchainsIn(const std::string& out) {
     return std::regex_search(out, m, std::regex(R"((\d+) swapchain\(s\))")) ? std::stoi(m[1]) : -1;
 }
 
+// A window test needs an X server. Xvfb not installed is missing test data: the test fails. Xvfb installed
+// but unable to start (a sandbox without the sockets it needs) skips on a developer machine, and fails
+// under CI (CI=true, testsupport.h underCi()), where a skipped viewer test would pass unnoticed.
 #define REQUIRE_X()                                                                                         \
     do {                                                                                                    \
-        if (xvfb().empty()) GTEST_SKIP() << "no X server can be started (Xvfb -displayfd failed or is not installed)";         \
+        if (xvfb().empty()) {                                                                               \
+            const XServer& x = XServer::get();                                                              \
+            if (!x.installed() || test::underCi()) FAIL() << "no X server: " << x.problem() << (test::underCi() ? " (CI=true: the viewer tests must run)" : ""); \
+            GTEST_SKIP() << "no X server: " << x.problem() << " (a failure under CI=true)";                \
+        }                                                                                                   \
     } while (0)
 
 // The swapchain frame and the offscreen render of the same view agree within the golden tolerance
@@ -130,8 +156,8 @@ void expectSameImage(const fs::path& a, const fs::path& b) {
 fs::path boxPackage(const char* name) {
     const fs::path pkg = test::scratchDir(name);
     fs::create_directories(pkg / "derived");
-    fs::copy_file(kBox, pkg / "master.glb");
-    fs::copy_file(kBox, pkg / "derived/low.glb");
+    fs::copy_file(box(), pkg / "master.glb");
+    fs::copy_file(box(), pkg / "derived/low.glb");
     return pkg;
 }
 
@@ -140,12 +166,12 @@ fs::path boxPackage(const char* name) {
 TEST(ViewerWindow, swapchainScreenshotMatchesOffscreenRender) {
     REQUIRE_X();
     const fs::path dir = test::scratchDir("viewer_screenshot");
-    const CliRun v = view(q(kBox) + " --size 320x240 --no-ui --frames 4 --screenshot " + q(dir / "view.png"));
+    const CliRun v = view(q(box()) + " --size 320x240 --no-ui --frames 4 --screenshot " + q(dir / "view.png"));
     ASSERT_EQ(v.code, 0) << v.output;
     EXPECT_NE(v.output.find("viewed 4 frames"), std::string::npos) << v.output;
     // Xvfb has XInput 2.2 but no touch device: the viewer says it runs on the mouse alone.
     EXPECT_NE(v.output.find("touch: XInput 2.2 present but no touch device: mouse only"), std::string::npos) << v.output;
-    const CliRun r = render(q(kBox) + " --size 320x240 --out " + q(dir / "render.png"));
+    const CliRun r = render(q(box()) + " --size 320x240 --out " + q(dir / "render.png"));
     ASSERT_EQ(r.code, 0) << r.output;
     expectSameImage(dir / "view.png", dir / "render.png");
 }
@@ -153,7 +179,7 @@ TEST(ViewerWindow, swapchainScreenshotMatchesOffscreenRender) {
 TEST(ViewerWindow, sameSettingsGiveTheSameImageOnAScan) {
     REQUIRE_X();
     const fs::path dir = test::scratchDir("viewer_settings");
-    const fs::path bunny = test::sourceDir() / "tests/node_modules/stl-models/objects/bunny.bin.stl";
+    const fs::path bunny = bunnyStl();
     const std::string common = " --size 300x200 --camera orbit:40,25 --exposure 0.5 --tonemap aces --light directional:1,-1,-1:4:4000K";
     const CliRun v = view(q(bunny) + common + " --no-ui --frames 3 --screenshot " + q(dir / "view.png"));
     ASSERT_EQ(v.code, 0) << v.output;
@@ -167,10 +193,10 @@ TEST(ViewerWindow, resizeAndMinimiseRecreateTheSwapchainCleanly) {
     const fs::path dir = test::scratchDir("viewer_resize");
     // Shrinks the window at frame 4, restores it at frame 8, iconifies at 5 and restores at 8; the last
     // frame is at the original size again, so it still matches the offscreen render.
-    const CliRun v = view(q(kBox) + " --size 320x240 --no-ui --frames 14 --test-script resize,minimise --screenshot " + q(dir / "view.png"));
+    const CliRun v = view(q(box()) + " --size 320x240 --no-ui --frames 14 --test-script resize,minimise --screenshot " + q(dir / "view.png"));
     ASSERT_EQ(v.code, 0) << v.output; // exit 1 would mean a validation message
     EXPECT_GE(swapchainsIn(v.output), 3) << "the resize should have recreated the swapchain twice\n" << v.output;
-    const CliRun r = render(q(kBox) + " --size 320x240 --out " + q(dir / "render.png"));
+    const CliRun r = render(q(box()) + " --size 320x240 --out " + q(dir / "render.png"));
     ASSERT_EQ(r.code, 0) << r.output;
     expectSameImage(dir / "view.png", dir / "render.png");
 }
@@ -178,11 +204,11 @@ TEST(ViewerWindow, resizeAndMinimiseRecreateTheSwapchainCleanly) {
 TEST(ViewerWindow, panelAndOverlayDrawWithoutValidationMessages) {
     REQUIRE_X();
     const fs::path dir = test::scratchDir("viewer_ui");
-    const CliRun v = view(q(kBox) + " --size 480x360 --frames 6 --test-script resize --screenshot " + q(dir / "ui.png"));
+    const CliRun v = view(q(box()) + " --size 480x360 --frames 6 --test-script resize --screenshot " + q(dir / "ui.png"));
     ASSERT_EQ(v.code, 0) << v.output;
     auto img = readImage(dir / "ui.png");
     ASSERT_TRUE(img) << img.message();
-    const CliRun r = render(q(kBox) + " --size 480x360 --out " + q(dir / "render.png"));
+    const CliRun r = render(q(box()) + " --size 480x360 --out " + q(dir / "render.png"));
     ASSERT_EQ(r.code, 0) << r.output;
     auto ref = readImage(dir / "render.png");
     ASSERT_TRUE(ref);
@@ -202,7 +228,7 @@ TEST(ViewerWindow, panelAndOverlayDrawWithoutValidationMessages) {
 
 TEST(ViewerWindow, kioskModeIsFullscreenWithoutPanel) {
     REQUIRE_X();
-    const CliRun v = view(q(kBox) + " --kiosk --frames 2");
+    const CliRun v = view(q(box()) + " --kiosk --frames 2");
     ASSERT_EQ(v.code, 0) << v.output;
     EXPECT_NE(v.output.find("(1024x768,"), std::string::npos) << "fullscreen on the 1024x768 Xvfb screen\n" << v.output;
 }
@@ -224,10 +250,10 @@ TEST(ViewerWindow, slowFramesSwitchToALighterLevelAndSaySo) {
 TEST(ViewerWindow, deviationOpensTheLevelsMapAndStatesItsScale) {
     REQUIRE_X();
     const fs::path pkg = boxPackage("viewer_deviation");
-    auto box = readScene(kBox);
-    ASSERT_TRUE(box.ok()) << box.message();
-    box->deviationRangeMm = 0.25f; // as vitrine derive writes derived/low_deviation.glb
-    ASSERT_TRUE(writeGlb(pkg / "derived/low_deviation.glb", *box).ok());
+    auto boxScene = readScene(box());
+    ASSERT_TRUE(boxScene.ok()) << boxScene.message();
+    boxScene->deviationRangeMm = 0.25f; // as vitrine derive writes derived/low_deviation.glb
+    ASSERT_TRUE(writeGlb(pkg / "derived/low_deviation.glb", *boxScene).ok());
     const CliRun v = view(q(pkg) + " --lod low --deviation --size 160x120 --frames 2");
     ASSERT_EQ(v.code, 0) << v.output;
     EXPECT_NE(v.output.find("level low"), std::string::npos) << v.output;
@@ -240,7 +266,7 @@ TEST(ViewerWindow, deviationOpensTheLevelsMapAndStatesItsScale) {
     const CliRun noMasterMap = view(q(pkg) + " --deviation --frames 1");
     EXPECT_EQ(noMasterMap.code, 2);
     EXPECT_NE(noMasterMap.output.find("has no deviation map (expected master_deviation.glb)"), std::string::npos) << noMasterMap.output;
-    fs::copy_file(kBox, pkg / "derived/mid.glb");
+    fs::copy_file(box(), pkg / "derived/mid.glb");
     const CliRun noMap = view(q(pkg) + " --lod mid --deviation --frames 1");
     EXPECT_EQ(noMap.code, 2);
     EXPECT_NE(noMap.output.find("has no deviation map (expected derived/mid_deviation.glb)"), std::string::npos) << noMap.output;
@@ -256,10 +282,10 @@ TEST(ViewerWindow, badInputIsAClearErrorWithExitCode2) {
     r.code = test::runCommand(q(test::vitrineBinary()) + " view " + q(dir) + " --frames 1", &r.output);
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.output.find("must hold master.glb"), std::string::npos) << r.output;
-    r.code = test::runCommand(q(test::vitrineBinary()) + " view " + q(kBox) + " --screenshot x.png", &r.output);
+    r.code = test::runCommand(q(test::vitrineBinary()) + " view " + q(box()) + " --screenshot x.png", &r.output);
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.output.find("--screenshot needs --frames"), std::string::npos) << r.output;
-    r.code = test::runCommand(q(test::vitrineBinary()) + " view " + q(kBox) + " --lod mid --frames 1", &r.output);
+    r.code = test::runCommand(q(test::vitrineBinary()) + " view " + q(box()) + " --lod mid --frames 1", &r.output);
     EXPECT_EQ(r.code, 2);
     EXPECT_NE(r.output.find("has no 'mid' level"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists("x.png"));
@@ -267,7 +293,7 @@ TEST(ViewerWindow, badInputIsAClearErrorWithExitCode2) {
 
 TEST(ViewerWindow, noDisplayIsAClearError) {
     CliRun r;
-    r.code = test::runCommand("env -u DISPLAY -u WAYLAND_DISPLAY " + q(test::vitrineBinary()) + " view " + q(kBox) + " --frames 1", &r.output);
+    r.code = test::runCommand("env -u DISPLAY -u WAYLAND_DISPLAY " + q(test::vitrineBinary()) + " view " + q(box()) + " --frames 1", &r.output);
     EXPECT_EQ(r.code, 2) << r.output;
     EXPECT_NE(r.output.find("cannot open a window"), std::string::npos) << r.output;
 }
@@ -288,14 +314,14 @@ Orbit orbitIn(const std::string& out) {
 TEST(ViewerWindow, mouseDragOrbitsAndWheelZoomsThroughTheGestureRecognizer) {
     REQUIRE_X();
     const fs::path dir = test::scratchDir("viewer_mouse");
-    const CliRun home = view(q(kBox) + " --size 320x240 --no-ui --frames 2");
+    const CliRun home = view(q(box()) + " --size 320x240 --no-ui --frames 2");
     ASSERT_EQ(home.code, 0) << home.output;
     const Orbit h = orbitIn(home.output);
     EXPECT_NEAR(h.az, 0.0, 1e-4);
     EXPECT_NEAR(h.el, 15.0, 1e-4);
     // Synthetic GLFW-level mouse events: 100 px drag right (0.3 deg/px: -30 deg azimuth), then two wheel
     // notches at the centre (zoom 1.15^2 about the target).
-    const CliRun v = view(q(kBox) + " --size 320x240 --no-ui --frames 3 --test-script drag,wheel --screenshot " + q(dir / "view.png"));
+    const CliRun v = view(q(box()) + " --size 320x240 --no-ui --frames 3 --test-script drag,wheel --screenshot " + q(dir / "view.png"));
     ASSERT_EQ(v.code, 0) << v.output;
     const Orbit o = orbitIn(v.output);
     EXPECT_NEAR(o.az, -30.0, 1e-3);
@@ -304,7 +330,7 @@ TEST(ViewerWindow, mouseDragOrbitsAndWheelZoomsThroughTheGestureRecognizer) {
     // The window shows what `vitrine render` draws for that orbit.
     char cam[128];
     std::snprintf(cam, sizeof cam, " --camera orbit:%.6f,%.6f,%.6f", o.az, o.el, o.dist);
-    const CliRun r = render(q(kBox) + " --size 320x240" + cam + " --out " + q(dir / "render.png"));
+    const CliRun r = render(q(box()) + " --size 320x240" + cam + " --out " + q(dir / "render.png"));
     ASSERT_EQ(r.code, 0) << r.output;
     expectSameImage(dir / "view.png", dir / "render.png");
 }
@@ -313,14 +339,14 @@ TEST(ViewerWindow, kioskTurntableStartsWhenIdleAndShowsTheRenderedOrbit) {
     REQUIRE_X();
     const fs::path dir = test::scratchDir("viewer_kiosk_turn");
     // Turntable after 0.05 s idle (home only after 1000 s): by the last frame the model has turned.
-    const CliRun v = view(q(kBox) + " --kiosk --kiosk-idle 0.05,1000 --frames 4 --screenshot " + q(dir / "view.png"));
+    const CliRun v = view(q(box()) + " --kiosk --kiosk-idle 0.05,1000 --frames 4 --screenshot " + q(dir / "view.png"));
     ASSERT_EQ(v.code, 0) << v.output;
     const Orbit o = orbitIn(v.output);
     EXPECT_GT(o.az, 0.05) << "10 deg/s turntable\n" << v.output;
     EXPECT_NEAR(o.el, 15.0, 1e-3);
     char cam[128];
     std::snprintf(cam, sizeof cam, " --camera orbit:%.6f,%.6f,%.6f", o.az, o.el, o.dist);
-    const CliRun r = render(q(kBox) + " --size 1024x768" + cam + " --out " + q(dir / "render.png"));
+    const CliRun r = render(q(box()) + " --size 1024x768" + cam + " --out " + q(dir / "render.png"));
     ASSERT_EQ(r.code, 0) << r.output;
     expectSameImage(dir / "view.png", dir / "render.png");
 }
@@ -338,7 +364,7 @@ double fractionAt(const ImageData& img, int v) {
 TEST(ViewerWindow, channelViewsShowTheMaterialInputs) {
     REQUIRE_X();
     const fs::path dir = test::scratchDir("viewer_channels");
-    const fs::path bunny = test::sourceDir() / "tests/node_modules/stl-models/objects/bunny.bin.stl";
+    const fs::path bunny = bunnyStl();
     auto shot = [&](const fs::path& model, const std::string& channel) {
         const fs::path f = dir / (model.stem().string() + "_" + channel + ".png");
         const CliRun v = view(q(model) + " --size 240x180 --no-ui --frames 2 --channel " + channel + " --screenshot " + q(f));
@@ -366,8 +392,8 @@ TEST(ViewerWindow, channelViewsShowTheMaterialInputs) {
     const ImageData normal = shot(bunny, "normal");
     EXPECT_LT(fractionAt(normal, 203), 0.05);
     // Wireframe of the 12-triangle box: mostly background between the edges.
-    const ImageData boxShaded = shot(kBox, "shaded");
-    const ImageData boxWire = shot(kBox, "wireframe");
+    const ImageData boxShaded = shot(box(), "shaded");
+    const ImageData boxWire = shot(box(), "wireframe");
     EXPECT_LT(fractionAt(boxShaded, 137), 0.7);
     EXPECT_GT(fractionAt(boxWire, 137), 0.9);
     EXPECT_LT(fractionAt(boxWire, 137), 0.995) << "some edges are drawn";
@@ -375,14 +401,14 @@ TEST(ViewerWindow, channelViewsShowTheMaterialInputs) {
 
 TEST(ViewerWindow, doubleClickFramesTheSurfacePointUnderTheCursor) {
     REQUIRE_X();
-    const CliRun home = view(q(kBox) + " --size 240x180 --no-ui --frames 2");
+    const CliRun home = view(q(box()) + " --size 240x180 --no-ui --frames 2");
     ASSERT_EQ(home.code, 0) << home.output;
     const Orbit h = orbitIn(home.output);
     // A double click at the centre of the home view (orbit 0,15 about the 1 m box's centre) hits the
     // front face z = +500 mm at y = 500 tan 15 deg = 134 mm; the framing eases there (0.2 s time
     // constant; the script's clock runs 0.1 s per frame, 16 frames = 8 time constants) and halves the
     // distance (OrbitSettings::frameZoom).
-    const CliRun v = view(q(kBox) + " --size 240x180 --no-ui --frames 16 --test-script dblclick");
+    const CliRun v = view(q(box()) + " --size 240x180 --no-ui --frames 16 --test-script dblclick");
     ASSERT_EQ(v.code, 0) << v.output;
     std::smatch m;
     ASSERT_TRUE(std::regex_search(v.output, m, std::regex(R"(target (-?[0-9.]+),(-?[0-9.]+),(-?[0-9.]+) mm)"))) << v.output;
@@ -397,7 +423,7 @@ TEST(ViewerWindow, doubleClickFramesTheSurfacePointUnderTheCursor) {
 TEST(ViewerWindow, twoFingerTwistTurnsTheKeyLightAboutTheVertical) {
     REQUIRE_X();
     const fs::path dir = test::scratchDir("viewer_twist");
-    const CliRun v = view(q(kBox) + " --size 240x180 --no-ui --frames 3 --test-script twist --screenshot " + q(dir / "view.png"));
+    const CliRun v = view(q(box()) + " --size 240x180 --no-ui --frames 3 --test-script twist --screenshot " + q(dir / "view.png"));
     ASSERT_EQ(v.code, 0) << v.output;
     std::smatch m;
     ASSERT_TRUE(std::regex_search(v.output, m, std::regex(R"(light directional:(-?[0-9.]+),(-?[0-9.]+),(-?[0-9.]+))"))) << v.output;
@@ -414,7 +440,7 @@ TEST(ViewerWindow, twoFingerTwistTurnsTheKeyLightAboutTheVertical) {
     EXPECT_NEAR(got.y, want.y, 1e-3f);
     EXPECT_NEAR(got.z, want.z, 1e-3f);
     // The frame is what `vitrine render` draws with that light (and the default's dim uniform sky).
-    const CliRun r = render(q(kBox) + " --size 240x180 --env uniform:0.25,0.25,0.25 --light directional:" + std::string(m[1]) + "," +
+    const CliRun r = render(q(box()) + " --size 240x180 --env uniform:0.25,0.25,0.25 --light directional:" + std::string(m[1]) + "," +
                             std::string(m[2]) + "," + std::string(m[3]) + ":3.14159265 --out " + q(dir / "render.png"));
     ASSERT_EQ(r.code, 0) << r.output;
     expectSameImage(dir / "view.png", dir / "render.png");
@@ -423,7 +449,7 @@ TEST(ViewerWindow, twoFingerTwistTurnsTheKeyLightAboutTheVertical) {
 TEST(ViewerWindow, panelScreenshotButtonRendersAtAnySizeThroughTheHeadlessPath) {
     REQUIRE_X();
     const fs::path dir = test::scratchDir("viewer_panelshot");
-    const CliRun v = view(q(kBox) + " --size 200x150 --frames 2 --test-script panelshot --screenshot " + q(dir / "view.png"));
+    const CliRun v = view(q(box()) + " --size 200x150 --frames 2 --test-script panelshot --screenshot " + q(dir / "view.png"));
     ASSERT_EQ(v.code, 0) << v.output;
     EXPECT_NE(v.output.find("wrote"), std::string::npos) << v.output;
     auto big = readImage(dir / "view_panel.png");
@@ -431,7 +457,7 @@ TEST(ViewerWindow, panelScreenshotButtonRendersAtAnySizeThroughTheHeadlessPath) 
     EXPECT_EQ(big->width, 400);
     EXPECT_EQ(big->height, 300);
     // No panel in it (renderToImage draws the scene only), and the same view as `vitrine render`.
-    const CliRun r = render(q(kBox) + " --size 400x300 --out " + q(dir / "render.png"));
+    const CliRun r = render(q(box()) + " --size 400x300 --out " + q(dir / "render.png"));
     ASSERT_EQ(r.code, 0) << r.output;
     expectSameImage(dir / "view_panel.png", dir / "render.png");
 }
@@ -439,9 +465,9 @@ TEST(ViewerWindow, panelScreenshotButtonRendersAtAnySizeThroughTheHeadlessPath) 
 TEST(ViewerWindow, panelEnvironmentChoiceReloadsAndMatchesTheRenderOfThatEnvironment) {
     REQUIRE_X();
     const fs::path dir = test::scratchDir("viewer_envchoice");
-    const CliRun v = view(q(kBox) + " --size 240x180 --no-ui --frames 4 --test-script studio --screenshot " + q(dir / "view.png"));
+    const CliRun v = view(q(box()) + " --size 240x180 --no-ui --frames 4 --test-script studio --screenshot " + q(dir / "view.png"));
     ASSERT_EQ(v.code, 0) << v.output;
-    const CliRun r = render(q(kBox) + " --size 240x180 --env studio --out " + q(dir / "render.png"));
+    const CliRun r = render(q(box()) + " --size 240x180 --env studio --out " + q(dir / "render.png"));
     ASSERT_EQ(r.code, 0) << r.output;
     expectSameImage(dir / "view.png", dir / "render.png");
 }
@@ -451,7 +477,7 @@ TEST(ViewerWindow, iconifyUnderAWindowManagerPausesRenderingAndRestores) {
     const fs::path dir = test::scratchDir("viewer_iconify");
     test::MiniWindowManager wm(XServer::get().display());
     ASSERT_TRUE(wm.running());
-    const CliRun v = view(q(kBox) + " --size 320x240 --no-ui --frames 10 --test-script resize,minimise --screenshot " + q(dir / "view.png"));
+    const CliRun v = view(q(box()) + " --size 320x240 --no-ui --frames 10 --test-script resize,minimise --screenshot " + q(dir / "view.png"));
     ASSERT_EQ(v.code, 0) << v.output; // exit 1 would mean a validation message
     EXPECT_EQ(wm.iconified(), 1);
     EXPECT_EQ(wm.restored(), 1);
@@ -459,7 +485,7 @@ TEST(ViewerWindow, iconifyUnderAWindowManagerPausesRenderingAndRestores) {
     ASSERT_TRUE(std::regex_search(v.output, m, std::regex(R"((\d+) minimised turn)"))) << v.output;
     EXPECT_GE(std::stoi(m[1]), 1) << "nothing is rendered while iconified (WM_STATE arrives asynchronously)\n" << v.output;
     EXPECT_GE(swapchainsIn(v.output), 3) << v.output;
-    const CliRun r = render(q(kBox) + " --size 320x240 --out " + q(dir / "render.png"));
+    const CliRun r = render(q(box()) + " --size 320x240 --out " + q(dir / "render.png"));
     ASSERT_EQ(r.code, 0) << r.output;
     expectSameImage(dir / "view.png", dir / "render.png");
 }
@@ -471,14 +497,14 @@ TEST(ViewerWindow, kioskIgnoresEscapeButTheOperatorChordQuits) {
         return std::regex_search(out, m, std::regex(R"(viewed (\d+) frames)")) ? std::stoi(m[1]) : -1;
     };
     const std::string small = " --size 160x120 --no-ui --frames 4 --test-script ";
-    const CliRun window = view(q(kBox) + small + "esc");
+    const CliRun window = view(q(box()) + small + "esc");
     ASSERT_EQ(window.code, 0) << window.output;
     // The key is typed after frame 1 and read at the start of the turn after frame 2.
     EXPECT_EQ(frames(window.output), 2) << "Escape closes a normal window\n" << window.output;
-    const CliRun kiosk = view(q(kBox) + " --kiosk --frames 4 --test-script esc");
+    const CliRun kiosk = view(q(box()) + " --kiosk --frames 4 --test-script esc");
     ASSERT_EQ(kiosk.code, 0) << kiosk.output;
     EXPECT_EQ(frames(kiosk.output), 4) << "kiosk mode refuses Escape\n" << kiosk.output;
-    const CliRun chord = view(q(kBox) + " --kiosk --frames 4 --test-script chord");
+    const CliRun chord = view(q(box()) + " --kiosk --frames 4 --test-script chord");
     ASSERT_EQ(chord.code, 0) << chord.output;
     EXPECT_EQ(frames(chord.output), 2) << "Ctrl+Alt+Q quits even in kiosk mode\n" << chord.output;
 }
