@@ -44,6 +44,7 @@ int run(std::span<const std::string> args) {
         std::fprintf(stderr, "vitrine master: %s\n", result.message().c_str());
         return kExitUsage;
     }
+    for (const auto& warning : result->warnings) std::fprintf(stderr, "vitrine master: %s\n", warning.c_str());
     auto w = pipeline::master::writeMasterPackage(*a.get("--out"), *result, s);
     if (!w) {
         std::fprintf(stderr, "vitrine master: %s\n", w.message().c_str());

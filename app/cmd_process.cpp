@@ -155,6 +155,7 @@ int run(std::span<const std::string> args) {
     step(1, steps, "master model");
     auto master = pipeline::master::buildMaster(scan, *masterSettings, progress);
     if (!master) return usage(master.message());
+    for (const auto& w : master->warnings) std::fprintf(stderr, "vitrine process: %s\n", w.c_str());
     if (auto w = pipeline::master::writeMasterPackage(staging.dir, *master, *masterSettings); !w) return usage(w.message());
     checksPassed &= !master->remeshed || master->remesh.boundMet;
     std::optional<double> masterDeviationRange;

@@ -43,7 +43,9 @@ const std::vector<OptionSpec>& masterOptions() {
 }
 
 std::string_view masterOptionsHelp() {
-    return R"(  --units mm|cm|m|in      unit of a PLY/OBJ/STL scan (default mm; glTF is always metres)
+    return R"(  --units mm|cm|m|in      unit of a PLY/OBJ/STL scan (default mm; glTF is always metres). Without
+                          it, a scan under 1 mm or over 20 m across is refused with the likely unit;
+                          with it, that is only a warning
   --scale A;B;MM          a marker pair and its known distance in mm (repeatable). A and B are
                           points "x,y,z" (in the scan's units) or vertex ids "v123"; e.g.
                           --scale "0,0,0;100,0,0;99.5" or --scale "v12;v4077;210"
@@ -72,6 +74,7 @@ Result<pipeline::master::MasterSettings> parseMasterSettings(const ParsedArgs& a
         auto mm = unitToMm(*u);
         if (!mm) return makeError("--units: " + mm.message());
         s.read.unitToMm = *mm;
+        s.unitsExplicit = true; // the operator named the unit: an implausible size only warns (units_check.h)
     }
     std::string error;
     auto number = [&](const char* name, double& out, double min) -> bool {

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <unistd.h>
@@ -46,6 +47,24 @@ Result<MasterResult> buildMaster(const std::filesystem::path& scan, const Master
     if (!sc) return makeError(scan.string() + ": " + sc.message());
     r.scale = *sc;
     report("scale", 1.0);
+
+    // Units sanity: the size after reading and scaling must be an artefact's (units_check.h).
+    {
+        Box box;
+        for (const auto& p : m.positions) box.extend(p);
+        SizeCheckInput in;
+        in.scan = scan.string();
+        in.diagonalMm = box.diagonal();
+        in.unitToMm = s.read.unitToMm;
+        in.scaleStepFactor = r.scale.total.scale;
+        std::string ext = scan.extension().string();
+        for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+        in.gltf = ext == ".gltf" || ext == ".glb";
+        in.unitsExplicit = s.unitsExplicit;
+        const SizeCheck size = checkArtefactSize(in);
+        if (size.refuse) return makeError(size.message);
+        if (!size.message.empty()) r.warnings.push_back(size.message);
+    }
 
     r.classification = classify(m, s.classify);
     report("classify", 1.0);
@@ -180,6 +199,7 @@ std::string masterReportJson(const MasterResult& r, const MasterSettings& s) {
                      {"bound_met", r.remeshed ? json(r.remesh.maxDistance <= 0 || (r.inputToMaster.max <= r.remesh.maxDistance &&
                                                                                     r.masterToInput.max <= r.remesh.maxDistance))
                                               : json(nullptr)}};
+    j["warnings"] = r.warnings;
     j["outputs"] = {"master.glb", "master.ply", "report.json"};
     j["seconds"] = r.seconds;
     return j.dump(2) + "\n";

@@ -8,6 +8,7 @@
 #include "vitrine/pipeline/master/remesh.h"
 #include "vitrine/pipeline/master/repair.h"
 #include "vitrine/pipeline/master/scale_align.h"
+#include "vitrine/pipeline/master/units_check.h"
 #include "vitrine/pipeline/progress.h"
 
 #include <filesystem>
@@ -17,6 +18,7 @@ namespace vitrine::pipeline::master {
 
 struct MasterSettings {
     MeshReadOptions read;              // unitToMm from --units
+    bool unitsExplicit = false;        // --units was given: an implausible size (units_check.h) only warns
     RepairSettings repair;
     ScaleSettings scale;               // markers / targets; reference set by referencePath
     std::filesystem::path referencePath; // optional ICP reference mesh (read in mm; glTF in metres)
@@ -37,9 +39,12 @@ struct MasterResult {
     RemeshReport remesh;
     bool remeshed = false;
     DistanceStats inputToMaster, masterToInput; // mm, measured on the final master
+    std::vector<std::string> warnings; // for the operator (the CLI prints them; report.json lists them)
     double seconds = 0;
 };
 
+// Errors: an unreadable scan, a failed repair or scale step, and a scan whose size after the scale step is
+// implausible for an artefact in the unit it was read in, unless settings.unitsExplicit (units_check.h).
 Result<MasterResult> buildMaster(const std::filesystem::path& scan, const MasterSettings& settings, const ProgressFn& progress = {});
 
 // report.json's text (docs/report.md).
