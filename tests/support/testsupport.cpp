@@ -68,7 +68,11 @@ static std::vector<std::string> splitCsvLine(const std::string& line) {
 
 Csv readCsv(const fs::path& path) {
     std::ifstream f(path);
-    if (!f) throw std::runtime_error("cannot open " + path.string());
+    if (!f) {
+        const bool shared = path.string().rfind(sharedDataDir().string(), 0) == 0;
+        throw std::runtime_error("missing test data: cannot open " + path.string() +
+                                 (shared ? " (the shared reference data folder; VITRINE_SHARED_DATA overrides it)" : ""));
+    }
     Csv csv;
     std::string line;
     if (std::getline(f, line)) csv.header = splitCsvLine(line);
