@@ -8,6 +8,7 @@
 #include "vitrine/pipeline/master/remesh.h"
 #include "vitrine/pipeline/master/repair.h"
 #include "vitrine/pipeline/master/scale_align.h"
+#include "vitrine/pipeline/master/surface_sample.h"
 #include "vitrine/pipeline/progress.h"
 
 #include <filesystem>
@@ -36,7 +37,8 @@ struct MasterResult {
     Classification masterClassification;
     RemeshReport remesh;
     bool remeshed = false;
-    DistanceStats inputToMaster, masterToInput; // mm, measured on the final master
+    DistanceStats inputToMaster, masterToInput; // mm, at vertices and face centroids, on the final master
+    DenseDistanceStats inputToMasterDense, masterToInputDense; // mm, area-uniform random points (surface_sample.h)
     double seconds = 0;
 };
 
