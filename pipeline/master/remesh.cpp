@@ -329,7 +329,7 @@ private:
     }
 
     // Is p farther than the bound from the input? The query prunes at the bound (most points are inside).
-    bool beyondInput(const glm::dvec3& p) const { return m_tree.closest(p, m_bound * m_bound).distance2 > m_bound * m_bound; }
+    bool beyondInput(const glm::dvec3& p) const { return m_tree.closest(p, m_enforce * m_enforce).distance2 > m_enforce * m_enforce; }
 
     // Calls fn(p) at the stencil points of triangle (a, b, c): the barycentric grid (i, j, k) / n, i + j + k = n,
     // without the corners, with n = clamp(ceil(longest edge / spacing), 3, 64): the centroid and the
@@ -375,11 +375,14 @@ private:
     // points with their own seed (surface_sample.h), so it does not test the points enforced here.
     void enforceBound() {
         // Two-level stencil (forStencil): a coarse grid of about a third of the target edge on every face,
-        // and where it comes within half the bound of leaving it, a fine grid of twice the bound (issue 16:
-        // on the bunny at 0.05 mm, a single grid of a quarter target edge still left 0.0584 mm between its
-        // points; these two levels leave the dense maximum within the bound).
+        // and where it comes within half the bound of leaving it, a fine grid of twice the bound; the
+        // stencil is held to 95 % of the bound, a margin for what rises between its points (issue 16:
+        // on the bunny at 0.05 mm, one grid of a quarter target edge held to the bound itself still left
+        // 0.0584 mm between its points; the rippled square of tests/master/remesh_test.cpp left 0.0502
+        // without the margin).
         const double coarse = 0.34 * m_s.targetEdge, fine = 2.0 * m_bound, nearFrac = 0.5;
-        const double b2 = m_bound * m_bound, near2 = nearFrac * nearFrac * b2;
+        m_enforce = 0.95 * m_bound;
+        const double b2 = m_enforce * m_enforce, near2 = nearFrac * nearFrac * m_bound * m_bound;
         const size_t nv = m_in.positions.size(), nf = m_in.faces.size();
         // Calls test(p) on the fine grid of (a, b, c) when its coarse stencil comes nearer the bound than
         // nearFrac (the distance is only 1-Lipschitz: between coarse points it can rise by half their spacing
@@ -404,15 +407,21 @@ private:
             std::vector<int> origin;
             const TriMesh cur = m_m.toTriMesh(&origin);
             const AabbTree curTree(cur);
-            std::vector<char> bad(m_m.faceCount(), 0);
+            // Result -> input: the faces whose stencil leaves the bound; then input -> result: per result face,
+            // the farthest input point beyond the bound that is closest to it (d2 > 0).
+            struct Far { glm::dvec3 p{0.0}; double d2 = 0; int face = -1; };
+            std::vector<Far> worst(m_m.faceCount());
             tbb::parallel_for(size_t(0), cur.faces.size(), [&](size_t i) {
                 const auto& f = cur.faces[i];
                 if (round > 0 && !changed(cur.positions[f[0]], cur.positions[f[1]], cur.positions[f[2]])) return;
-                twoLevel(cur.positions[f[0]], cur.positions[f[1]], cur.positions[f[2]], m_tree,
-                         [&](const glm::dvec3& p) { return !(bad[origin[i]] = beyondInput(p)); });
+                Far& w = worst[origin[i]];
+                twoLevel(cur.positions[f[0]], cur.positions[f[1]], cur.positions[f[2]], m_tree, [&](const glm::dvec3& p) {
+                    if (!beyondInput(p)) return true;
+                    w.face = origin[i];
+                    return false;
+                });
             });
             // Input -> result: every input vertex, then every input face's stencil.
-            struct Far { glm::dvec3 p{0.0}; double d2 = 0; int face = -1; };
             std::vector<Far> far(nv + nf);
             tbb::parallel_for(size_t(0), nv + nf, [&](size_t i) {
                 auto test = [&](const glm::dvec3& p) {
@@ -429,7 +438,6 @@ private:
                 if (round > 0 && !changed(m_in.positions[f[0]], m_in.positions[f[1]], m_in.positions[f[2]])) return;
                 twoLevel(m_in.positions[f[0]], m_in.positions[f[1]], m_in.positions[f[2]], curTree, test);
             });
-            std::vector<Far> worst(m_m.faceCount());
             for (const Far& x : far)
                 if (x.face >= 0 && x.d2 > worst[x.face].d2) worst[x.face] = x;
             size_t n = 0;
@@ -437,9 +445,10 @@ private:
             const int faces = m_m.faceCount();
             for (int f = 0; f < faces; ++f) {
                 if (m_m.faceDeleted(f)) continue;
-                if (worst[f].face >= 0 && insertInputPoint(f, worst[f].p)) { ++n; continue; }
-                if (!bad[f] && worst[f].face < 0) continue;
-                // Split the face's longest edge; the new vertex is projected onto the input.
+                if (worst[f].face < 0) continue;
+                if (worst[f].d2 > 0 && insertInputPoint(f, worst[f].p)) { ++n; continue; }
+                // A result face off the input (or an input point that could not be inserted): split its
+                // longest edge; the new vertex is projected onto the input.
                 int h = m_m.faceHalfedge(f), best = h;
                 for (int k = 0; k < 3; ++k, h = m_m.next(h)) if (length(h) > length(best)) best = h;
                 if (length(best) < 1e-6) continue;
@@ -484,7 +493,7 @@ private:
     HalfedgeMesh& m_m;
     RemeshReport& m_r;
     std::vector<double> m_kappa, m_target;
-    double m_bound = 0, m_minEdge = 0, m_maxEdge = 0;
+    double m_bound = 0, m_enforce = 0, m_minEdge = 0, m_maxEdge = 0;
     // Enforcement rounds after the first retest only where the result changed (enforceBound).
     bool m_tracking = false;
     std::vector<Box> m_changed;

@@ -34,7 +34,7 @@ struct RemeshSettings {
     double maxDistance = 0.05;   // mm; <= 0 disables the bound (and its refinement)
     double featureAngleDeg = 45; // dihedral angle above which an edge is a sharp feature
     int iterations = 5;
-    int refineRounds = 10;
+    int refineRounds = 20;      // enforcement rounds; after the first, only where the last one changed something
     size_t verifySamples = 200000; // random area-uniform points per surface for the dense verification
 };
 
