@@ -328,8 +328,8 @@ private:
         });
     }
 
-    // Is p farther than the bound from the input? The query prunes at the bound (most points are inside).
-    bool beyondInput(const glm::dvec3& p) const { return m_tree.closest(p, m_enforce * m_enforce).distance2 > m_enforce * m_enforce; }
+    // Is p farther than the enforced bound from the input? (A yes/no query: most points are within.)
+    bool beyondInput(const glm::dvec3& p) const { return !m_tree.within(p, m_enforce * m_enforce); }
 
     // Calls fn(p) at the stencil points of triangle (a, b, c): the barycentric grid (i, j, k) / n, i + j + k = n,
     // without the corners, with n = clamp(ceil(longest edge / spacing), 3, 64): the centroid and the
@@ -375,11 +375,11 @@ private:
     // points with their own seed (surface_sample.h), so it does not test the points enforced here.
     void enforceBound() {
         // Two-level stencil (forStencil): a coarse grid of about a third of the target edge on every face,
-        // and where it comes within half the bound of leaving it, a fine grid of twice the bound; the
-        // stencil is held to 95 % of the bound, a margin for what rises between its points (issue 16:
-        // on the bunny at 0.05 mm, one grid of a quarter target edge held to the bound itself still left
-        // 0.0584 mm between its points; the rippled square of tests/master/remesh_test.cpp left 0.0502
-        // without the margin).
+        // and around its points that come within half the bound of leaving it, a fine grid of twice the
+        // bound; the stencil is held to 95 % of the bound, a margin for what rises between its points
+        // (issue 16: on the bunny at 0.05 mm, one grid of a quarter target edge held to the bound itself
+        // still left 0.0584 mm between its points; the rippled square of tests/master/remesh_test.cpp
+        // left 0.0502 without the margin).
         const double coarse = 0.34 * m_s.targetEdge, fine = 2.0 * m_bound, nearFrac = 0.5;
         m_enforce = 0.95 * m_bound;
         const double b2 = m_enforce * m_enforce, near2 = nearFrac * nearFrac * m_bound * m_bound;
@@ -387,10 +387,22 @@ private:
         // Calls test(p) on the fine grid of (a, b, c) when its coarse stencil comes nearer the bound than
         // nearFrac (the distance is only 1-Lipschitz: between coarse points it can rise by half their spacing
         // times the sine of the angle between the surfaces, issue 16).
+        // The fine grid is tested only within one coarse spacing of the coarse points that came near.
         auto twoLevel = [&](const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, const AabbTree& to, auto&& test) {
-            bool close = false;
-            forStencil(a, b, c, coarse, [&](const glm::dvec3& p) { return !(close = to.closest(p, near2).distance2 > near2); });
-            if (close) forStencil(a, b, c, fine, [&](const glm::dvec3& p) { return test(p); });
+            constexpr int kMaxNear = 32;
+            glm::dvec3 near[kMaxNear];
+            int count = 0;
+            forStencil(a, b, c, coarse, [&](const glm::dvec3& p) {
+                if (!to.within(p, near2)) near[std::min(count++, kMaxNear - 1)] = p;
+                return true;
+            });
+            if (!count) return;
+            const double r2 = coarse * coarse;
+            forStencil(a, b, c, fine, [&](const glm::dvec3& p) {
+                bool nearby = count > kMaxNear;
+                for (int k = 0; k < count && !nearby; ++k) nearby = glm::dot(p - near[k], p - near[k]) <= r2;
+                return !nearby || test(p);
+            });
         };
         // After the first round only faces near what the last round changed can change their verdict: an
         // input point within the bound of an unchanged part of the result stays within it, and an
@@ -425,7 +437,7 @@ private:
             std::vector<Far> far(nv + nf);
             tbb::parallel_for(size_t(0), nv + nf, [&](size_t i) {
                 auto test = [&](const glm::dvec3& p) {
-                    if (curTree.closest(p, b2).distance2 <= b2) return true;
+                    if (curTree.within(p, b2)) return true;
                     const ClosestPoint c = curTree.closest(p);
                     if (c.distance2 > far[i].d2) far[i] = {p, c.distance2, origin[c.face]};
                     return true;
