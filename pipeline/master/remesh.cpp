@@ -8,6 +8,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <iterator>
@@ -338,10 +339,10 @@ private:
     template <typename Fn> static void forStencil(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, double spacing, Fn&& fn) {
         const double longest = std::max({glm::length(b - a), glm::length(c - b), glm::length(a - c)});
         const int n = std::clamp(int(std::ceil(longest / spacing)), 3, 64);
-        for (int i = 0; i <= n; ++i)
-            for (int j = 0; i + j <= n; ++j) {
+        for (int i = 0; i < n; ++i) // i = n is the corner a
+            for (int j = 0; j <= n - i; ++j) {
                 const int k = n - i - j;
-                if (i == n || j == n || k == n) continue;
+                if (j == n || k == n) continue; // the corners b and c
                 if (!fn((double(i) * a + double(j) * b + double(k) * c) / double(n))) return;
             }
     }
@@ -389,18 +390,20 @@ private:
         // times the sine of the angle between the surfaces, issue 16).
         // The fine grid is tested only within one coarse spacing of the coarse points that came near.
         auto twoLevel = [&](const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, const AabbTree& to, auto&& test) {
-            constexpr int kMaxNear = 32;
-            glm::dvec3 near[kMaxNear];
-            int count = 0;
+            constexpr size_t kMaxNear = 32;
+            std::array<glm::dvec3, kMaxNear> near;
+            size_t count = 0;
             forStencil(a, b, c, coarse, [&](const glm::dvec3& p) {
-                if (!to.within(p, near2)) near[std::min(count++, kMaxNear - 1)] = p;
+                if (to.within(p, near2)) return true;
+                if (count < kMaxNear) near[count] = p;
+                ++count;
                 return true;
             });
             if (!count) return;
             const double r2 = coarse * coarse;
             forStencil(a, b, c, fine, [&](const glm::dvec3& p) {
-                bool nearby = count > kMaxNear;
-                for (int k = 0; k < count && !nearby; ++k) nearby = glm::dot(p - near[k], p - near[k]) <= r2;
+                bool nearby = count > kMaxNear; // too many to list: the whole fine grid
+                for (size_t k = 0; k < std::min(count, kMaxNear) && !nearby; ++k) nearby = glm::dot(p - near[k], p - near[k]) <= r2;
                 return !nearby || test(p);
             });
         };
