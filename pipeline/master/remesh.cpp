@@ -98,6 +98,9 @@ private:
     std::unordered_set<std::uint64_t> m_cells;
 };
 
+// Random points per surface and enforcement round (enforceBound).
+constexpr size_t kEnforceSamples = 100000;
+
 class Remesher {
 public:
     Remesher(const TriMesh& input, const RemeshSettings& s, HalfedgeMesh& m, RemeshReport& r)
@@ -377,12 +380,13 @@ private:
     void enforceBound() {
         // Two-level stencil (forStencil): a coarse grid of about a third of the target edge on every face,
         // and around its points that come within half the bound of leaving it, a fine grid of twice the
-        // bound; the stencil is held to 95 % of the bound, a margin for what rises between its points
-        // (issue 16: on the bunny at 0.05 mm, one grid of a quarter target edge held to the bound itself
-        // still left 0.0584 mm between its points; the rippled square of tests/master/remesh_test.cpp
-        // left 0.0502 without the margin).
+        // bound; the stencil and the random points below are held to 90 % of the bound, a margin for what
+        // rises between their points (issue 16: on the bunny at 0.05 mm, one grid of a quarter target edge
+        // held to the bound itself still left 0.0584 mm between its points; the rippled square of
+        // tests/master/remesh_test.cpp left 0.0502 without a margin, and the bumpy sphere of
+        // tests/process 0.0351 against 0.0348 with a 95 % one).
         const double coarse = 0.34 * m_s.targetEdge, fine = 2.0 * m_bound, nearFrac = 0.5;
-        m_enforce = 0.95 * m_bound;
+        m_enforce = 0.9 * m_bound;
         const double b2 = m_enforce * m_enforce, near2 = nearFrac * nearFrac * m_bound * m_bound;
         const size_t nv = m_in.positions.size(), nf = m_in.faces.size();
         // Calls test(p) on the fine grid of (a, b, c) when its coarse stencil comes nearer the bound than
@@ -453,8 +457,27 @@ private:
                 if (round > 0 && !changed(m_in.positions[f[0]], m_in.positions[f[1]], m_in.positions[f[2]])) return;
                 twoLevel(m_in.positions[f[0]], m_in.positions[f[1]], m_in.positions[f[2]], curTree, test);
             });
-            for (const Far& x : far)
-                if (x.face >= 0 && x.d2 > worst[x.face].d2) worst[x.face] = x;
+            // Random area-uniform points on both surfaces, drawn afresh each round with seeds of their own
+            // (never the verification's, see remesh()): the patches the grids still miss between their points.
+            const std::vector<glm::dvec3> inPts = areaUniformSamples(m_in, kEnforceSamples, 0xE4F00000ull + std::uint64_t(round));
+            const std::vector<glm::dvec3> outPts = areaUniformSamples(cur, kEnforceSamples, 0xE4F10000ull + std::uint64_t(round));
+            std::vector<Far> farRandom(inPts.size());
+            std::vector<int> offRandom(outPts.size(), -1);
+            tbb::parallel_for(size_t(0), inPts.size() + outPts.size(), [&](size_t i) {
+                if (i < inPts.size()) {
+                    if (curTree.within(inPts[i], b2)) return;
+                    const ClosestPoint c = curTree.closest(inPts[i]);
+                    farRandom[i] = {inPts[i], c.distance2, origin[c.face]};
+                } else {
+                    const glm::dvec3& q = outPts[i - inPts.size()];
+                    if (beyondInput(q)) offRandom[i - inPts.size()] = origin[curTree.closest(q).face];
+                }
+            });
+            for (int f : offRandom)
+                if (f >= 0) worst[f].face = f;
+            for (const std::vector<Far>* list : {&far, &farRandom})
+                for (const Far& x : *list)
+                    if (x.face >= 0 && x.d2 > worst[x.face].d2) worst[x.face] = x;
             size_t n = 0;
             m_changed.clear();
             const int faces = m_m.faceCount();

@@ -11,9 +11,11 @@
 //   - a bound on the distance to the input (mm): collapses and flips whose new faces or edges move
 //     away from the input by more than maxDistance are refused; after the iterations it is ENFORCED
 //     both ways at every input vertex and at a barycentric stencil of every face of the input and of
-//     the result (centroid, edge midpoints, three interior points): result faces that leave it are
-//     split, and input points beyond it become vertices of the result, until the stencil passes or
-//     refineRounds is spent;
+//     the result (a grid of about targetEdge/3, and a grid of 2 maxDistance around the points that
+//     come within half the bound) and at 100k fresh random points per surface and round, held to 90 %
+//     of maxDistance: result faces that leave it are split, and input points beyond it become vertices
+//     of the result, until nothing fails or refineRounds is spent (docs/report.md, "How the bound is
+//     enforced and measured");
 //   - the bound is then VERIFIED independently: verifySamples random area-uniform points on each
 //     surface (surface_sample.h, a seed of their own) measured to the other surface. boundMet follows
 //     that dense measurement, never the stencil's own (issue 16: on a range scan the vertex/centroid
