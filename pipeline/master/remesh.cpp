@@ -367,8 +367,9 @@ private:
         return ok;
     }
 
-    // Enforcement of the bound (remesh.h): after the iterations, test both ways at every input vertex
-    // and at the stencil of every face of the input and of the result, and refine where it fails:
+    // Enforcement of the bound (remesh.h): after the iterations, test both ways at every input vertex,
+    // at the stencil of every face of the input and of the result and at fresh random points of both,
+    // and refine where it fails:
     //   result -> input: a face whose stencil leaves the bound has its longest edge split (the new
     //     vertex projected onto the input);
     //   input -> result: the farthest offending input point of each result face becomes a vertex: a
@@ -376,7 +377,8 @@ private:
     //     orientation: their normals differ from the face's by a component along the face only), else
     //     the nearest edge is split and its new vertex moved there when no face turns over.
     // Until nothing fails or refineRounds is spent. The verification in remesh() is separate: random
-    // points with their own seed (surface_sample.h), so it does not test the points enforced here.
+    // points with a seed none of these rounds uses (surface_sample.h), so it does not test the points
+    // enforced here.
     void enforceBound() {
         // Two-level stencil (forStencil): a coarse grid of about a third of the target edge on every face,
         // and around its points that come within half the bound of leaving it, a fine grid of twice the
