@@ -1,0 +1,207 @@
+// COLMAP as a subprocess (pipeline/include/vitrine/pipeline/reconstruct/colmap_driver.h). posix_spawn
+// rather than fork/exec: glibc reports a failed exec (a missing program) as the spawn's return value,
+// so "not installed" is told apart from "ran and failed" without a pipe back from the child.
+#include "vitrine/pipeline/reconstruct/colmap_driver.h"
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <thread>
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+extern char** environ;
+
+namespace vitrine::pipeline::reconstruct {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string secondsText(double s) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.0f", s);
+    return b;
+}
+
+// This process's environment with `extra` ("NAME=value") replacing or adding entries.
+std::vector<std::string> environmentWith(const std::vector<std::string>& extra) {
+    std::map<std::string, std::string> env;
+    for (char** e = environ; e && *e; ++e) {
+        const std::string entry(*e);
+        const size_t eq = entry.find('=');
+        if (eq != std::string::npos) env[entry.substr(0, eq)] = entry;
+    }
+    for (const auto& entry : extra) {
+        const size_t eq = entry.find('=');
+        if (eq != std::string::npos) env[entry.substr(0, eq)] = entry;
+    }
+    std::vector<std::string> out;
+    for (auto& [name, entry] : env) out.push_back(entry);
+    return out;
+}
+
+std::vector<char*> cArray(std::vector<std::string>& strings) {
+    std::vector<char*> out;
+    for (auto& s : strings) out.push_back(s.data());
+    out.push_back(nullptr);
+    return out;
+}
+
+// Waits for `pid` until `deadline`; true with its status when it ended.
+bool waitUntil(pid_t pid, Clock::time_point deadline, int* status) {
+    auto nap = std::chrono::milliseconds(2);
+    for (;;) {
+        const pid_t r = ::waitpid(pid, status, WNOHANG);
+        if (r == pid) return true;
+        if (r < 0 && errno != EINTR) { // nothing to wait for (should not happen): report it as ended
+            *status = 0;
+            return true;
+        }
+        if (Clock::now() >= deadline) return false;
+        std::this_thread::sleep_for(nap);
+        nap = std::min(nap * 2, std::chrono::milliseconds(50));
+    }
+}
+
+bool isErrorLine(const std::string& line) {
+    // glog's error and fatal lines start with E or F and the date (E1222 ...); COLMAP's option parser and
+    // its own checks print "ERROR: ..." and "Check failed: ...".
+    const bool glog = line.size() > 5 && (line[0] == 'E' || line[0] == 'F') && std::isdigit(static_cast<unsigned char>(line[1])) &&
+                      std::isdigit(static_cast<unsigned char>(line[4]));
+    return glog || line.find("ERROR") != std::string::npos || line.find("Check failed") != std::string::npos ||
+           line.find("error:") != std::string::npos || line.find("Error:") != std::string::npos ||
+           line.find("failed") != std::string::npos;
+}
+
+std::string logErrorLine(const std::filesystem::path& logFile, std::uintmax_t fromOffset) {
+    std::ifstream in(logFile, std::ios::binary);
+    if (!in) return "";
+    std::error_code ec;
+    const std::uintmax_t size = std::filesystem::file_size(logFile, ec);
+    if (ec) return "";
+    constexpr std::uintmax_t kTail = 64 * 1024; // the end of a long run's log says why it stopped
+    const std::uintmax_t start = std::max(fromOffset, size > kTail ? size - kTail : 0);
+    in.seekg(std::streamoff(start));
+    std::string line, lastError, lastLine;
+    while (std::getline(in, line)) {
+        while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+        // Qt and progress output may carry carriage returns mid-line; keep the last segment.
+        if (const size_t cr = line.rfind('\r'); cr != std::string::npos) line = line.substr(cr + 1);
+        if (line.empty()) continue;
+        lastLine = line;
+        if (isErrorLine(line)) lastError = line;
+    }
+    std::string out = lastError.empty() ? lastLine : lastError;
+    // Drop glog's "E1222 01:02:03.456789 12345 file.cc:12] " prefix.
+    if (const size_t b = out.find("] "); b != std::string::npos && b < 60 && !out.empty() && (out[0] == 'E' || out[0] == 'F' || out[0] == 'W' || out[0] == 'I'))
+        out = out.substr(b + 2);
+    for (char& c : out)
+        if (static_cast<unsigned char>(c) < 0x20) c = ' ';
+    if (out.size() > 200) out = out.substr(0, 197) + "...";
+    return out;
+}
+
+} // namespace
+
+Result<ProcessRun> runProcess(const std::vector<std::string>& argv, const std::vector<std::string>& extraEnv,
+                              const std::filesystem::path& logFile, double timeoutSeconds) {
+    if (argv.empty() || argv[0].empty()) return makeError("runProcess: no program given");
+    if (!(timeoutSeconds > 0)) return makeError("runProcess: the time limit must be positive");
+    const int logFd = ::open(logFile.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (logFd < 0) return makeError(logFile.string() + ": cannot open the log: " + std::strerror(errno));
+
+    posix_spawn_file_actions_t actions;
+    posix_spawnattr_t attr;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawnattr_init(&attr);
+    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_adddup2(&actions, logFd, 1);
+    posix_spawn_file_actions_adddup2(&actions, logFd, 2);
+    // Its own process group, so that a time-out kills COLMAP and anything it started; default signal
+    // dispositions and an empty mask, whatever this process has blocked or ignored.
+    sigset_t none, all;
+    sigemptyset(&none);
+    sigfillset(&all);
+    posix_spawnattr_setpgroup(&attr, 0);
+    posix_spawnattr_setsigmask(&attr, &none);
+    posix_spawnattr_setsigdefault(&attr, &all);
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+
+    std::vector<std::string> args = argv, env = environmentWith(extraEnv);
+    std::vector<char*> cargs = cArray(args), cenv = cArray(env);
+    pid_t pid = -1;
+    const auto t0 = Clock::now();
+    const bool search = argv[0].find('/') == std::string::npos;
+    const int rc = search ? posix_spawnp(&pid, argv[0].c_str(), &actions, &attr, cargs.data(), cenv.data())
+                          : posix_spawn(&pid, argv[0].c_str(), &actions, &attr, cargs.data(), cenv.data());
+    posix_spawn_file_actions_destroy(&actions);
+    posix_spawnattr_destroy(&attr);
+    ::close(logFd);
+    if (rc == ENOENT) return makeError(argv[0] + ": no such program" + (search ? " on PATH" : ""));
+    if (rc != 0) return makeError(argv[0] + ": cannot start it: " + std::strerror(rc));
+
+    const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeoutSeconds));
+    int status = 0;
+    if (!waitUntil(pid, deadline, &status)) {
+        ::kill(-pid, SIGTERM);
+        if (!waitUntil(pid, Clock::now() + std::chrono::seconds(2), &status)) {
+            ::kill(-pid, SIGKILL);
+            while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+            }
+        }
+        ::kill(-pid, SIGKILL); // whatever the program left running in its group
+        return makeError(argv[0] + " timed out after " + secondsText(timeoutSeconds) + " s");
+    }
+    ProcessRun run;
+    run.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (WIFSIGNALED(status))
+        return makeError(argv[0] + " was killed by signal " + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")");
+    run.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return run;
+}
+
+std::string lastErrorLine(const std::filesystem::path& logFile) { return logErrorLine(logFile, 0); }
+
+Result<ProcessRun> runColmap(const ColmapSettings& settings, const std::string& subcommand, const std::vector<std::string>& args,
+                             const std::filesystem::path& logFile, double timeoutSeconds) {
+    std::vector<std::string> argv{settings.binary, subcommand};
+    argv.insert(argv.end(), args.begin(), args.end());
+    std::error_code ec;
+    const std::uintmax_t before = std::filesystem::exists(logFile, ec) ? std::filesystem::file_size(logFile, ec) : 0;
+    {
+        // A header per run, so that the log says which command wrote what follows.
+        std::ofstream log(logFile, std::ios::app);
+        log << "\n==== colmap";
+        for (size_t i = 1; i < argv.size(); ++i) log << ' ' << argv[i];
+        log << "\n";
+    }
+    const std::string what = "colmap " + subcommand;
+    const std::string logNote = " (log: " + logFile.string() + ")";
+    auto run = runProcess(argv, {"QT_QPA_PLATFORM=offscreen"}, logFile, timeoutSeconds);
+    if (!run) {
+        const std::string& m = run.message();
+        if (m.find("no such program") != std::string::npos)
+            return makeError(settings.binary == "colmap" ? std::string("colmap is not installed: apt-get install colmap")
+                                                         : settings.binary + ": no such program (the COLMAP executable); apt-get install colmap");
+        if (m.find("timed out") != std::string::npos) return makeError(what + " timed out after " + secondsText(timeoutSeconds) + " s" + logNote);
+        if (m.find("killed by signal") != std::string::npos) {
+            const std::string why = logErrorLine(logFile, before);
+            return makeError(what + " crashed: " + m.substr(m.find("killed")) + (why.empty() ? "" : ": " + why) + logNote);
+        }
+        return makeError(what + ": " + m);
+    }
+    if (run->exitCode != 0) {
+        const std::string why = logErrorLine(logFile, before);
+        return makeError(what + " failed (exit " + std::to_string(run->exitCode) + ")" + (why.empty() ? "" : ": " + why) + logNote);
+    }
+    return run;
+}
+
+} // namespace vitrine::pipeline::reconstruct
