@@ -1,0 +1,84 @@
+#pragma once
+// Generated photo sets for the photogrammetry tests (reconstruct, MVS, texturing): a richly textured
+// bumpy object of about 150 mm on a speckled turntable disc, rendered headless by Vitrine's own renderer
+// (lavapipe in CI) from cameras on rings around it with known intrinsics and poses, then degraded like
+// a phone photo (vignetting, a tone curve, sensor noise, JPEG). The true surface is kept as a mesh, so a
+// test can ray-cast the true depth and normal of any pixel (Embree) and measure distances in mm.
+//
+// Conventions are COLMAP's (https://colmap.github.io/format.html): a camera looks along +z with y down,
+// x_cam = R x_world + t, pixel (0,0) is the top-left corner of the top-left pixel. World units: mm,
+// +Y up, the object centred at the origin.
+#include "vitrine/pipeline/master/tri_mesh.h"
+#include "vitrine/pipeline/reconstruct/workspace.h"
+#include "vitrine/result.h"
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace vitrine::test {
+
+struct PhotoSetSpec {
+    int width = 800, height = 600;
+    double yfovDeg = 40.0;                 // vertical field of view
+    std::vector<double> ringElevationsDeg{15.0, 40.0};
+    int photosPerRing = 12;                // rings are offset by half a step in azimuth
+    double distanceMm = 400.0;             // camera centre to the look-at point
+    double objectRadiusMm = 75.0;          // mean radius of the bumpy object (about 150 mm across)
+    unsigned seed = 1;                     // textures, bumps and noise
+    double vignetting = 0.35;              // relative fall-off in the corners
+    double noiseSigma = 0.006;             // read noise (linear), plus shot noise 0.01 * sqrt(value)
+    int jpegQuality = 92;
+};
+
+// A camera of the set, in COLMAP's conventions (PINHOLE: no distortion).
+struct TruthCamera {
+    std::string name;  // the photo's file name
+    glm::dmat3 R{1.0};
+    glm::dvec3 t{0.0};
+    double fx = 0, fy = 0, cx = 0, cy = 0;
+    int width = 0, height = 0;
+    glm::dvec3 centre() const { return -glm::transpose(R) * t; }
+};
+
+// Ray casts against the set's true surface (object and disc), thread-safe.
+class TruthSurface {
+public:
+    virtual ~TruthSurface() = default;
+    // Distance along the unit direction to the first hit (< 0: none), and the unit geometric normal there.
+    virtual double cast(const glm::dvec3& origin, const glm::dvec3& dir, glm::dvec3* normal) const = 0;
+};
+
+// Embree 3 over `mesh` (ROBUST traversal, so a ray through a shared edge does not slip through); null when
+// Embree fails.
+std::shared_ptr<const TruthSurface> makeTruthSurface(const pipeline::master::TriMesh& mesh);
+
+struct PhotoSet {
+    std::vector<std::filesystem::path> photos;
+    std::vector<TruthCamera> cameras;          // one per photo, same order
+    pipeline::master::TriMesh object;          // the textured object alone (mm)
+    pipeline::master::TriMesh surface;         // object + turntable disc (mm): what the cameras see
+    double objectSizeMm = 0;                   // the object's bounding-box diagonal
+    std::shared_ptr<const TruthSurface> rays;  // over `surface`
+};
+
+// Renders the set into `dir` (photo_000.jpg, ...). Errors: no Vulkan device, a validation message, a
+// write failure.
+Result<PhotoSet> makePhotoSet(const std::filesystem::path& dir, const PhotoSetSpec& spec = {});
+
+// The true depth (camera-frame z, 0 where the ray hits nothing) and normal (camera frame, facing the
+// camera) of every pixel centre of `camera`, in COLMAP's dense-map layout.
+struct TrueMaps {
+    pipeline::reconstruct::DenseMap depth, normal;
+    double coverage = 0; // fraction of pixels with a surface
+};
+TrueMaps trueMaps(const PhotoSet& set, const TruthCamera& camera);
+
+// A COLMAP dense workspace built from the truth, as image_undistorter lays it out: images/ (the
+// photos), sparse/ (text model: one PINHOLE camera, the true poses, and sparse points sampled on the true
+// surface with their tracks, which stereo_fusion needs for its view graph), stereo/{depth_maps,
+// normal_maps} (empty unless writeTrueMaps), stereo/fusion.cfg and stereo/patch-match.cfg.
+Result<void> writeTruthWorkspace(const PhotoSet& set, const std::filesystem::path& workspace, bool writeTrueMaps);
+
+} // namespace vitrine::test
