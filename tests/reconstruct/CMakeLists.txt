@@ -8,4 +8,4 @@ target_link_libraries(vitrine_photoset PUBLIC vitrine_pipeline vitrine_renderer 
 vitrine_warnings(vitrine_photoset)
 
 file(GLOB SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-vitrine_add_test_binary(reconstruct_tests SOURCES ${SOURCES} LIBS vitrine_photoset vitrine_pipeline)
+vitrine_add_test_binary(reconstruct_tests SOURCES ${SOURCES} LIBS vitrine_photoset vitrine_pipeline Eigen3::Eigen OpenImageIO::OpenImageIO)

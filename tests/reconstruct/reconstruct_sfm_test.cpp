@@ -1,0 +1,113 @@
+// Structure from motion end to end through the CLI: `vitrine reconstruct` on a rendered turntable set
+// (photo_set.h: 20 photos, 640x480, two rings) must register every photo and recover the true cameras up
+// to a similarity. The recovered camera centres are aligned to the true ones (Umeyama 1991, "Least-squares
+// estimation of transformation parameters between two point patterns"); then each camera's rotation error
+// (degrees) and centre error (mm, and relative to the object's size) are measured.
+#include "photo_set.h"
+#include "testsupport.h"
+
+#include "vitrine/pipeline/reconstruct/workspace.h"
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+
+namespace vitrine::test {
+namespace {
+
+namespace rc = pipeline::reconstruct;
+namespace fs = std::filesystem;
+
+double rotationAngleDeg(const glm::dmat3& A, const glm::dmat3& B) {
+    const glm::dmat3 D = glm::transpose(A) * B;
+    const double c = std::clamp((D[0][0] + D[1][1] + D[2][2] - 1.0) / 2.0, -1.0, 1.0);
+    return std::acos(c) * 180.0 / 3.14159265358979323846;
+}
+
+// Thresholds: COLMAP on clean synthetic photos typically lands within a few hundredths of a degree and a
+// fraction of a millimetre; these leave a margin of about ten times that for JPEG, noise and vignetting,
+// and still fail on a wrong focal length, a mirrored or mis-ordered pose or a lost photo.
+constexpr double kMaxRotationErrorDeg = 0.5;
+constexpr double kMaxCentreErrorRel = 0.01;  // of the object's bounding-box diagonal
+constexpr double kMaxFocalErrorRel = 0.01;
+
+TEST(ReconstructSfm, TurntableSetRegistersAndRecoversTheTrueCameras) {
+    PhotoSetSpec spec;
+    spec.width = 640, spec.height = 480;
+    spec.photosPerRing = 10;
+    const auto dir = scratchDir("rc_sfm");
+    const auto t0 = std::chrono::steady_clock::now();
+    auto set = makePhotoSet(dir / "photos", spec);
+    ASSERT_TRUE(set.ok()) << set.message();
+    const auto t1 = std::chrono::steady_clock::now();
+
+    std::string cmd = vitrineBinary().string() + " reconstruct";
+    for (const auto& p : set->photos) cmd += " " + p.string();
+    cmd += " --out " + (dir / "out").string() + " --threads 2 --max-features 1500 --max-image-size 640";
+    std::string output;
+    const int rc = runCommand(cmd, &output);
+    const auto t2 = std::chrono::steady_clock::now();
+    ASSERT_EQ(rc, 0) << output;
+    EXPECT_NE(output.find("20 of 20 photos registered"), std::string::npos) << output;
+    EXPECT_NE(output.find("multi-view stereo stage is not part of this build yet"), std::string::npos) << output;
+    const std::string report = readText(dir / "out" / "report.json");
+    EXPECT_NE(report.find("\"photos_registered\": 20,"), std::string::npos) << report;
+    EXPECT_NE(report.find("\"photos_given\": 20,"), std::string::npos) << report;
+    for (const char* f : {"images/photo_000.jpg", "stereo/fusion.cfg", "stereo/patch-match.cfg", "stereo/depth_maps", "colmap/colmap.log"})
+        EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
+    EXPECT_FALSE(fs::exists(dir / "out" / "sparse" / "cameras.bin")) << "the workspace's model should be text only";
+
+    auto model = rc::readTextModel(dir / "out" / "sparse");
+    ASSERT_TRUE(model.ok()) << model.message();
+    ASSERT_EQ(model->images.size(), set->cameras.size());
+    ASSERT_EQ(model->cameras.size(), 1u);
+    EXPECT_EQ(model->cameras[0].model, "PINHOLE");
+    EXPECT_NEAR(model->cameras[0].fx() / set->cameras[0].fx, 1.0, kMaxFocalErrorRel) << "recovered focal " << model->cameras[0].fx() << " px, true " << set->cameras[0].fx;
+
+    Eigen::Matrix3Xd src(3, model->images.size()), dst(3, model->images.size());
+    std::vector<const TruthCamera*> truth;
+    for (size_t i = 0; i < model->images.size(); ++i) {
+        const rc::ModelImage& im = model->images[i];
+        const TruthCamera* t = nullptr;
+        for (const auto& c : set->cameras)
+            if (c.name == im.name) t = &c;
+        ASSERT_NE(t, nullptr) << im.name;
+        truth.push_back(t);
+        const glm::dvec3 a = im.centre(), b = t->centre();
+        src.col(Eigen::Index(i)) = Eigen::Vector3d(a.x, a.y, a.z);
+        dst.col(Eigen::Index(i)) = Eigen::Vector3d(b.x, b.y, b.z);
+    }
+    const Eigen::Matrix4d T = Eigen::umeyama(src, dst, true);
+    const Eigen::Matrix3d sA = T.block<3, 3>(0, 0);
+    const double scale = std::cbrt(sA.determinant());
+    glm::dmat3 A;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) A[c][r] = sA(r, c) / scale;
+    double maxRot = 0, sumRot = 0, maxCentre = 0, sumCentre = 0;
+    for (size_t i = 0; i < model->images.size(); ++i) {
+        const Eigen::Vector3d aligned = sA * src.col(Eigen::Index(i)) + T.block<3, 1>(0, 3);
+        const double dc = (aligned - dst.col(Eigen::Index(i))).norm();
+        // World-to-camera rotation in the true frame: x_cam = R_m A^T (X - b) / s + t_m.
+        const double dr = rotationAngleDeg(truth[i]->R, model->images[i].R * glm::transpose(A));
+        maxRot = std::max(maxRot, dr), sumRot += dr;
+        maxCentre = std::max(maxCentre, dc), sumCentre += dc;
+    }
+    const double n = double(model->images.size());
+    const double t3 = std::chrono::duration<double>(std::chrono::steady_clock::now() - t2).count();
+    std::printf("SfM: %zu/%zu registered, %zu points, mean reprojection error %.3f px, mean track length %.2f; focal %.2f px (true %.2f)\n"
+                "     rotation error mean %.4f max %.4f deg; centre error mean %.3f max %.3f mm (object %.1f mm: max %.3f %%)\n"
+                "     render %.1f s, vitrine reconstruct %.1f s, check %.1f s\n",
+                model->images.size(), set->cameras.size(), model->points.size(), model->meanReprojectionError(), model->meanTrackLength(),
+                model->cameras[0].fx(), set->cameras[0].fx, sumRot / n, maxRot, sumCentre / n, maxCentre, set->objectSizeMm,
+                100 * maxCentre / set->objectSizeMm, std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count(), t3);
+    std::printf("     report: %s\n", report.substr(report.find("\"seconds\""), report.find('}', report.find("\"seconds\"")) - report.find("\"seconds\"") + 1).c_str());
+    EXPECT_LT(maxRot, kMaxRotationErrorDeg);
+    EXPECT_LT(maxCentre, kMaxCentreErrorRel * set->objectSizeMm);
+    EXPECT_LT(model->meanReprojectionError(), 1.0);
+    EXPECT_GT(model->points.size(), 2000u);
+}
+
+} // namespace
+} // namespace vitrine::test
