@@ -68,7 +68,9 @@ struct PhotoSet {
 Result<PhotoSet> makePhotoSet(const std::filesystem::path& dir, const PhotoSetSpec& spec = {});
 
 // The true depth (camera-frame z, 0 where the ray hits nothing) and normal (camera frame, facing the
-// camera) of every pixel centre of `camera`, in COLMAP's dense-map layout.
+// camera) of every map pixel of `camera`, in COLMAP's dense-map layout and sampling: map pixel (col, row)
+// holds the surface along the ray through image coordinate (col, row), not (col + 0.5, row + 0.5)
+// (workspace.h, DenseMap).
 struct TrueMaps {
     pipeline::reconstruct::DenseMap depth, normal;
     double coverage = 0; // fraction of pixels with a surface

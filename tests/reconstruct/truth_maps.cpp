@@ -64,7 +64,7 @@ private:
     RTCScene m_scene = nullptr;
 };
 
-// The world-space unit ray through pixel coordinate (u, v) (pixel centres at +0.5).
+// The world-space unit ray through image coordinate (u, v) of COLMAP's camera model.
 glm::dvec3 pixelRay(const TruthCamera& c, double u, double v) {
     return glm::normalize(glm::transpose(c.R) * glm::dvec3((u - c.cx) / c.fx, (v - c.cy) / c.fy, 1.0));
 }
@@ -85,7 +85,7 @@ TrueMaps trueMaps(const PhotoSet& set, const TruthCamera& c) {
     std::vector<int> hitRows(size_t(c.height), 0);
     tbb::parallel_for(0, c.height, [&](int y) {
         for (int x = 0; x < c.width; ++x) {
-            const glm::dvec3 d = pixelRay(c, x + 0.5, y + 0.5);
+            const glm::dvec3 d = pixelRay(c, x, y); // COLMAP's dense-map sampling, see workspace.h
             glm::dvec3 n;
             const double t = set.rays->cast(C, d, &n);
             if (t <= 0) continue;

@@ -95,6 +95,12 @@ glm::dvec4 quaternionFromRotation(const glm::dmat3& R); // qw >= 0
 
 // A dense map: a depth map (channels 1, camera-frame z, <= 0 invalid) or a normal map (channels 3, unit,
 // camera frame, facing the camera). Channel-planar storage, as in the file.
+// Sampling: COLMAP's dense stage back-projects map pixel (col, row) through inv(K) (col, row, 1)
+// (src/mvs/fusion.cc, and patch_match_cuda.cu's ComputePointAtDepth), i.e. at the integer image
+// coordinate, half a pixel off the sparse model's convention where a pixel's centre is (col + 0.5,
+// row + 0.5). A map meant for stereo_fusion must be sampled the same way; measured: maps sampled at the
+// pixel centres fuse 0.22 mm off the true surface on the 480x360 test set instead of 0.0x mm
+// (tests/reconstruct/fusion_truth_test.cpp).
 struct DenseMap {
     int width = 0, height = 0, channels = 0;
     std::vector<float> data; // c*W*H + row*W + col
