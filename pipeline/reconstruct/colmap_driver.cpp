@@ -1,19 +1,20 @@
-// COLMAP as a subprocess (pipeline/include/vitrine/pipeline/reconstruct/colmap_driver.h). posix_spawn
-// rather than fork/exec: glibc reports a failed exec (a missing program) as the spawn's return value,
-// so "not installed" is told apart from "ran and failed" without a pipe back from the child.
+// COLMAP as a subprocess (pipeline/include/vitrine/pipeline/reconstruct/colmap_driver.h): fork and execve
+// (no shell). A failed exec is reported back through a close-on-exec pipe (Stevens & Rago, "Advanced
+// Programming in the UNIX Environment", §8), so "not installed" is told apart from "ran and failed".
 #include "vitrine/pipeline/reconstruct/colmap_driver.h"
 
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <map>
 #include <thread>
 
 #include <fcntl.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -70,6 +71,21 @@ bool waitUntil(pid_t pid, Clock::time_point deadline, int* status) {
     }
 }
 
+// The first executable `name` in a folder of $PATH; "" when there is none.
+std::string findOnPath(const std::string& name) {
+    const char* path = std::getenv("PATH");
+    std::string dirs = path ? path : "/usr/local/bin:/usr/bin:/bin";
+    size_t start = 0;
+    while (start <= dirs.size()) {
+        const size_t end = std::min(dirs.find(':', start), dirs.size());
+        const std::string dir = end > start ? dirs.substr(start, end - start) : ".";
+        const std::string candidate = dir + "/" + name;
+        if (::access(candidate.c_str(), X_OK) == 0) return candidate;
+        start = end + 1;
+    }
+    return "";
+}
+
 bool isErrorLine(const std::string& line) {
     // glog's error and fatal lines start with E or F and the date (E1222 ...); COLMAP's option parser and
     // its own checks print "ERROR: ..." and "Check failed: ...".
@@ -114,38 +130,64 @@ Result<ProcessRun> runProcess(const std::vector<std::string>& argv, const std::v
                               const std::filesystem::path& logFile, double timeoutSeconds) {
     if (argv.empty() || argv[0].empty()) return makeError("runProcess: no program given");
     if (!(timeoutSeconds > 0)) return makeError("runProcess: the time limit must be positive");
+    const bool search = argv[0].find('/') == std::string::npos;
+    const std::string program = search ? findOnPath(argv[0]) : argv[0];
+    if (program.empty() || ::access(program.c_str(), F_OK) != 0) return makeError(argv[0] + ": no such program" + (search ? " on PATH" : ""));
     const int logFd = ::open(logFile.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
     if (logFd < 0) return makeError(logFile.string() + ": cannot open the log: " + std::strerror(errno));
-
-    posix_spawn_file_actions_t actions;
-    posix_spawnattr_t attr;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawnattr_init(&attr);
-    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_adddup2(&actions, logFd, 1);
-    posix_spawn_file_actions_adddup2(&actions, logFd, 2);
-    // Its own process group, so that a time-out kills COLMAP and anything it started; default signal
-    // dispositions and an empty mask, whatever this process has blocked or ignored.
-    sigset_t none, all;
-    sigemptyset(&none);
-    sigfillset(&all);
-    posix_spawnattr_setpgroup(&attr, 0);
-    posix_spawnattr_setsigmask(&attr, &none);
-    posix_spawnattr_setsigdefault(&attr, &all);
-    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
-
+    const int nullFd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
+    int errPipe[2];
+    if (nullFd < 0 || ::pipe2(errPipe, O_CLOEXEC) != 0) {
+        ::close(logFd);
+        if (nullFd >= 0) ::close(nullFd);
+        return makeError("runProcess: cannot set up the child's files: " + std::string(std::strerror(errno)));
+    }
     std::vector<std::string> args = argv, env = environmentWith(extraEnv);
     std::vector<char*> cargs = cArray(args), cenv = cArray(env);
-    pid_t pid = -1;
+    const pid_t parent = ::getpid();
     const auto t0 = Clock::now();
-    const bool search = argv[0].find('/') == std::string::npos;
-    const int rc = search ? posix_spawnp(&pid, argv[0].c_str(), &actions, &attr, cargs.data(), cenv.data())
-                          : posix_spawn(&pid, argv[0].c_str(), &actions, &attr, cargs.data(), cenv.data());
-    posix_spawn_file_actions_destroy(&actions);
-    posix_spawnattr_destroy(&attr);
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+        // The child: only async-signal-safe calls until exec. Its own process group (a time-out kills
+        // COLMAP and anything it started); killed when this process dies, even by SIGKILL, so that an
+        // interrupted `vitrine reconstruct` leaves no COLMAP running (prctl(2), PR_SET_PDEATHSIG);
+        // default signal dispositions and an empty mask, whatever the parent had.
+        ::setpgid(0, 0);
+        ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+        if (::getppid() != parent) ::_exit(127);
+        sigset_t none;
+        sigemptyset(&none);
+        ::sigprocmask(SIG_SETMASK, &none, nullptr);
+        for (int sig = 1; sig < NSIG; ++sig) ::signal(sig, SIG_DFL);
+        ::dup2(nullFd, 0);
+        ::dup2(logFd, 1);
+        ::dup2(logFd, 2);
+        ::execve(program.c_str(), cargs.data(), cenv.data());
+        const int e = errno;
+        [[maybe_unused]] const ssize_t w = ::write(errPipe[1], &e, sizeof e);
+        ::_exit(127);
+    }
+    const int forkErrno = errno;
+    ::close(errPipe[1]);
     ::close(logFd);
-    if (rc == ENOENT) return makeError(argv[0] + ": no such program" + (search ? " on PATH" : ""));
-    if (rc != 0) return makeError(argv[0] + ": cannot start it: " + std::strerror(rc));
+    ::close(nullFd);
+    if (pid < 0) {
+        ::close(errPipe[0]);
+        return makeError(argv[0] + ": cannot start it: " + std::strerror(forkErrno));
+    }
+    ::setpgid(pid, pid); // also here, so that a kill of the group right away cannot miss it
+    int execErrno = 0;
+    ssize_t n;
+    while ((n = ::read(errPipe[0], &execErrno, sizeof execErrno)) < 0 && errno == EINTR) {
+    }
+    ::close(errPipe[0]);
+    if (n == ssize_t(sizeof execErrno)) { // exec failed: the pipe carried its errno
+        int status;
+        while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+        }
+        if (execErrno == ENOENT) return makeError(argv[0] + ": no such program" + (search ? " on PATH" : ""));
+        return makeError(argv[0] + ": cannot start it: " + std::strerror(execErrno));
+    }
 
     const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(timeoutSeconds));
     int status = 0;

@@ -12,6 +12,9 @@
 #include <cstdlib>
 #include <thread>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 namespace vitrine::test {
 namespace {
 
@@ -69,6 +72,32 @@ TEST(ColmapDriver, TimeOutKillsTheProcessGroup) {
     EXPECT_TRUE(state == 'Z' || state == 'X') << "the fake's child (pid " << child << ") survived the time-out in state " << state;
     std::this_thread::sleep_for(std::chrono::seconds(3));
     EXPECT_FALSE(fs::exists(dir / "late")) << "a grandchild kept running after the time-out";
+}
+
+TEST(ColmapDriver, ChildDiesWithItsParent) {
+    // A helper process runs the fake and is killed with SIGKILL (no chance to clean up): the fake must
+    // not keep running.
+    const auto dir = scratchDir("driver_orphan");
+    const auto prog = fakeProgram(dir, "colmap", "echo $$ > " + (dir / "fake.pid").string() + "\nsleep 30");
+    const pid_t helper = ::fork();
+    ASSERT_GE(helper, 0);
+    if (helper == 0) {
+        rc::ColmapSettings s;
+        s.binary = prog.string();
+        (void)rc::runColmap(s, "mapper", {}, dir / "log.txt", 60);
+        ::_exit(0);
+    }
+    for (int i = 0; i < 100 && readText(dir / "fake.pid").empty(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    const std::string pidText = readText(dir / "fake.pid");
+    ASSERT_FALSE(pidText.empty()) << "the fake did not start";
+    ::kill(helper, SIGKILL);
+    int status;
+    ::waitpid(helper, &status, 0);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    const std::string stat = readText("/proc/" + std::to_string(std::stol(pidText)) + "/stat");
+    const size_t paren = stat.rfind(')');
+    const char state = paren != std::string::npos && paren + 2 < stat.size() ? stat[paren + 2] : 'X';
+    EXPECT_TRUE(state == 'Z' || state == 'X') << "the fake outlived the process that ran it (state " << state << ")";
 }
 
 TEST(ColmapDriver, FailureReportsColmapsOwnErrorLineNotTheLog) {

@@ -1,7 +1,8 @@
 #pragma once
 // Runs COLMAP (https://colmap.github.io, the Debian `colmap` package) as a subprocess: no shell, its own
-// process group, a time limit per run (the whole group is killed when it runs over), stdin from
-// /dev/null, stdout and stderr appended to one log file. A run that fails becomes one clear message
+// process group, a time limit per run (the whole group is killed when it runs over), killed as well when
+// the calling process dies (an interrupted run leaves no COLMAP behind), stdin from /dev/null, stdout and
+// stderr appended to one log file. A run that fails becomes one clear message
 // ("colmap mapper timed out after 300 s (log: ...)"), never a raw log dump and never a hang.
 // docs/reconstruct.md describes the options the reconstruction passes.
 #include "vitrine/result.h"
@@ -30,7 +31,8 @@ struct ProcessRun {
 // ("NAME=value") added to this process's environment, output appended to `logFile`. Errors: the program
 // is missing or cannot be started, it ran past `timeoutSeconds` (its process group is sent SIGTERM, then
 // SIGKILL after 2 s), or it was killed by a signal. A non-zero exit status is not an error here: the
-// caller turns it into a message (runColmap does).
+// caller turns it into a message (runColmap does). Call it from a thread that lives until it returns
+// (the child's parent-death signal follows the thread that started it).
 Result<ProcessRun> runProcess(const std::vector<std::string>& argv, const std::vector<std::string>& extraEnv,
                               const std::filesystem::path& logFile, double timeoutSeconds);
 
