@@ -32,6 +32,7 @@ struct PhotoInfo {
 
 Result<PhotoInfo> probePhoto(const fs::path& path) {
     std::error_code ec;
+    if (fs::is_directory(path, ec)) return makeError(path.string() + ": is a folder; give the photos themselves (e.g. " + (path / "*.jpg").string() + ")");
     if (!fs::is_regular_file(path, ec)) return makeError(path.string() + ": no such photo");
     auto in = OIIO::ImageInput::open(path.string());
     if (!in) return makeError(path.string() + ": cannot read it as an image (" + OIIO::geterror() + ")");

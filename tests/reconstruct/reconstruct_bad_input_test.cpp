@@ -61,6 +61,10 @@ TEST(ReconstructBadInput, UnreadableAndMissingPhotosAreNamed) {
     ASSERT_FALSE(m.ok());
     EXPECT_NE(m.message().find((dir / "absent.jpg").string() + ": no such photo"), std::string::npos) << m.message();
     EXPECT_FALSE(fs::exists(dir / "ws")) << "nothing is written before the photos are checked";
+    photos[2] = dir;
+    auto f = rc::reconstructSparse(photos, dir / "ws", fastSettings());
+    ASSERT_FALSE(f.ok());
+    EXPECT_NE(f.message().find(dir.string() + ": is a folder; give the photos themselves"), std::string::npos) << f.message();
 }
 
 TEST(ReconstructBadInput, PhotosOfDifferentSizes) {
