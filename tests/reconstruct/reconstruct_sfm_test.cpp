@@ -2,11 +2,12 @@
 // (photo_set.h: 20 photos, 640x480, two rings) must register every photo and recover the true cameras up
 // to a similarity. The recovered camera centres are aligned to the true ones (Umeyama 1991, "Least-squares
 // estimation of transformation parameters between two point patterns"); then each camera's rotation error
-// (degrees) and centre error (mm, and relative to the object's size) are measured.
+// (degrees) and centre error (mm, and relative to the object's size) are measured. The same photos then
+// go through the sequential matcher.
 #include "photo_set.h"
 #include "testsupport.h"
 
-#include "vitrine/pipeline/reconstruct/workspace.h"
+#include "vitrine/pipeline/reconstruct/reconstruct.h"
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -107,6 +108,30 @@ TEST(ReconstructSfm, TurntableSetRegistersAndRecoversTheTrueCameras) {
     EXPECT_LT(maxCentre, kMaxCentreErrorRel * set->objectSizeMm);
     EXPECT_LT(model->meanReprojectionError(), 1.0);
     EXPECT_GT(model->points.size(), 2000u);
+
+    // The same photos with the sequential matcher (each photo with the next 10 in name order: the first
+    // ring, then the second) and fewer features, through the library: every photo must still register.
+    rc::ReconstructSettings seq;
+    seq.colmap.threads = 2;
+    seq.maxFeatures = 1000;
+    seq.maxImageSize = 640;
+    seq.matcher = rc::Matcher::Sequential;
+    auto r = rc::reconstructSparse(set->photos, dir / "sequential", seq);
+    ASSERT_TRUE(r.ok()) << r.message();
+    EXPECT_EQ(r->photosRegistered, set->photos.size());
+    EXPECT_TRUE(r->unregistered.empty());
+    EXPECT_EQ(r->model.images.size(), set->photos.size());
+    bool sawSequential = false;
+    std::string stages;
+    for (const auto& st : r->stages) {
+        sawSequential |= st.stage == "sequential_matcher";
+        char b[64];
+        std::snprintf(b, sizeof b, " %s %.1f s", st.stage.c_str(), st.seconds);
+        stages += b;
+    }
+    EXPECT_TRUE(sawSequential);
+    std::printf("     sequential, 1000 features: %zu/%zu registered, %zu points, mean reprojection error %.3f px;%s\n", r->photosRegistered,
+                r->photosGiven, r->model.points.size(), r->model.meanReprojectionError(), stages.c_str());
 }
 
 } // namespace
