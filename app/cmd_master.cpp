@@ -51,8 +51,7 @@ int run(std::span<const std::string> args) {
         std::fprintf(stderr, "vitrine master: %s\n", result.message().c_str());
         return kExitUsage;
     }
-    for (const auto& warning : result->warnings) std::fprintf(stderr, "vitrine master: %s
-", warning.c_str());
+    for (const auto& warning : result->warnings) std::fprintf(stderr, "vitrine master: %s\n", warning.c_str());
     auto w = pipeline::master::writeMasterPackage(folder->dir(), *result, s);
     if (w) w = folder->publish();
     if (!w) {

@@ -124,8 +124,7 @@ int run(std::span<const std::string> args) {
     step(1, steps, "master model");
     auto master = pipeline::master::buildMaster(scan, *masterSettings, progress);
     if (!master) return usage(master.message());
-    for (const auto& w : master->warnings) std::fprintf(stderr, "vitrine process: %s
-", w.c_str());
+    for (const auto& w : master->warnings) std::fprintf(stderr, "vitrine process: %s\n", w.c_str());
     if (auto w = pipeline::master::writeMasterPackage(stage, *master, *masterSettings); !w) return usage(w.message());
     checksPassed &= !master->remeshed || master->remesh.boundMet;
     std::optional<double> masterDeviationRange;

@@ -1,14 +1,16 @@
-// `vitrine reconstruct PHOTOS... --out DIR`: photographs -> COLMAP structure from motion -> a dense
-// workspace (pipeline/reconstruct/reconstruct.h, docs/reconstruct.md). Built in a hidden staging folder
-// beside DIR and renamed into place when complete, so a failed or killed run leaves nothing under DIR.
+// `vitrine reconstruct PHOTOS... --out DIR`: photographs -> COLMAP structure from motion -> our PatchMatch
+// depth maps -> COLMAP fusion and Poisson meshing -> DIR/scan.ply (pipeline/reconstruct/, docs/reconstruct.md).
+// Built in a hidden staging folder beside DIR and swapped into place when complete (package/output_folder.h).
 #include "args.h"
 #include "command.h"
 
 #include "vitrine/atomic_file.h"
+#include "vitrine/mesh_readers.h"
+#include "vitrine/pipeline/package/output_folder.h"
+#include "vitrine/pipeline/reconstruct/dense.h"
 #include "vitrine/pipeline/reconstruct/reconstruct.h"
 
 #include <cstdio>
-#include <unistd.h>
 
 namespace vitrine::app {
 namespace {
@@ -18,20 +20,25 @@ namespace rc = pipeline::reconstruct;
 
 constexpr std::string_view kUsage = R"(usage: vitrine reconstruct PHOTOS... --out DIR [options]
 
-Turns photographs of one object (one camera, one size; 20 or more, all around it) into a sparse model
-and a dense workspace with COLMAP (Debian package colmap): SIFT features on the CPU, matching, incremental
-mapping, undistortion. Writes
-  DIR/sparse/        the model in COLMAP's text format (cameras.txt, images.txt, points3D.txt)
+Turns photographs of one object (one camera, one size; 20 or more, all around it) into a surface:
+COLMAP (Debian package colmap) for the cameras (SIFT features on the CPU, matching, incremental mapping,
+undistortion), Vitrine's own multi-view PatchMatch stereo for a depth and normal map per photo, then
+COLMAP's depth-map fusion and screened Poisson meshing. Writes
+  DIR/scan.ply       the surface (in the model's unit: no marker scale yet, see below), vertex colours
+  DIR/fused.ply      the fused dense points with normals
+  DIR/sparse/        the cameras and sparse points in COLMAP's text format
   DIR/images/        the undistorted photos (pinhole), at most --max-image-size px per side
-  DIR/stereo/        the dense workspace's map folders, fusion.cfg and patch-match.cfg
+  DIR/stereo/        depth_maps/*.geometric.bin, normal_maps/*.geometric.bin, fusion.cfg
   DIR/colmap/        COLMAP's database, its models and colmap.log
   DIR/report.json    photos registered/given, mean reprojection error (px), sparse points, mean track
-                     length, seconds per stage
-The depth maps (multi-view stereo) are not part of this build yet: reconstruct stops after the sparse
-model and the undistortion, and says so.
+                     length, depth-map coverage per photo, fused points, mesh faces, seconds per stage
 
-  --out DIR                      the output folder; must not exist or be empty
-  --max-image-size N             side of the undistorted images, px (default 2000)
+  --out DIR                      a new or empty folder, or an earlier output of reconstruct (replaced only
+                                 when the new one is complete); never a folder holding the photos
+  --max-image-size N             side of the undistorted images and depth maps, px (default 1000: the depth
+                                 maps cost about 13 CPU-s per megapixel and source view, docs/mvs.md)
+  --sources N                    source views per depth map (default 6)
+  --sparse-only                  stop after the cameras and the undistortion (no depth maps, no scan)
   --max-features N               SIFT features per photo (default 4000; matching time grows with its square)
   --threads N                    COLMAP's worker threads (default -1: all cores)
   --matcher exhaustive|sequential  every pair of photos (default), or each with the next 10 in name
@@ -39,36 +46,17 @@ model and the undistortion, and says so.
   --min-registered F             fail when fewer than this fraction of the photos register (default 0.75)
   --colmap PATH                  the COLMAP executable (default: colmap on PATH)
 
-Exit codes: 0 written; 2 bad input or usage (too few photos, unreadable or mismatched photos, photos that
-do not register, COLMAP missing or failing), nothing written.
+Scale: this build has no marker detection yet, so the scan keeps the arbitrary unit of the structure from
+motion, and the exit code says so.
+
+Exit codes: 0 written (only with --sparse-only); 1 written, but the scan has no scale in mm (no markers);
+2 bad input or usage (too few photos, unreadable or mismatched photos, photos that do not register, COLMAP
+missing or failing, no depth found), nothing written.
 )";
 
-// Refuses an --out that exists and is not empty; the staging folder is a hidden sibling
-// ".NAME.partial-PID". (Kept private and minimal, to be replaced by the shared output-folder helper.)
-struct Staging {
-    fs::path dir;
-    bool keep = false;
-    ~Staging() {
-        std::error_code ec;
-        if (!keep && !dir.empty()) fs::remove_all(dir, ec);
-    }
-};
-
-Result<fs::path> stagingFor(const fs::path& out) {
-    std::error_code ec;
-    if (fs::exists(out, ec) && !(fs::is_directory(out, ec) && fs::is_empty(out, ec)))
-        return makeError(out.string() + ": exists and is not an empty folder; choose another --out or remove it");
-    fs::create_directories(out.parent_path(), ec);
-    if (ec) return makeError(out.parent_path().string() + ": cannot create the folder: " + ec.message());
-    std::string name(".");
-    name.append(out.filename().string()).append(".partial-").append(std::to_string(::getpid()));
-    const fs::path staging = out.parent_path() / name;
-    fs::remove_all(staging, ec);
-    return staging;
-}
-
 int run(std::span<const std::string> args) {
-    const std::vector<OptionSpec> spec{{"--out"}, {"--max-image-size"}, {"--max-features"}, {"--threads"}, {"--matcher"}, {"--min-registered"}, {"--colmap"}};
+    const std::vector<OptionSpec> spec{{"--out"},     {"--max-image-size"}, {"--max-features"}, {"--threads"},           {"--matcher"},
+                                       {"--sources"}, {"--min-registered"}, {"--colmap"},       {"--sparse-only", false}};
     auto fail = [](const std::string& m) {
         std::fprintf(stderr, "vitrine reconstruct: %s\n", m.c_str());
         return kExitUsage;
@@ -80,6 +68,9 @@ int run(std::span<const std::string> args) {
     auto outArg = a.get("--out");
     if (!outArg) return fail("--out DIR is required");
     rc::ReconstructSettings s;
+    s.maxImageSize = 1000;
+    rc::DenseSettings ds;
+    ds.mvs.maxSourceViews = ds.selection.maxSourceViews = 6;
     auto intOption = [&](const char* name, int lo, int hi, int* dst) -> Result<void> {
         if (auto v = a.get(name)) {
             auto n = parseInt(*v, name);
@@ -92,6 +83,9 @@ int run(std::span<const std::string> args) {
     if (auto r = intOption("--max-image-size", 256, 16384, &s.maxImageSize); !r) return fail(r.message());
     if (auto r = intOption("--max-features", 500, 100000, &s.maxFeatures); !r) return fail(r.message());
     if (auto r = intOption("--threads", -1, 1024, &s.colmap.threads); !r) return fail(r.message());
+    if (auto r = intOption("--sources", 1, 32, &ds.mvs.maxSourceViews); !r) return fail(r.message());
+    ds.selection.maxSourceViews = ds.mvs.maxSourceViews;
+    ds.mvs.threads = s.colmap.threads > 0 ? s.colmap.threads : 0;
     if (s.colmap.threads == 0) return fail("--threads must be -1 (all cores) or at least 1");
     if (auto v = a.get("--matcher")) {
         if (*v == "exhaustive") s.matcher = rc::Matcher::Exhaustive;
@@ -106,28 +100,49 @@ int run(std::span<const std::string> args) {
     }
     if (auto v = a.get("--colmap")) s.colmap.binary = *v;
 
-    const fs::path out = fs::absolute(*outArg).lexically_normal();
-    if (out.filename().empty()) return fail("--out: not a folder name: " + out.string());
-    auto stagingDir = stagingFor(out);
-    if (!stagingDir) return fail(stagingDir.message());
-    Staging staging{*stagingDir};
     std::vector<fs::path> photos(a.positional.begin(), a.positional.end());
-    auto r = rc::reconstructSparse(photos, staging.dir, s, pipeline::stderrProgress());
+    auto folder = pipeline::package::OutputFolder::open(*outArg, pipeline::package::OutputMode::Replace, photos, {}, "vitrine reconstruct");
+    if (!folder) return fail(folder.message());
+    const fs::path stage = folder->dir();
+    auto progress = pipeline::stderrProgress();
+    auto r = rc::reconstructSparse(photos, stage, s, progress);
     if (!r) return fail(r.message());
-    const std::string note = "depth maps not computed: the multi-view stereo stage is not part of this build yet; the workspace holds the sparse "
-                             "model and the undistorted images";
-    if (auto w = writeFileAtomically(staging.dir / "report.json", std::string_view(rc::reconstructReportJson(*r, s, note))); !w) return fail(w.message());
-    std::error_code ec;
-    if (fs::exists(out, ec)) fs::remove(out, ec); // an empty folder (checked above)
-    fs::rename(staging.dir, out, ec);
-    if (ec) return fail(out.string() + ": cannot move the result into place: " + ec.message());
-    staging.keep = true;
     double total = 0;
     for (const auto& st : r->stages) total += st.seconds;
     std::printf("%zu of %zu photos registered, %zu sparse points, mean reprojection error %.3f px, mean track length %.2f, %.1f s\n", r->photosRegistered,
                 r->photosGiven, r->model.points.size(), r->model.meanReprojectionError(), r->model.meanTrackLength(), total);
-    std::printf("%s: sparse model (text) and undistorted images; %s\n", out.string().c_str(), note.c_str());
-    return kExitOk;
+    const std::string noScale = "the scan keeps the structure from motion's arbitrary unit: no markers were detected (marker scale is not part of this build yet)";
+    if (a.has("--sparse-only")) {
+        const std::string note = "--sparse-only: no depth maps; the workspace holds the sparse model and the undistorted images";
+        if (auto w = writeFileAtomically(stage / "report.json", std::string_view(rc::reconstructReportJson(*r, s, note))); !w) return fail(w.message());
+        if (auto p = folder->publish(); !p) return fail(p.message());
+        std::printf("%s: sparse model (text) and undistorted images\n", folder->out().string().c_str());
+        return kExitOk;
+    }
+    auto dense = rc::estimateDense(stage, ds, progress);
+    if (!dense) return fail(dense.message());
+    rc::FuseSettings fs_;
+    fs_.colmap = s.colmap;
+    fs_.poissonDepth = 10;
+    auto fused = rc::fuseAndMesh(stage, fs_, progress);
+    if (!fused) return fail(fused.message());
+    std::error_code ec;
+    fs::rename(fused->meshPly, stage / "scan.ply", ec);
+    if (ec) return fail((stage / "scan.ply").string() + ": cannot move the mesh into place: " + ec.message());
+    auto scan = readPly(stage / "scan.ply");
+    if (!scan) return fail(scan.message());
+    size_t faces = 0;
+    for (const auto& m : scan->meshes)
+        for (const auto& p : m.primitives) faces += p.indices.size() / 3;
+    if (auto w = writeFileAtomically(stage / "report.json", std::string_view(rc::reconstructReportJson(*r, s, noScale, &*dense, &*fused, faces))); !w)
+        return fail(w.message());
+    if (auto p = folder->publish(); !p) return fail(p.message());
+    double coverage = 0;
+    for (const auto& v : dense->views) coverage += v.coverage / double(dense->views.size());
+    std::printf("depth maps: %zu photos, mean coverage %.0f %%, %.1f s; fused %zu points; scan %zu faces\n", dense->views.size(), 100 * coverage,
+                dense->seconds, fused->fusedPoints, faces);
+    std::printf("%s/scan.ply: %s\n", folder->out().string().c_str(), noScale.c_str());
+    return kExitCheckFailed;
 }
 
 const Registrar kRegistrar{{"reconstruct", "photographs -> COLMAP structure from motion -> sparse model and dense workspace", kUsage, run}};

@@ -34,13 +34,31 @@ Result<FuseResult> fuseAndMesh(const fs::path& ws, const FuseSettings& s, const 
     }
     FuseResult out;
     out.fusedPly = ws / "fused.ply";
+    fs::path fusionWs = ws;
+    if (s.mapsAtPixelCentres) {
+        auto model = readTextModel(ws / "sparse");
+        if (!model) return model.error();
+        for (CameraModel& c : model->cameras) {
+            const size_t first = c.model == "SIMPLE_PINHOLE" ? 1 : c.model == "PINHOLE" ? 2 : 0;
+            if (!first) return makeError((ws / "sparse").string() + ": camera " + std::to_string(c.id) + " is " + c.model + ", not a pinhole camera");
+            c.params[first] -= 0.5, c.params[first + 1] -= 0.5;
+        }
+        fusionWs = ws / "colmap" / "fusion";
+        fs::remove_all(fusionWs, ec);
+        fs::create_directories(fusionWs, ec);
+        if (auto w = writeTextModel(fusionWs / "sparse", *model); !w) return w.error();
+        for (const char* d : {"images", "stereo"}) {
+            fs::create_directory_symlink(fs::path("..") / ".." / d, fusionWs / d, ec);
+            if (ec) return makeError((fusionWs / d).string() + ": cannot link the workspace's folder: " + ec.message());
+        }
+    }
     fs::remove(out.fusedPly, ec);
     const fs::path log = ws / "colmap" / "colmap.log";
     fs::create_directories(log.parent_path(), ec);
     const std::string threads = std::to_string(s.colmap.threads);
     if (progress) progress("stereo_fusion", 0.0);
     auto fused = runColmap(s.colmap, "stereo_fusion",
-                           {"--workspace_path", ws.string(), "--workspace_format", "COLMAP", "--input_type", s.inputType, "--output_type", "PLY",
+                           {"--workspace_path", fusionWs.string(), "--workspace_format", "COLMAP", "--input_type", s.inputType, "--output_type", "PLY",
                             "--output_path", out.fusedPly.string(), "--StereoFusion.num_threads", threads, "--StereoFusion.min_num_pixels",
                             std::to_string(s.minNumPixels), "--StereoFusion.max_reproj_error", g(s.maxReprojError), "--StereoFusion.max_depth_error",
                             g(s.maxDepthError), "--StereoFusion.max_normal_error", g(s.maxNormalError), "--log_to_stderr", "1"},

@@ -1,5 +1,6 @@
 // Structure from motion with COLMAP (Schönberger & Frahm 2016, "Structure-from-Motion Revisited"), driven
 // as subprocesses (colmap_driver.h). docs/reconstruct.md explains each option and gives the timings.
+#include "vitrine/pipeline/package/output_folder.h"
 #include "vitrine/pipeline/reconstruct/reconstruct.h"
 
 #include <OpenImageIO/imageio.h>
@@ -107,7 +108,10 @@ Result<ReconstructResult> reconstructSparse(const std::vector<fs::path>& photoPa
     if (auto r = checkOneCamera(photos); !r) return r.error();
 
     std::error_code ec;
-    if (fs::exists(workdir, ec) && !fs::is_empty(workdir, ec)) return makeError(workdir.string() + ": the workspace folder must be empty");
+    // Empty, or holding only the manifest of the output folder it is being built in (output_folder.h).
+    if (fs::exists(workdir, ec))
+        for (const auto& e : fs::directory_iterator(workdir, ec))
+            if (e.path().filename() != package::kManifestName) return makeError(workdir.string() + ": the workspace folder must be empty");
     const fs::path work = workdir / "colmap", links = work / "photos", db = work / "database.db", models = work / "models", log = work / "colmap.log";
     fs::create_directories(links, ec);
     fs::create_directories(models, ec);

@@ -1,4 +1,5 @@
 // report.json of `vitrine reconstruct` (docs/reconstruct.md, "report.json").
+#include "vitrine/pipeline/reconstruct/dense.h"
 #include "vitrine/pipeline/reconstruct/reconstruct.h"
 
 #include <sstream>
@@ -27,7 +28,8 @@ std::string num(double v) {
 
 } // namespace
 
-std::string reconstructReportJson(const ReconstructResult& r, const ReconstructSettings& s, const std::string& note) {
+std::string reconstructReportJson(const ReconstructResult& r, const ReconstructSettings& s, const std::string& note, const DenseResult* dense,
+                                  const FuseResult* fuse, size_t meshFaces) {
     std::ostringstream o;
     o << "{\n  \"reconstruct\": {\n";
     o << "    \"photos_given\": " << r.photosGiven << ",\n";
@@ -54,6 +56,19 @@ std::string reconstructReportJson(const ReconstructResult& r, const ReconstructS
         total += r.stages[i].seconds;
     }
     o << (r.stages.empty() ? "" : ", ") << "\"total\": " << num(total) << "}";
+    if (dense) {
+        o << ",\n    \"dense\": {\"method\": \"vitrine PatchMatch multi-view stereo (docs/mvs.md)\", \"seconds\": " << num(dense->seconds)
+          << ", \"cpu_seconds_per_megapixel_per_source\": " << num(dense->cpuSecondsPerMegapixelPerSource) << ", \"photos\": [";
+        for (size_t i = 0; i < dense->views.size(); ++i)
+            o << (i ? ", " : "") << "{\"image\": " << quoted(dense->views[i].image) << ", \"sources\": " << dense->views[i].sources
+              << ", \"coverage\": " << num(dense->views[i].coverage) << "}";
+        o << "]}";
+    }
+    if (fuse) {
+        o << ",\n    \"fusion\": {\"fused_points\": " << fuse->fusedPoints << ", \"mesh_faces\": " << meshFaces << ", \"seconds\": {";
+        for (size_t i = 0; i < fuse->stages.size(); ++i) o << (i ? ", " : "") << quoted(fuse->stages[i].stage) << ": " << num(fuse->stages[i].seconds);
+        o << "}}";
+    }
     if (!note.empty()) o << ",\n    \"note\": " << quoted(note);
     o << "\n  }\n}\n";
     return o.str();

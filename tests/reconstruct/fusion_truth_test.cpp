@@ -49,6 +49,7 @@ TEST(FusionTruth, TrueMapsFuseOntoTheTrueSurface) {
 
     rc::FuseSettings fs_;
     fs_.colmap.threads = 2;
+    fs_.mapsAtPixelCentres = false; // trueMaps samples at the integer coordinates, as COLMAP's own stereo does
     fs_.poissonDepth = 6; // 5.4 mm cells over the 345 mm disc: enough to measure; depth 7 took 41-253 s on the shared machine
     auto r = rc::fuseAndMesh(ws, fs_);
     ASSERT_TRUE(r.ok()) << r.message();

@@ -119,7 +119,8 @@ TEST(ReconstructBadInput, CliExitsWithTwoAndWritesNothing) {
     for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().filename().string().find(".out.partial"), std::string::npos) << "staging left behind";
     writeText(dir / "busy" / "x.txt", "x");
     EXPECT_EQ(runCommand(bin + " reconstruct " + (dir / "a.jpg").string() + " --out " + (dir / "busy").string(), &out), 2);
-    EXPECT_NE(out.find("exists and is not an empty folder"), std::string::npos) << out;
+    EXPECT_NE(out.find("did not make"), std::string::npos) << out;
+    EXPECT_EQ(readText(dir / "busy" / "x.txt"), "x");
     EXPECT_EQ(runCommand(bin + " reconstruct " + (dir / "a.jpg").string() + " --out " + (dir / "o2").string() + " --matcher fancy", &out), 2);
     EXPECT_NE(out.find("--matcher must be exhaustive or sequential"), std::string::npos) << out;
     EXPECT_EQ(runCommand(bin + " reconstruct --help", &out), 0);

@@ -7,6 +7,7 @@
 #include "photo_set.h"
 #include "testsupport.h"
 
+#include "vitrine/pipeline/master/aabb_tree.h"
 #include "vitrine/pipeline/reconstruct/reconstruct.h"
 
 #include <Eigen/Geometry>
@@ -46,17 +47,20 @@ TEST(ReconstructSfm, TurntableSetRegistersAndRecoversTheTrueCameras) {
 
     std::string cmd = vitrineBinary().string() + " reconstruct";
     for (const auto& p : set->photos) cmd += " " + p.string();
-    cmd += " --out " + (dir / "out").string() + " --threads 2 --max-features 1500 --max-image-size 640";
+    // The depth maps at half the photos' size, from 4 sources each, keep the dense stage to about a minute.
+    cmd += " --out " + (dir / "out").string() + " --threads 2 --max-features 1500 --max-image-size 320 --sources 4";
     std::string output;
     const int rc = runCommand(cmd, &output);
     const auto t2 = std::chrono::steady_clock::now();
-    ASSERT_EQ(rc, 0) << output;
+    ASSERT_EQ(rc, 1) << output; // written, but without a marker scale (exit 1, docs/reconstruct.md)
     EXPECT_NE(output.find("20 of 20 photos registered"), std::string::npos) << output;
-    EXPECT_NE(output.find("multi-view stereo stage is not part of this build yet"), std::string::npos) << output;
+    EXPECT_NE(output.find("arbitrary unit"), std::string::npos) << output;
     const std::string report = readText(dir / "out" / "report.json");
     EXPECT_NE(report.find("\"photos_registered\": 20,"), std::string::npos) << report;
     EXPECT_NE(report.find("\"photos_given\": 20,"), std::string::npos) << report;
-    for (const char* f : {"images/photo_000.jpg", "stereo/fusion.cfg", "stereo/patch-match.cfg", "stereo/depth_maps", "colmap/colmap.log"})
+    EXPECT_NE(report.find("\"fused_points\""), std::string::npos) << report;
+    for (const char* f : {"images/photo_000.jpg", "stereo/fusion.cfg", "stereo/patch-match.cfg", "stereo/depth_maps/photo_000.jpg.geometric.bin",
+                          "stereo/normal_maps/photo_000.jpg.geometric.bin", "colmap/colmap.log", "scan.ply", "fused.ply", ".vitrine-package"})
         EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
     EXPECT_FALSE(fs::exists(dir / "out" / "sparse" / "cameras.bin")) << "the workspace's model should be text only";
 
@@ -65,7 +69,10 @@ TEST(ReconstructSfm, TurntableSetRegistersAndRecoversTheTrueCameras) {
     ASSERT_EQ(model->images.size(), set->cameras.size());
     ASSERT_EQ(model->cameras.size(), 1u);
     EXPECT_EQ(model->cameras[0].model, "PINHOLE");
-    EXPECT_NEAR(model->cameras[0].fx() / set->cameras[0].fx, 1.0, kMaxFocalErrorRel) << "recovered focal " << model->cameras[0].fx() << " px, true " << set->cameras[0].fx;
+    // The workspace's camera is the undistorted one, at the dense size (320 of 640 px).
+    const double sizeRatio = double(set->cameras[0].width) / double(model->cameras[0].width);
+    EXPECT_NEAR(sizeRatio, 2.0, 0.02);
+    EXPECT_NEAR(model->cameras[0].fx() * sizeRatio / set->cameras[0].fx, 1.0, kMaxFocalErrorRel) << "recovered focal " << model->cameras[0].fx() << " px, true " << set->cameras[0].fx;
 
     Eigen::Matrix3Xd src(3, model->images.size()), dst(3, model->images.size());
     std::vector<const TruthCamera*> truth;
@@ -104,6 +111,22 @@ TEST(ReconstructSfm, TurntableSetRegistersAndRecoversTheTrueCameras) {
                 model->cameras[0].fx(), set->cameras[0].fx, sumRot / n, maxRot, sumCentre / n, maxCentre, set->objectSizeMm,
                 100 * maxCentre / set->objectSizeMm, std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count(), t3);
     std::printf("     report: %s\n", report.substr(report.find("\"seconds\""), report.find('}', report.find("\"seconds\"")) - report.find("\"seconds\"") + 1).c_str());
+    // The scan in the true frame (the similarity above): accuracy of its fused points in mm, DTU-style.
+    auto fusedPoints = rc::readFusedPly(dir / "out" / "fused.ply");
+    ASSERT_TRUE(fusedPoints.ok()) << fusedPoints.message();
+    const pipeline::master::AabbTree truthTree(set->surface);
+    std::vector<double> acc;
+    for (const auto& p : *fusedPoints) {
+        const Eigen::Vector3d x = sA * Eigen::Vector3d(p.position.x, p.position.y, p.position.z) + T.block<3, 1>(0, 3);
+        acc.push_back(std::sqrt(truthTree.closest(glm::dvec3(x.x(), x.y(), x.z())).distance2));
+    }
+    std::sort(acc.begin(), acc.end());
+    ASSERT_GT(acc.size(), 5000u);
+    const double accMedian = acc[acc.size() / 2], accP90 = acc[acc.size() * 9 / 10];
+    std::printf("     dense: %zu fused points, accuracy median %.3f mm, p90 %.3f mm (about %.2f mm per pixel at 320 px)\n", acc.size(), accMedian, accP90,
+                2.0 * 400.0 / set->cameras[0].fx);
+    EXPECT_LT(accMedian, 1.0);
+    EXPECT_LT(accP90, 3.0);
     EXPECT_LT(maxRot, kMaxRotationErrorDeg);
     EXPECT_LT(maxCentre, kMaxCentreErrorRel * set->objectSizeMm);
     EXPECT_LT(model->meanReprojectionError(), 1.0);

@@ -66,7 +66,12 @@ Result<ReconstructResult> reconstructSparse(const std::vector<std::filesystem::p
 // report.json's text for a sparse reconstruction (docs/reconstruct.md lists the fields): photos given and
 // registered (and which did not), mean reprojection error (px), sparse points, mean track length, the
 // camera, seconds per stage. `note` (may be empty) says what was not done.
-std::string reconstructReportJson(const ReconstructResult& result, const ReconstructSettings& settings, const std::string& note);
+// With `dense` and `fuse` (either may be null) it also holds the dense stage: per photo its source views and
+// depth-map coverage, the fused points, the mesh's faces and their seconds.
+struct DenseResult;
+struct FuseResult;
+std::string reconstructReportJson(const ReconstructResult& result, const ReconstructSettings& settings, const std::string& note,
+                                  const DenseResult* dense = nullptr, const FuseResult* fuse = nullptr, size_t meshFaces = 0);
 
 struct FuseSettings {
     ColmapSettings colmap;
@@ -80,6 +85,12 @@ struct FuseSettings {
     int poissonDepth = 11;
     double poissonTrim = 7.0;
     bool mesh = true;
+    // The maps' pixel (col, row) holds the surface seen through the pixel's centre, (col + 0.5, row + 0.5)
+    // in COLMAP's image coordinates, as our MVS computes them. COLMAP's fusion back-projects pixel
+    // (col, row) through the integer coordinate (its fusion.cc), so it is run on a copy of the workspace
+    // whose cameras' principal points are moved by half a pixel (colmap/fusion/): the same rays, exactly.
+    // False for maps sampled at the integer coordinates, as COLMAP's own patch_match_stereo writes them.
+    bool mapsAtPixelCentres = true;
     double fusionTimeout = 1800, meshTimeout = 1800;
 };
 
