@@ -19,6 +19,7 @@ endif()
 option(VITRINE_BUILD_TESTS "Build the test suite" ON)
 option(VITRINE_BUILD_BENCH "Build the benchmarks" ON)
 option(VITRINE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(VITRINE_FUZZ "Build only the importer and the libFuzzer harnesses in fuzz/ (clang; the fuzz preset)" OFF)
 
 # ccache, when installed, makes a rebuild in a fresh clone or another worktree mostly cache hits.
 find_program(VITRINE_CCACHE ccache)
@@ -36,6 +37,15 @@ if(VITRINE_SANITIZE)
 endif()
 
 find_package(Threads REQUIRED)
+if(VITRINE_FUZZ)
+  # The readers and their harnesses only: no Vulkan, renderer, app, tests or benches (docs/testing.md).
+  find_package(glm REQUIRED)
+  find_package(TinyGLTF REQUIRED)
+  find_package(OpenImageIO REQUIRED)
+  add_subdirectory(importer)
+  add_subdirectory(fuzz)
+  return()
+endif()
 find_package(Vulkan REQUIRED COMPONENTS glslc)
 find_package(glfw3 REQUIRED)
 find_package(glm REQUIRED)

@@ -249,7 +249,8 @@ Result<asset::Scene> readObj(const std::filesystem::path& path, const MeshReadOp
         } else if (k == "mtllib") {
             const std::string file(c.rest());
             auto r = readMtl(path.parent_path() / file, scene, mtl, options);
-            if (!r) return r.error();
+            // The MTL's own message names the MTL; say which OBJ line asked for it (found by fuzz_obj).
+            if (!r) return fail(lineNo, "mtllib: " + r.message());
         }
         // o, g, s, l, p and other statements do not change the geometry we keep.
     }
