@@ -75,11 +75,33 @@ bool fsWriteWholeFile(std::string* err, const std::string&, const std::vector<un
 
 // Images are kept encoded by tinygltf and decoded by OpenImageIO afterwards.
 struct ImageCapture {
+    const tinygltf::Model* model = nullptr; // the model being parsed: its buffers and views are already read
     std::map<int, std::vector<std::uint8_t>> encoded;
+    std::string firstError;
 };
-bool captureImage(tinygltf::Image*, const int index, std::string*, std::string*, int, int, const unsigned char* bytes,
+bool captureImage(tinygltf::Image* image, const int index, std::string* err, std::string*, int, int, const unsigned char* bytes,
                   int size, void* user) {
-    static_cast<ImageCapture*>(user)->encoded[index].assign(bytes, bytes + size);
+    auto* capture = static_cast<ImageCapture*>(user);
+    if (image->bufferView < 0) { // a data: or file URI, decoded into a vector of exactly `size` bytes
+        capture->encoded[index].assign(bytes, bytes + size);
+        return true;
+    }
+    // tinygltf 2.7 passes &buffer.data[byteOffset] and byteLength of an image's bufferView without
+    // checking them against the buffer (found by fuzz_gltf: a heap over-read), so take the bytes from the
+    // buffer here, after checking the view lies inside it (glTF 2.0 §5.11 bufferView.byteLength).
+    const auto& view = capture->model->bufferViews.at(size_t(image->bufferView)); // index checked by tinygltf
+    const auto& buffer = capture->model->buffers.at(size_t(view.buffer));
+    if (view.byteOffset > buffer.data.size() || view.byteLength > buffer.data.size() - view.byteOffset) {
+        const std::string m = "image " + std::to_string(index) + ": bufferView " + std::to_string(image->bufferView) +
+                              " (bytes " + std::to_string(view.byteOffset) + "+" + std::to_string(view.byteLength) +
+                              ") lies outside buffer " + std::to_string(view.buffer) + " (" + std::to_string(buffer.data.size()) +
+                              " bytes)";
+        if (capture->firstError.empty()) capture->firstError = m;
+        if (err) *err += m + "\n";
+        return false;
+    }
+    const auto* begin = buffer.data.data() + view.byteOffset;
+    capture->encoded[index].assign(begin, begin + view.byteLength);
     return true;
 }
 
@@ -605,6 +627,7 @@ Result<asset::Scene> readGltf(const fs::path& path, const GltfReadOptions& optio
     loader.SetPreserveImageChannels(true);
 
     tinygltf::Model model;
+    images.model = &model;
     std::string err, warn;
     auto bytes = readFile(path, options.maxFileBytes);
     if (!bytes) return bytes.error();
@@ -614,6 +637,7 @@ Result<asset::Scene> readGltf(const fs::path& path, const GltfReadOptions& optio
     const bool ok = isGlb ? loader.LoadBinaryFromMemory(&model, &err, &warn, data, unsigned(bytes->size()), baseDir)
                           : loader.LoadASCIIFromString(&model, &err, &warn, bytes->data(), unsigned(bytes->size()), baseDir);
     if (!fsctx.firstError.empty()) return makeError(file + ": " + fsctx.firstError);
+    if (!images.firstError.empty()) return makeError(file + ": " + images.firstError);
     if (!ok) {
         while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
         return makeError(file + ": not a valid glTF file: " + (err.empty() ? "parse error" : err));

@@ -1,5 +1,6 @@
 // Regressions from fuzzing the readers (fuzz/, docs/testing.md "Fuzzing"): each test rebuilds the
 // (minimised) input a libFuzzer target found and asserts the clean error the reader now gives.
+#include "vitrine/gltf_reader.h"
 #include "vitrine/image.h"
 #include "vitrine/mesh_readers.h"
 
@@ -41,4 +42,28 @@ TEST(FuzzRegression, TruncatedPngIsACleanError) {
     auto image = readImageFromMemory(cut, "half.png");
     ASSERT_FALSE(image.ok()) << "half a PNG decoded as a " << image->width << "x" << image->height << " image";
     EXPECT_EQ(image.message().rfind("half.png: ", 0), 0u) << image.message();
+}
+
+// fuzz_gltf: an image whose bufferView runs past the end of its buffer. tinygltf 2.7 hands the image
+// callback &buffer[byteOffset] and byteLength unchecked, and the reader copied byteLength bytes: a heap
+// over-read (ASan: heap-buffer-overflow in captureImage). It is now an error naming the view and buffer.
+TEST(FuzzRegression, GltfImageBufferViewPastItsBufferIsAnError) {
+    const fs::path dir = test::scratchDir("fuzz_gltf_image_view");
+    const fs::path file = dir / "image_view.gltf";
+    test::writeText(file, R"({"asset": {"version": "2.0"},
+        "buffers": [{"byteLength": 8, "uri": "data:application/octet-stream;base64,AAAAAAAAAAA="}],
+        "bufferViews": [{"buffer": 0, "byteOffset": 4, "byteLength": 1121}],
+        "images": [{"bufferView": 0, "mimeType": "image/png"}]})");
+    auto scene = readGltf(file);
+    ASSERT_FALSE(scene.ok()) << "an image view 1117 bytes past its 8-byte buffer was accepted";
+    EXPECT_EQ(scene.message(), file.string() + ": image 0: bufferView 0 (bytes 4+1121) lies outside buffer 0 (8 bytes)");
+    // The same view inside the buffer reaches the image decoder, which refuses the zeros as no image.
+    test::writeText(file, R"({"asset": {"version": "2.0"},
+        "buffers": [{"byteLength": 8, "uri": "data:application/octet-stream;base64,AAAAAAAAAAA="}],
+        "bufferViews": [{"buffer": 0, "byteOffset": 4, "byteLength": 4}],
+        "images": [{"bufferView": 0, "mimeType": "image/png"}]})");
+    auto inside = readGltf(file);
+    ASSERT_FALSE(inside.ok());
+    EXPECT_EQ(inside.message().find("lies outside"), std::string::npos) << inside.message();
+    EXPECT_EQ(inside.message().rfind(file.string() + ": image 0: ", 0), 0u) << inside.message();
 }
