@@ -64,7 +64,7 @@ done
 # over 1 GiB (the readers' own limits are larger, docs/testing.md), reported as its own kind, not a crash.
 # -timeout: one input running over 10 s is a "timeout" finding. UBSan findings abort (the preset builds
 # with -fno-sanitize-recover); LeakSanitizer runs at exit.
-export ASAN_OPTIONS="${ASAN_OPTIONS:-abort_on_error=1:detect_leaks=1:allocator_may_return_null=0}"
+export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=0}"
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$ROOT/tests/sanitizers/lsan.supp:print_suppressions=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
 failed=0
