@@ -17,21 +17,36 @@
 namespace {
 constexpr long long kMaxFuzzPixels = 1 << 22; // 4 Mpixel, 2048 x 2048
 
-// The header's size, through the same OpenImageIO entry point readImageFromMemory uses; -1: no header.
+// The format from the leading bytes, as readImageFromMemory sniffs it (each format's magic number).
+const char* sniff(const std::uint8_t* d, size_t n) {
+    auto is = [&](std::initializer_list<int> m) {
+        size_t i = 0;
+        for (int v : m)
+            if (i >= n || d[i++] != std::uint8_t(v)) return false;
+        return true;
+    };
+    if (is({0x89, 'P', 'N', 'G'})) return "png";
+    if (is({0xFF, 0xD8, 0xFF})) return "jpg";
+    if (is({'I', 'I', 42, 0}) || is({'M', 'M', 0, 42})) return "tif";
+    if (is({0x76, 0x2F, 0x31, 0x01})) return "exr";
+    if (is({'#', '?'})) return "hdr";
+    if (is({'B', 'M'})) return "bmp";
+    if (is({'R', 'I', 'F', 'F'})) return "webp";
+    return nullptr;
+}
+
+// The header's size through that format's plugin alone (ImageInput::create by name and open on it: no
+// fallback to every other plugin, which costs ~0.1 s an input); -1: no header.
 long long headerPixels(const std::uint8_t* data, size_t size) {
-    static const char* kFormats[] = {"png", "jpg", "tif", "exr", "hdr", "bmp", "webp"};
-    for (const char* f : kFormats) {
-        OIIO::Filesystem::IOMemReader reader(const_cast<std::uint8_t*>(data), size);
-        OIIO::ImageSpec config;
-        OIIO::Filesystem::IOProxy* proxy = &reader;
-        config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
-        // open() reads the header only; the pixels are decoded by read_image, which this never calls.
-        auto in = OIIO::ImageInput::open(std::string("memory.") + f, &config, &reader);
-        if (!in) continue;
-        const auto& s = in->spec();
-        return (long long)s.width * s.height * std::max(1, s.depth) * (long long)std::max(1, s.nchannels);
-    }
-    return -1;
+    const char* f = sniff(data, size);
+    if (!f) return -1;
+    auto in = OIIO::ImageInput::create(f);
+    if (!in) return -1;
+    OIIO::Filesystem::IOMemReader reader(const_cast<std::uint8_t*>(data), size);
+    in->set_ioproxy(&reader);
+    OIIO::ImageSpec spec;
+    if (!in->open(std::string("memory.") + f, spec)) return -1;
+    return (long long)spec.width * spec.height * std::max(1, spec.depth) * (long long)std::max(1, spec.nchannels);
 }
 } // namespace
 
