@@ -326,7 +326,8 @@ Result<asset::Scene> readObj(const std::filesystem::path& path, const MeshReadOp
                 std::error_code ec;
                 if (!mtl.mtlRead.insert(std::filesystem::weakly_canonical(*mtlPath, ec)).second && !ec) continue;
                 auto r = readMtl(*mtlPath, root, scene, mtl, options);
-                if (!r) return r.error();
+                // The MTL's own message names the MTL; say which OBJ line asked for it (found by fuzz_obj).
+                if (!r) return fail(lineNo, "mtllib: " + r.message());
             }
         }
         // o, g, s, l, p and other statements do not change the geometry we keep.
