@@ -67,6 +67,9 @@ done
 export ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1:allocator_may_return_null=0}"
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$ROOT/tests/sanitizers/lsan.supp:print_suppressions=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+# Under CI the runs start from a fixed seed, so that a finding is reproducible from the log alone.
+SEED_ARG=()
+[ -z "${CI:-}" ] || SEED_ARG=(-seed=1)
 failed=0
 printf '\n%-15s %12s %8s %8s %8s  %s\n' target executions cov ft corpus findings
 for t in "${TARGETS[@]}"; do
@@ -79,7 +82,7 @@ for t in "${TARGETS[@]}"; do
   # Each target gets its own TMPDIR (fuzz_support.cpp makes a per-process scratch folder there).
   rm -rf "$BUILD/tmp/$t" && mkdir -p "$BUILD/tmp/$t"
   TMPDIR="$ROOT/$BUILD/tmp/$t" "$bin" -max_total_time="$SECONDS_EACH" -max_len="$(max_len "$t")" -rss_limit_mb=2048 \
-    -malloc_limit_mb=1024 -timeout=10 -print_final_stats=1 -dict="fuzz/dict/$t.dict" \
+    -malloc_limit_mb=1024 -timeout=10 -print_final_stats=1 "${SEED_ARG[@]}" -dict="fuzz/dict/$t.dict" \
     -artifact_prefix="$ROOT/$BUILD/crashes/$t-" "$BUILD/corpus/$t" "$SEEDS/$t" >"$log" 2>&1
   rc=$?
   set -e
