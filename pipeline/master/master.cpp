@@ -10,7 +10,6 @@
 #include <cctype>
 #include <chrono>
 #include <cmath>
-#include <unistd.h>
 
 namespace vitrine::pipeline::master {
 
@@ -206,36 +205,23 @@ std::string masterReportJson(const MasterResult& r, const MasterSettings& s) {
 }
 
 Result<void> writeMasterPackage(const std::filesystem::path& dir, const MasterResult& r, const MasterSettings& s) {
+    // Each file is written atomically; a whole package is made atomic by its caller's output folder
+    // (package/output_folder.h: `vitrine master` and `vitrine process` write into its staging folder).
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     if (ec) return makeError(dir.string() + ": cannot create the output folder: " + ec.message());
-    const auto staging = dir / (".master-staging-" + std::to_string(::getpid()));
-    std::filesystem::remove_all(staging, ec);
-    std::filesystem::create_directories(staging, ec);
-    if (ec) return makeError(staging.string() + ": cannot create: " + ec.message());
-    auto fail = [&](const Error& e) -> Result<void> {
-        std::error_code ignore;
-        std::filesystem::remove_all(staging, ignore);
-        return e;
-    };
     asset::Primitive prim = toPrimitive(r.master);
     // The glb's normals are split at the remesher's feature angle, so the creases it kept shade sharp; the PLY
     // (the scholars' full-precision copy) keeps one vertex per position.
     asset::Scene scene = asset::sceneFromPrimitive(toPrimitive(r.master, s.remesh.featureAngleDeg), "master", r.sourcePath);
     scene.materials.push_back(scanMaterial("master", r.master.hasColors()));
     scene.meshes[0].primitives[0].material = 0;
-    if (auto w = writeGlb(staging / "master.glb", scene); !w) return fail(w.error());
+    if (auto w = writeGlb(dir / "master.glb", scene); !w) return w.error();
     PlyWriteOptions po;
     po.doublePositions = true; // full precision
     po.comment = "vitrine master, units mm";
-    if (auto w = writePly(staging / "master.ply", prim, po, &r.master.positions); !w) return fail(w.error());
-    if (auto w = writeFileAtomically(staging / "report.json", std::string_view(masterReportJson(r, s))); !w) return fail(w.error());
-    for (const char* name : {"master.glb", "master.ply", "report.json"}) {
-        std::filesystem::rename(staging / name, dir / name, ec);
-        if (ec) return fail(makeError((dir / name).string() + ": cannot move into place: " + ec.message()));
-    }
-    std::filesystem::remove_all(staging, ec);
-    return {};
+    if (auto w = writePly(dir / "master.ply", prim, po, &r.master.positions); !w) return w.error();
+    return writeFileAtomically(dir / "report.json", std::string_view(masterReportJson(r, s)));
 }
 
 } // namespace vitrine::pipeline::master
