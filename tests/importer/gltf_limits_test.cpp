@@ -7,20 +7,14 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 
 using namespace vitrine;
 namespace fs = std::filesystem;
 
 namespace {
 
-template <typename F> double secondsOf(F&& f) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+using test::contains;
+using test::secondsOf;
 
 const char* kAsset = R"("asset":{"version":"2.0"})";
 

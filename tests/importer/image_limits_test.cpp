@@ -8,7 +8,6 @@
 
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cstring>
 
 using namespace vitrine;
@@ -16,13 +15,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-template <typename F> double secondsOf(F&& f) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+using test::contains;
+using test::secondsOf;
 
 // CRC-32 of PNG chunks (PNG specification §5.5, ISO 3309 polynomial 0xEDB88320), bit by bit.
 std::uint32_t crc32(const std::vector<unsigned char>& b, size_t from) {

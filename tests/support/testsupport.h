@@ -3,6 +3,7 @@
 // tests/CMakeLists.txt sets for ctest (VITRINE_SOURCE_DIR, VITRINE_SHARED_DATA, VITRINE_TEST_OUTPUT).
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -41,6 +42,14 @@ Csv readCsv(const std::filesystem::path& path);
 void writeText(const std::filesystem::path& path, const std::string& text);
 std::string readText(const std::filesystem::path& path);
 void writeBytes(const std::filesystem::path& path, const std::vector<unsigned char>& bytes);
+
+// Wall-clock seconds that f() takes (the readers' "fails fast" checks).
+template <typename F> double secondsOf(F&& f) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+inline bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 // Runs a shell command; returns its exit code and puts stdout+stderr into `output`.
 int runCommand(const std::string& command, std::string* output = nullptr);
