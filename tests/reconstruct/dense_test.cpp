@@ -90,19 +90,11 @@ TEST(ReconstructDense, patchMatchMapsFuseIntoTheTrueSurface) {
     constexpr double kCompleteMm = 2.0;
     size_t visible = 0, within = 0;
     for (const glm::dvec3& v : set->object.positions) {
-        int seen = 0;
-        for (const auto& c : set->cameras) {
-            const glm::dvec3 C = c.centre(), d = glm::normalize(v - C);
-            glm::dvec3 n;
-            const double hit = set->rays->cast(C, d, &n);
-            const glm::dvec3 xc = c.R * v + c.t;
-            const double u = c.fx * xc.x / xc.z + c.cx, w = c.fy * xc.y / xc.z + c.cy;
-            if (hit > 0 && std::abs(hit - glm::length(v - C)) < 0.05 && u >= 0 && w >= 0 && u < c.width && w < c.height) ++seen;
-        }
-        if (seen < 2) continue;
+        if (camerasSeeing(*set, v) < 2) continue;
         ++visible;
-        within += recon.closest(v, kCompleteMm * kCompleteMm).distance2 <= kCompleteMm * kCompleteMm;
-        toMesh.push_back(std::sqrt(recon.closest(v).distance2));
+        const double toSurface = std::sqrt(recon.closest(v).distance2);
+        within += toSurface <= kCompleteMm;
+        toMesh.push_back(toSurface);
         toCloud.push_back(std::sqrt(cloudTree.closest(v).distance2));
     }
     const double completeness = visible ? double(within) / double(visible) : 0.0;

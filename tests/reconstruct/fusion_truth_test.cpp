@@ -78,15 +78,7 @@ TEST(FusionTruth, TrueMapsFuseOntoTheTrueSurface) {
     size_t seen = 0, covered = 0;
     for (size_t v = 0; v < set->object.positions.size(); v += 7) {
         const glm::dvec3 X = set->object.positions[v];
-        int views = 0;
-        for (const auto& c : set->cameras) {
-            const glm::dvec3 C = c.centre(), dir = glm::normalize(X - C);
-            const glm::dvec3 xc = c.R * X + c.t;
-            const double u = c.fx * xc.x / xc.z + c.cx, vv = c.fy * xc.y / xc.z + c.cy;
-            if (xc.z <= 0 || u < 0 || vv < 0 || u >= c.width || vv >= c.height) continue;
-            if (std::abs(set->rays->cast(C, dir, nullptr) - glm::length(X - C)) < 0.05) ++views;
-        }
-        if (views < kMinViews) continue;
+        if (camerasSeeing(*set, X) < kMinViews) continue;
         ++seen;
         bool near = false;
         for (int dx = -1; dx <= 1 && !near; ++dx)

@@ -67,6 +67,10 @@ struct PhotoSet {
 // write failure.
 Result<PhotoSet> makePhotoSet(const std::filesystem::path& dir, const PhotoSetSpec& spec = {});
 
+// How many of the set's cameras see the true-surface point X (mm): it lies in front of the camera, projects
+// inside the image, and the ray from the camera's centre reaches it first (within 0.05 mm).
+int camerasSeeing(const PhotoSet& set, const glm::dvec3& X);
+
 // The true depth (camera-frame z, 0 where the ray hits nothing) and normal (camera frame, facing the
 // camera) of every map pixel of `camera`, in COLMAP's dense-map layout and sampling: map pixel (col, row)
 // holds the surface along the ray through image coordinate (col, row), not (col + 0.5, row + 0.5)

@@ -77,6 +77,19 @@ std::shared_ptr<const TruthSurface> makeTruthSurface(const pipeline::master::Tri
     return s;
 }
 
+int camerasSeeing(const PhotoSet& set, const glm::dvec3& X) {
+    int views = 0;
+    for (const TruthCamera& c : set.cameras) {
+        const glm::dvec3 xc = c.R * X + c.t;
+        if (xc.z <= 0) continue;
+        const double u = c.fx * xc.x / xc.z + c.cx, v = c.fy * xc.y / xc.z + c.cy;
+        if (u < 0 || v < 0 || u >= c.width || v >= c.height) continue;
+        const glm::dvec3 C = c.centre();
+        if (std::abs(set.rays->cast(C, glm::normalize(X - C), nullptr) - glm::length(X - C)) < 0.05) ++views;
+    }
+    return views;
+}
+
 TrueMaps trueMaps(const PhotoSet& set, const TruthCamera& c) {
     TrueMaps m;
     m.depth = {c.width, c.height, 1, std::vector<float>(size_t(c.width) * c.height, 0.0f)};
