@@ -43,6 +43,7 @@ Result<void> validate(const master::TriMesh& mesh, const AtlasSettings& s) {
         return err("texture size " + std::to_string(s.size) + " is not a power of two in [16, 16384]");
     if (s.paddingPx < 0 || s.paddingPx > 64) return err("padding " + std::to_string(s.paddingPx) + " px is outside [0, 64]");
     if (!(s.featureAngleDeg > 0 && s.featureAngleDeg < 180)) return err("feature angle must be in (0, 180) degrees");
+    if (!(s.creaseAngleDeg > 0 && s.creaseAngleDeg <= 180)) return err("crease angle must be in (0, 180] degrees");
     if (!(s.organicConeDeg > 0 && s.organicConeDeg < 90)) return err("organic cone must be in (0, 90) degrees");
     if (!(s.maxChartStretch >= 1)) return err("maxChartStretch must be >= 1");
     if (!(s.minChartAreaFraction >= 0 && s.minChartAreaFraction < 0.5)) return err("minChartAreaFraction must be in [0, 0.5)");
@@ -146,7 +147,7 @@ Result<Atlas> buildAtlas(const master::TriMesh& mesh, const AtlasSettings& setti
     rep.fillRate = packed.fillRate;
     rep.texelSizeMm = 1.0 / packed.scale;
     detail::measureDistortion(mesh, charts, rep);
-    detail::buildPrimitive(mesh, charts, atlas);
+    detail::buildPrimitive(mesh, charts, settings.creaseAngleDeg, atlas);
     rep.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     report(1.0);
     return atlas;

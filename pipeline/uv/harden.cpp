@@ -1,55 +1,78 @@
-// Hardening (atlas.h, step 5): one output vertex per (input vertex, chart), so vertices are split
-// exactly along chart borders; each gets the angle-weighted mean (Thürmer & Wüthrich 1998, "Computing
-// vertex normals from polygonal meshes") of the normals of its faces in that chart only. Inside a chart
-// a vertex is shared, so its normal is the same on both sides of every interior edge; across a border
-// the two copies differ, which lets the baker's tangent-space normal map correct the shading there.
+// Hardening (atlas.h, step 5): one output vertex per (input vertex, chart, smoothing group), so vertices
+// are split exactly along chart borders and, inside a chart, along creases. Each corner's normal is the
+// angle-weighted mean (Thürmer & Wüthrich 1998, "Computing vertex normals from polygonal meshes") of the
+// normals of the faces around its vertex in the same chart whose normal lies within creaseAngleDeg of its
+// own face ("smoothing by angle", as the plain levels are shaded: master::toPrimitive); corners of a vertex
+// that end up with different normals become separate vertices with the same uv.
+// Why split inside a chart: small charts merge into a neighbour (minChartAreaFraction), so a chart can hold
+// a sharp crease, such as a gear tooth's edge. Smoothing across it would shade the textured level rounder
+// than the same level without maps, and the normal map (a few texels across the crease) could not take it
+// back: the gear wheel of tests/process lost 1.3 dB against its own plain level that way.
 #include "uv_detail.h"
 
 #include <cmath>
 
 namespace vitrine::pipeline::uv::detail {
 
-void buildPrimitive(const TriMesh& mesh, const std::vector<Chart>& charts, Atlas& atlas) {
+void buildPrimitive(const TriMesh& mesh, const std::vector<Chart>& charts, double creaseAngleDeg, Atlas& atlas) {
     auto& prim = atlas.primitive;
     const bool colors = mesh.hasColors();
-    std::vector<std::uint32_t> base(charts.size() + 1, 0);
-    for (size_t c = 0; c < charts.size(); ++c) base[c + 1] = base[c] + std::uint32_t(charts[c].vertices.size());
-    const size_t nv = base.back();
+    const double cosCrease = std::cos(creaseAngleDeg * M_PI / 180.0);
     prim = {};
-    prim.positions.resize(nv), prim.normals.resize(nv), prim.uv0.resize(nv);
-    if (colors) prim.colors.resize(nv);
-    atlas.sourceVertex.resize(nv);
+    atlas.sourceVertex.clear();
     atlas.chartOfFace.assign(mesh.faces.size(), 0);
     prim.indices.assign(mesh.faces.size() * 3, 0);
-    std::vector<glm::dvec3> nsum(nv, glm::dvec3(0));
     for (size_t c = 0; c < charts.size(); ++c) {
         const Chart& ch = charts[c];
-        for (size_t i = 0; i < ch.vertices.size(); ++i) {
-            const std::uint32_t o = base[c] + std::uint32_t(i), v = ch.vertices[i];
-            atlas.sourceVertex[o] = v;
-            prim.positions[o] = glm::vec3(mesh.positions[v]);
-            prim.uv0[o] = glm::vec2(ch.uv[i]);
-            if (colors) prim.colors[o] = mesh.colors[v];
+        const size_t nt = ch.faces.size();
+        // Unit face normals and, per local vertex, the chart's triangles around it.
+        std::vector<glm::dvec3> faceN(nt, glm::dvec3(0));
+        std::vector<std::vector<std::uint32_t>> around(ch.vertices.size());
+        for (size_t t = 0; t < nt; ++t) {
+            const auto& L = ch.local[t];
+            const glm::dvec3 n = glm::cross(mesh.positions[ch.vertices[L[1]]] - mesh.positions[ch.vertices[L[0]]],
+                                            mesh.positions[ch.vertices[L[2]]] - mesh.positions[ch.vertices[L[0]]]);
+            const double len = glm::length(n);
+            if (len > 0) faceN[t] = n / len;
+            for (int k = 0; k < 3; ++k) around[L[k]].push_back(std::uint32_t(t));
         }
-        for (size_t t = 0; t < ch.faces.size(); ++t) {
+        // The interior angle of triangle t at local vertex v (the Thürmer-Wüthrich weight).
+        auto angleAt = [&](std::uint32_t t, std::uint32_t v) {
+            const auto& L = ch.local[t];
+            const int k = L[0] == v ? 0 : L[1] == v ? 1 : 2;
+            const glm::dvec3 p = mesh.positions[ch.vertices[L[k]]];
+            const glm::dvec3 a = mesh.positions[ch.vertices[L[(k + 1) % 3]]] - p, b = mesh.positions[ch.vertices[L[(k + 2) % 3]]] - p;
+            return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
+        };
+        // Per local vertex, its output copies: (normal, output index).
+        std::vector<std::vector<std::pair<glm::vec3, std::uint32_t>>> copies(ch.vertices.size());
+        for (size_t t = 0; t < nt; ++t) {
             const std::uint32_t f = ch.faces[t];
             atlas.chartOfFace[f] = std::uint32_t(c);
-            const auto& L = ch.local[t];
-            const glm::dvec3 p[3] = {mesh.positions[ch.vertices[L[0]]], mesh.positions[ch.vertices[L[1]]], mesh.positions[ch.vertices[L[2]]]};
-            const glm::dvec3 n = glm::cross(p[1] - p[0], p[2] - p[0]);
-            const double len = glm::length(n);
             for (int k = 0; k < 3; ++k) {
-                prim.indices[f * 3 + k] = base[c] + L[k];
-                if (!(len > 0)) continue;
-                const glm::dvec3 a = p[(k + 1) % 3] - p[k], b = p[(k + 2) % 3] - p[k];
-                const double angle = std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
-                nsum[base[c] + L[k]] += n / len * angle;
+                const std::uint32_t v = ch.local[t][k];
+                glm::dvec3 sum(0.0);
+                for (std::uint32_t g : around[v])
+                    if (glm::dot(faceN[g], faceN[t]) >= cosCrease) sum += faceN[g] * angleAt(g, v);
+                const double len = glm::length(sum);
+                const glm::vec3 n = len > 0 ? glm::vec3(sum / len) : glm::vec3(0, 0, 1);
+                std::uint32_t index = 0;
+                bool found = false;
+                for (const auto& [cn, ci] : copies[v])
+                    if (glm::dot(cn, n) > 0.99999f) { index = ci, found = true; break; }
+                if (!found) {
+                    index = std::uint32_t(prim.positions.size());
+                    copies[v].push_back({n, index});
+                    const std::uint32_t src = ch.vertices[v];
+                    atlas.sourceVertex.push_back(src);
+                    prim.positions.push_back(glm::vec3(mesh.positions[src]));
+                    prim.normals.push_back(n);
+                    prim.uv0.push_back(glm::vec2(ch.uv[v]));
+                    if (colors) prim.colors.push_back(mesh.colors[src]);
+                }
+                prim.indices[size_t(f) * 3 + k] = index;
             }
         }
-    }
-    for (size_t o = 0; o < nv; ++o) {
-        const double len = glm::length(nsum[o]);
-        prim.normals[o] = len > 0 ? glm::vec3(nsum[o] / len) : glm::vec3(0, 0, 1);
     }
 }
 

@@ -135,6 +135,6 @@ bool packBitmap(const std::vector<Chart>& charts, const std::vector<size_t>& ord
                 std::vector<ChartPlacement>& out);
 
 // harden.cpp: the output primitive (atlas.h, step 5).
-void buildPrimitive(const TriMesh& mesh, const std::vector<Chart>& charts, Atlas& atlas);
+void buildPrimitive(const TriMesh& mesh, const std::vector<Chart>& charts, double creaseAngleDeg, Atlas& atlas);
 
 } // namespace vitrine::pipeline::uv::detail

@@ -125,6 +125,55 @@ TEST(UvAtlas, cubeIsSplitOnItsSharpEdgesWithHardenedNormals) {
     EXPECT_EQ(corners, 8);
 }
 
+// A chart can hold a crease: a geometric chart is bounded by edges sharper than featureAngleDeg, so it holds
+// a vertex whose faces turn by more than the crease angle in smaller steps (the apex of a shallow cone
+// here; the involute flank of a gear tooth in tests/process). The hardened normals still split there, as the
+// level without maps is shaded (creaseAngleDeg), so the textured level is not shaded rounder than the plain
+// one; at 180 degrees each chart is smooth.
+TEST(UvAtlas, hardenedNormalsSplitAtCreasesInsideAChart) {
+    // A cone of 24 sides sloping 35 degrees on a flat base: neighbouring sides meet at about 9 degrees,
+    // opposite ones at 70, the base at 145.
+    TriMesh m;
+    const int n = 24;
+    const double r = 40, h = r * std::tan(35.0 * M_PI / 180.0);
+    m.positions.push_back({0, 0, h});
+    m.positions.push_back({0, 0, 0});
+    for (int i = 0; i < n; ++i) m.positions.push_back({r * std::cos(2 * M_PI * i / n), r * std::sin(2 * M_PI * i / n), 0});
+    for (int i = 0; i < n; ++i) {
+        const std::uint32_t a = 2 + i, b = 2 + (i + 1) % n;
+        m.faces.push_back({0, a, b});
+        m.faces.push_back({1, b, a});
+    }
+    auto faceNormal = [&](size_t f) {
+        const auto& t = m.faces[f];
+        return glm::normalize(glm::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]));
+    };
+    AtlasSettings s;
+    s.partition = Partition::Geometric;
+    for (const double crease : {60.0, 180.0}) {
+        s.creaseAngleDeg = crease;
+        auto a = buildAtlas(m, s);
+        ASSERT_TRUE(a) << a.message();
+        // The precondition: one chart holds two sides of the cone that meet at the apex at over 60 degrees.
+        bool creaseInside = false;
+        for (size_t f = 0; f < m.faces.size(); f += 2)
+            for (size_t g = 0; g < m.faces.size(); g += 2)
+                creaseInside |= a->chartOfFace[f] == a->chartOfFace[g] && glm::dot(faceNormal(f), faceNormal(g)) < 0.5;
+        ASSERT_TRUE(creaseInside) << "no chart holds a crease: the test does not test";
+        const auto& p = a->primitive;
+        double worst = 0; // the largest angle between a corner's hardened normal and its own face's normal
+        for (size_t t = 0; t < m.faces.size(); ++t)
+            for (int k = 0; k < 3; ++k)
+                worst = std::max(worst, std::acos(std::clamp(glm::dot(glm::dvec3(p.normals[p.indices[3 * t + k]]), faceNormal(t)), -1.0, 1.0)) * 180 / M_PI);
+        // 60 degrees: each apex corner averages the sides within 60 degrees of its own (measured 21.1); the
+        // whole fan's mean, which the hardening gave before, leans 35.2, as at 180, where the apex is one vertex.
+        std::printf("[uv] cone, crease %.0f deg: worst corner normal %.2f deg from its face\n", crease, worst);
+        if (crease < 90) EXPECT_LT(worst, 25.0);
+        else EXPECT_NEAR(worst, 35.0, 0.5);
+        expectValidAtlas("cone", m, *a, 0.2);
+    }
+}
+
 // Inside a chart, the two faces of an edge share the output vertices (so the hardened normal is one
 // value on both sides); across a chart border the copies differ. Normals are unit and, on a smooth
 // sphere, within a few degrees of the true normal.

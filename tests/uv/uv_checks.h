@@ -97,7 +97,8 @@ inline AtlasCheck checkAtlas(const pipeline::master::TriMesh& mesh, const Atlas&
     mean /= total;
     for (size_t c = 0; c < charts; ++c)
         if (area3d[c] > 0) r.densitySpread = std::max(r.densitySpread, std::abs(density[c] / mean - 1));
-    // Topology of each chart in the split primitive (its own connected piece).
+    // Topology of each chart in the split primitive (its own connected piece), on the input's vertices: a
+    // vertex split inside a chart at a crease (harden.cpp) keeps its uv and does not cut the chart.
     std::vector<std::set<std::uint32_t>> verts(charts);
     std::vector<std::map<std::pair<std::uint32_t, std::uint32_t>, int>> edges(charts);
     std::vector<size_t> faces(charts, 0);
@@ -105,7 +106,7 @@ inline AtlasCheck checkAtlas(const pipeline::master::TriMesh& mesh, const Atlas&
         const std::uint32_t c = atlas.chartOfFace[t];
         ++faces[c];
         for (int k = 0; k < 3; ++k) {
-            const std::uint32_t a = prim.indices[3 * t + k], b = prim.indices[3 * t + (k + 1) % 3];
+            const std::uint32_t a = atlas.sourceVertex[prim.indices[3 * t + k]], b = atlas.sourceVertex[prim.indices[3 * t + (k + 1) % 3]];
             verts[c].insert(a), ++edges[c][std::minmax(a, b)];
         }
     }

@@ -16,8 +16,9 @@
 //      final size.
 //   4. Texture size: the smallest 2^n, n in [8, 13], with A_n <= 2^(2n) / 100 * F_r (classify.h):
 //      A_n = masterTriangles, F_r the fill rate in percent this packer achieved at that size.
-//   5. Hardening (harden.cpp): vertices split along chart borders; normals angle-weighted
-//      (Thürmer & Wüthrich 1998) over the vertex's faces in its own chart only.
+//   5. Hardening (harden.cpp): vertices split along chart borders and, inside a chart, at creases sharper
+//      than creaseAngleDeg; normals angle-weighted (Thürmer & Wüthrich 1998) over the vertex's faces in
+//      its own chart and smoothing group only.
 // Units: positions and lengths in mm; uv0 in the glTF convention ((0,0) = top-left, in [0,1]).
 // Bad input (no faces, index out of range, a face repeating a vertex, NaN/inf positions, settings out
 // of range) is an error naming the problem; nothing is returned half-built.
@@ -41,6 +42,9 @@ struct AtlasSettings {
     int size = 0;                    // > 0: texture side in texels (a power of two in [16, 16384]), overrides the rule
     int paddingPx = 4;               // empty texels between charts at the final size, in [0, 64]
     double featureAngleDeg = 40.0;   // dihedral angle above which an edge is sharp (a geometric chart border)
+    double creaseAngleDeg = 60.0;    // hardened normals split where faces meet at more than this, inside a chart
+                                     // too: the plain levels' shading (derive writes them split at the
+                                     // decimator's feature angle, 60); 180: smooth within each chart
     double organicConeDeg = 65.0;    // organic: max angle between a face normal and its chart's mean normal
     int lloydIterations = 4;         // organic: variational (Lloyd) re-seeding rounds
     double minChartAreaFraction = 0.002; // charts smaller than this fraction of the area merge into a neighbour
