@@ -2,6 +2,7 @@
 #include "vitrine/pipeline/derive/deviation.h"
 
 #include "vitrine/pipeline/master/aabb_tree.h"
+#include "vitrine/pipeline/master/surface_sample.h"
 
 #include <nlohmann/json.hpp>
 #include <tbb/blocked_range.h>
@@ -10,7 +11,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <random>
 
 namespace vitrine::pipeline::derive {
 namespace {
@@ -28,30 +28,12 @@ Result<void> validate(const TriMesh& m, const char* what) {
     return {};
 }
 
-// Sample points: every vertex, then `count` points uniform in area (Turk 1992: pick a triangle with
-// probability proportional to its area through the cumulative area table, then uniform barycentric
-// coordinates by the square-root warp).
+// Sample points: every vertex, then `count` points uniform in area (master/surface_sample.h, shared
+// with the master's dense bound).
 std::vector<glm::dvec3> samplePoints(const TriMesh& m, size_t count, std::uint64_t seed) {
     std::vector<glm::dvec3> pts(m.positions);
-    std::vector<double> cum(m.faces.size());
-    double total = 0;
-    for (size_t f = 0; f < m.faces.size(); ++f) {
-        const auto& t = m.faces[f];
-        total += 0.5 * glm::length(glm::cross(m.positions[t[1]] - m.positions[t[0]], m.positions[t[2]] - m.positions[t[0]]));
-        cum[f] = total;
-    }
-    if (total <= 0) return pts;
-    std::mt19937_64 rng(seed);
-    std::uniform_real_distribution<double> u01(0.0, 1.0);
-    pts.reserve(pts.size() + count);
-    for (size_t i = 0; i < count; ++i) {
-        const double r = u01(rng) * total;
-        size_t f = size_t(std::lower_bound(cum.begin(), cum.end(), r) - cum.begin());
-        f = std::min(f, cum.size() - 1);
-        const double s = std::sqrt(u01(rng)), t = u01(rng);
-        const auto& tri = m.faces[f];
-        pts.push_back((1 - s) * m.positions[tri[0]] + s * (1 - t) * m.positions[tri[1]] + s * t * m.positions[tri[2]]);
-    }
+    const std::vector<glm::dvec3> area = master::areaUniformSamples(m, count, seed);
+    pts.insert(pts.end(), area.begin(), area.end());
     return pts;
 }
 

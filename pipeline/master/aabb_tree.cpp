@@ -128,6 +128,32 @@ ClosestPoint AabbTree::closest(const glm::dvec3& p, double maxDistance2) const {
     return best;
 }
 
+bool AabbTree::within(const glm::dvec3& p, double maxDistance2) const {
+    // As closest(), but done at the first triangle closer than the radius: the enforcement's yes/no
+    // test (remesh.cpp), where most points have one in the first leaf they visit.
+    if (m_nodes.empty()) return false;
+    std::uint32_t stack[128];
+    int sp = 0;
+    stack[sp++] = 0;
+    while (sp) {
+        const Node& nd = m_nodes[stack[--sp]];
+        if (boxDistance2(p, nd.min, nd.max) > maxDistance2) continue;
+        if (nd.count) {
+            for (std::uint32_t i = nd.first; i < nd.first + nd.count; ++i) {
+                const auto& f = m_mesh.faces[m_order[i]];
+                if (closestPointOnTriangle(p, m_mesh.positions[f[0]], m_mesh.positions[f[1]], m_mesh.positions[f[2]]).distance2 <= maxDistance2)
+                    return true;
+            }
+            continue;
+        }
+        const std::uint32_t l = std::uint32_t(&nd - m_nodes.data()) + 1, r = nd.first;
+        const double dl = boxDistance2(p, m_nodes[l].min, m_nodes[l].max), dr = boxDistance2(p, m_nodes[r].min, m_nodes[r].max);
+        if (dl < dr) { stack[sp++] = r; stack[sp++] = l; }
+        else { stack[sp++] = l; stack[sp++] = r; }
+    }
+    return false;
+}
+
 glm::vec4 AabbTree::colorAt(const ClosestPoint& c) const {
     if (!m_mesh.hasColors()) return glm::vec4(1.0f);
     const auto& f = m_mesh.faces[c.face];

@@ -170,6 +170,33 @@ int HalfedgeMesh::splitEdge(int h0, const glm::dvec3& p) {
     return m;
 }
 
+int HalfedgeMesh::splitFace(int f, const glm::dvec3& p) {
+    // Face (a, b, c) with half-edges h0 a->b, h1 b->c, h2 c->a becomes (a, b, v), (b, c, v), (c, a, v).
+    const int h0 = m_fHe[f], h1 = next(h0), h2 = next(h1);
+    const int a = from(h0), b = to(h0), c = to(h1);
+    const int v = int(pos.size());
+    pos.push_back(p);
+    if (hasColor) color.push_back(glm::vec4(1.0f));
+    vertexLock.push_back(0);
+    const int x = newEdge(), y = newEdge(), z = newEdge(); // x: v->a, y: v->b, z: v->c (^1: towards v)
+    m_heTo[x] = a; m_heTo[x ^ 1] = v;
+    m_heTo[y] = b; m_heTo[y ^ 1] = v;
+    m_heTo[z] = c; m_heTo[z ^ 1] = v;
+    m_vOut.push_back(x);
+    const int f1 = int(m_fHe.size()), f2 = f1 + 1;
+    m_fHe.push_back(h1);
+    m_fHe.push_back(h2);
+    m_liveFaces += 2;
+    m_fHe[f] = h0;
+    m_heNext[h0] = y ^ 1; m_heNext[y ^ 1] = x; m_heNext[x] = h0;
+    m_heFace[h0] = m_heFace[y ^ 1] = m_heFace[x] = f;
+    m_heNext[h1] = z ^ 1; m_heNext[z ^ 1] = y; m_heNext[y] = h1;
+    m_heFace[h1] = m_heFace[z ^ 1] = m_heFace[y] = f1;
+    m_heNext[h2] = x ^ 1; m_heNext[x ^ 1] = z; m_heNext[z] = h2;
+    m_heFace[h2] = m_heFace[x ^ 1] = m_heFace[z] = f2;
+    return v;
+}
+
 bool HalfedgeMesh::collapseOk(int h) const {
     const int o = h ^ 1, a = from(h), b = to(h);
     if (m_heTo[h] < 0 || a == b) return false;

@@ -50,6 +50,7 @@ public:
 
     // Operations (Botsch & Kobbelt 2004 §3). Each keeps the mesh a valid oriented manifold.
     int splitEdge(int h, const glm::dvec3& p);         // returns the new vertex
+    int splitFace(int f, const glm::dvec3& p);         // 1-to-3 at p; returns the new vertex
     bool collapseOk(int h) const;                     // link condition (Dey et al. 1999) + boundary rules
     void collapse(int h);                             // removes from(h), keeps to(h)
     bool flipOk(int e) const;

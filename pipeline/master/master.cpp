@@ -4,6 +4,7 @@
 #include "vitrine/gltf_writer.h"
 #include "vitrine/ply_writer.h"
 #include "vitrine/pipeline/master/aabb_tree.h"
+#include "vitrine/pipeline/master/surface_sample.h"
 
 #include <nlohmann/json.hpp>
 
@@ -85,6 +86,18 @@ Result<MasterResult> buildMaster(const std::filesystem::path& scan, const Master
     const AabbTree inTree(r.input), masterTree(r.master);
     r.inputToMaster = distanceToSurface(r.input, masterTree);
     r.masterToInput = distanceToSurface(r.master, inTree);
+    // The dense figures the bound is judged by (surface_sample.h). The remesh measured them on these
+    // same two meshes (its input is r.input, its output r.master); without a remesh they are measured here.
+    if (r.remeshed) {
+        r.inputToMasterDense = r.remesh.inputToOutputDense;
+        r.masterToInputDense = r.remesh.outputToInputDense;
+    } else {
+        DenseDistanceSettings ds;
+        ds.samples = s.remesh.verifySamples;
+        r.inputToMasterDense = denseDistanceToSurface(r.input, masterTree, 0.0, ds);
+        ds.seed ^= 0x9e3779b97f4a7c15ull;
+        r.masterToInputDense = denseDistanceToSurface(r.master, inTree, 0.0, ds);
+    }
     r.masterClassification = classify(r.master, s.classify);
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return r;
@@ -130,6 +143,11 @@ json similarityJson(const Similarity& t) {
     return {{"scale", t.scale}, {"rotation", rot}, {"translation_mm", vec(t.translation)}};
 }
 json distanceJson(const DistanceStats& d) { return {{"max_mm", d.max}, {"mean_mm", d.mean}, {"rms_mm", d.rms}, {"samples", d.samples}}; }
+json denseJson(const DenseDistanceStats& d, bool bounded) {
+    return {{"max_mm", d.max}, {"mean_mm", d.mean}, {"rms_mm", d.rms},
+            {"area_fraction_beyond_bound", bounded ? json(d.fractionBeyond) : json(nullptr)},
+            {"samples", d.samples}, {"vertex_samples", d.vertexSamples}};
+}
 } // namespace
 
 std::string masterReportJson(const MasterResult& r, const MasterSettings& s) {
@@ -188,15 +206,22 @@ std::string masterReportJson(const MasterResult& r, const MasterSettings& s) {
         rm["edge_length_mm"] = {{"mean", q.edges.mean}, {"stddev", q.edges.stddev}, {"min", q.edges.min}, {"max", q.edges.max},
                                 {"relative_stddev", q.edges.relStddev}};
         rm["bound_met"] = q.boundMet;
+        rm["stencil_bound_met"] = q.stencilBoundMet;
         rm["seconds"] = q.seconds;
     }
     j["remesh"] = rm;
     j["master"] = {{"vertices", r.master.positions.size()}, {"faces", r.master.faces.size()}, {"has_colors", r.master.hasColors()},
                    {"classification", classificationJson(r.masterClassification)}};
+    // bound_met follows the dense figures (issue 16); the vertex/centroid check is kept beside them.
+    const double bound = r.remesh.maxDistance;
+    const bool bounded = r.remeshed && bound > 0;
     j["distance"] = {{"input_to_master", distanceJson(r.inputToMaster)}, {"master_to_input", distanceJson(r.masterToInput)},
-                     {"bound_mm", r.remeshed ? json(r.remesh.maxDistance) : json(nullptr)},
-                     {"bound_met", r.remeshed ? json(r.remesh.maxDistance <= 0 || (r.inputToMaster.max <= r.remesh.maxDistance &&
-                                                                                    r.masterToInput.max <= r.remesh.maxDistance))
+                     {"input_to_master_dense", denseJson(r.inputToMasterDense, bounded)},
+                     {"master_to_input_dense", denseJson(r.masterToInputDense, bounded)},
+                     {"bound_mm", r.remeshed ? json(bound) : json(nullptr)},
+                     {"vertex_centroid_bound_met", r.remeshed ? json(!bounded || (r.inputToMaster.max <= bound && r.masterToInput.max <= bound))
+                                                              : json(nullptr)},
+                     {"bound_met", r.remeshed ? json(!bounded || (r.inputToMasterDense.max <= bound && r.masterToInputDense.max <= bound))
                                               : json(nullptr)}};
     j["warnings"] = r.warnings;
     j["outputs"] = {"master.glb", "master.ply", "report.json"};

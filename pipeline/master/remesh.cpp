@@ -4,12 +4,15 @@
 #include "halfedge_mesh.h"
 #include "vitrine/pipeline/master/aabb_tree.h"
 #include "vitrine/checked.h"
+#include "vitrine/pipeline/master/surface_sample.h"
 
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <iterator>
 #include <unordered_set>
 
 namespace vitrine::pipeline::master {
@@ -56,6 +59,48 @@ std::vector<double> inputCurvature(const TriMesh& in) {
     }
     return k;
 }
+
+// The cells of a uniform grid that the boxes of the last enforcement round touch, each box grown by
+// `grow` (enforceBound: only faces there are tested again).
+class ChangedCells {
+public:
+    ChangedCells(double cell, double grow) : m_cell(cell), m_grow(grow) {}
+    void assign(const std::vector<Box>& boxes) {
+        m_cells.clear();
+        m_all = false;
+        for (const Box& b : boxes) {
+            const glm::ivec3 lo = cellOf(b.min - m_grow), hi = cellOf(b.max + m_grow);
+            if (glm::any(glm::greaterThan(hi - lo, glm::ivec3(16)))) { m_all = true; return; } // a huge box: retest all
+            for (int x = lo.x; x <= hi.x; ++x)
+                for (int y = lo.y; y <= hi.y; ++y)
+                    for (int z = lo.z; z <= hi.z; ++z) m_cells.insert(key({x, y, z}));
+        }
+    }
+    bool touches(const Box& b) const {
+        if (m_all) return true;
+        if (m_cells.empty()) return false;
+        const glm::ivec3 lo = cellOf(b.min), hi = cellOf(b.max);
+        if (glm::any(glm::greaterThan(hi - lo, glm::ivec3(16)))) return true;
+        for (int x = lo.x; x <= hi.x; ++x)
+            for (int y = lo.y; y <= hi.y; ++y)
+                for (int z = lo.z; z <= hi.z; ++z)
+                    if (m_cells.count(key({x, y, z}))) return true;
+        return false;
+    }
+
+private:
+    glm::ivec3 cellOf(const glm::dvec3& p) const { return glm::ivec3(glm::floor(p / m_cell)); }
+    static std::uint64_t key(const glm::ivec3& c) {
+        return (std::uint64_t(std::uint32_t(c.x) & 0x1fffff) << 42) | (std::uint64_t(std::uint32_t(c.y) & 0x1fffff) << 21) |
+               std::uint64_t(std::uint32_t(c.z) & 0x1fffff);
+    }
+    double m_cell, m_grow;
+    bool m_all = false;
+    std::unordered_set<std::uint64_t> m_cells;
+};
+
+// Random points per surface and enforcement round (enforceBound).
+constexpr size_t kEnforceSamples = 100000;
 
 class Remesher {
 public:
@@ -131,6 +176,12 @@ private:
     void place(int v, const glm::dvec3& p) {
         const ClosestPoint c = m_tree.closest(p);
         m_m.pos[v] = c.point;
+        if (m_tracking) {
+            Box box;
+            box.extend(c.point);
+            m_m.forOutgoing(v, [&](int h) { box.extend(m_m.pos[m_m.to(h)]); });
+            m_changed.push_back(box);
+        }
         if (m_m.hasColor) m_m.color[v] = m_tree.colorAt(c);
         if (v >= int(m_target.size())) m_target.resize(v + 1);
         m_target[v] = sizeAt(c);
@@ -240,6 +291,11 @@ private:
             const glm::dvec3 navg = n0 + n1;
             if (glm::dot(m0, navg) <= 0 || glm::dot(m1, navg) <= 0 || glm::dot(m0, m1) <= 0.2 * glm::length(m0) * glm::length(m1)) continue;
             if (m_bound > 0 && distToInput(0.5 * (pc + pd)) > m_bound) { ++m_r.flipsRefused; continue; }
+            if (m_tracking) {
+                Box box;
+                for (const glm::dvec3* q : {&pa, &pb, &pc, &pd}) box.extend(*q);
+                m_changed.push_back(box);
+            }
             m_m.flip(e);
             ++m_r.flips;
         }
@@ -277,38 +333,163 @@ private:
         });
     }
 
-    // Verification and repair of the bound (remesh.h): measure both ways, split offending faces.
+    // Is p farther than the enforced bound from the input? (A yes/no query: most points are within.)
+    bool beyondInput(const glm::dvec3& p) const { return !m_tree.within(p, m_enforce * m_enforce); }
+
+    // Calls fn(p) at the stencil points of triangle (a, b, c): the barycentric grid (i, j, k) / n, i + j + k = n,
+    // without the corners, with n = clamp(ceil(longest edge / spacing), 3, 64): the centroid and the
+    // edge thirds at least, and a grid as fine as `spacing` on a long face (a hole's fan, a range scan's
+    // grazing triangle). Stops when fn returns false.
+    template <typename Fn> static void forStencil(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, double spacing, Fn&& fn) {
+        const double longest = std::max({glm::length(b - a), glm::length(c - b), glm::length(a - c)});
+        const int n = std::clamp(int(std::ceil(longest / spacing)), 3, 64);
+        for (int i = 0; i < n; ++i) // i = n is the corner a
+            for (int j = 0; j <= n - i; ++j) {
+                const int k = n - i - j;
+                if (j == n || k == n) continue; // the corners b and c
+                if (!fn((double(i) * a + double(j) * b + double(k) * c) / double(n))) return;
+            }
+    }
+
+    // Moves vertex v to p (a point of the input) when none of its faces turns over or degenerates
+    // (the collapse's test: the new normal within ~78 degrees of the old one). Feature and corner
+    // vertices stay on their curves.
+    bool tryMove(int v, const glm::dvec3& p) {
+        if (m_m.vertexLock[v] != 0) return false;
+        bool ok = true;
+        m_m.forOutgoing(v, [&](int h) {
+            if (!ok || m_m.face(h) < 0) return;
+            const glm::dvec3 &b = m_m.pos[m_m.to(h)], &c = m_m.pos[m_m.to(m_m.next(h))];
+            const glm::dvec3 before = glm::cross(b - m_m.pos[v], c - m_m.pos[v]), after = glm::cross(b - p, c - p);
+            const double la = glm::length(after);
+            if (la <= 1e-14 || glm::dot(before, after) <= 0.2 * glm::length(before) * la) ok = false;
+        });
+        if (ok) place(v, p);
+        return ok;
+    }
+
+    // Enforcement of the bound (remesh.h): after the iterations, test both ways at every input vertex,
+    // at the stencil of every face of the input and of the result and at fresh random points of both,
+    // and refine where it fails:
+    //   result -> input: a face whose stencil leaves the bound has its longest edge split (the new
+    //     vertex projected onto the input);
+    //   input -> result: the farthest offending input point of each result face becomes a vertex: a
+    //     1-to-3 split at that point when it projects inside the face (the three new faces keep the
+    //     orientation: their normals differ from the face's by a component along the face only), else
+    //     the nearest edge is split and its new vertex moved there when no face turns over.
+    // Until nothing fails or refineRounds is spent. The verification in remesh() is separate: random
+    // points with a seed none of these rounds uses (surface_sample.h), so it does not test the points
+    // enforced here.
     void enforceBound() {
+        // Two-level stencil (forStencil): a coarse grid of about a third of the target edge on every face,
+        // and around its points that come within half the bound of leaving it, a fine grid of twice the
+        // bound; the stencil and the random points below are held to 90 % of the bound, a margin for what
+        // rises between their points (issue 16: on the bunny at 0.05 mm, one grid of a quarter target edge
+        // held to the bound itself still left 0.0584 mm between its points; the rippled square of
+        // tests/master/remesh_test.cpp left 0.0502 without a margin, and the bumpy sphere of
+        // tests/process 0.0351 against 0.0348 with a 95 % one).
+        const double coarse = 0.34 * m_s.targetEdge, fine = 2.0 * m_bound, nearFrac = 0.5;
+        m_enforce = 0.9 * m_bound;
+        const double b2 = m_enforce * m_enforce, near2 = nearFrac * nearFrac * m_bound * m_bound;
+        const size_t nv = m_in.positions.size(), nf = m_in.faces.size();
+        // Calls test(p) on the fine grid of (a, b, c) when its coarse stencil comes nearer the bound than
+        // nearFrac (the distance is only 1-Lipschitz: between coarse points it can rise by half their spacing
+        // times the sine of the angle between the surfaces, issue 16).
+        // The fine grid is tested only within one coarse spacing of the coarse points that came near.
+        auto twoLevel = [&](const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c, const AabbTree& to, auto&& test) {
+            constexpr size_t kMaxNear = 32;
+            std::array<glm::dvec3, kMaxNear> near;
+            size_t count = 0;
+            forStencil(a, b, c, coarse, [&](const glm::dvec3& p) {
+                if (to.within(p, near2)) return true;
+                if (count < kMaxNear) near[count] = p;
+                ++count;
+                return true;
+            });
+            if (!count) return;
+            const double r2 = coarse * coarse;
+            forStencil(a, b, c, fine, [&](const glm::dvec3& p) {
+                bool nearby = count > kMaxNear; // too many to list: the whole fine grid
+                for (size_t k = 0; k < std::min(count, kMaxNear) && !nearby; ++k) nearby = glm::dot(p - near[k], p - near[k]) <= r2;
+                return !nearby || test(p);
+            });
+        };
+        // After the first round only faces near what the last round changed can change their verdict: an
+        // input point within the bound of an unchanged part of the result stays within it, and an
+        // unchanged result face keeps its distance to the (fixed) input. Changed regions are kept as
+        // cells of a grid (cell: the target edge), grown by twice the bound.
+        ChangedCells cells(std::max(m_s.targetEdge, 4 * m_bound), 2 * m_bound);
+        auto changed = [&](const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
+            Box box;
+            box.extend(a), box.extend(b), box.extend(c);
+            return cells.touches(box);
+        };
+        m_tracking = true;
         for (int round = 0; round < m_s.refineRounds; ++round) {
             std::vector<int> origin;
             const TriMesh cur = m_m.toTriMesh(&origin);
             const AabbTree curTree(cur);
-            std::vector<char> bad(m_m.faceCount(), 0);
-            // Output -> input: vertices lie on the input; test centroids and edge midpoints.
+            // Result -> input: the faces whose stencil leaves the bound; then input -> result: per result face,
+            // the farthest input point beyond the bound that is closest to it (d2 > 0).
+            struct Far { glm::dvec3 p{0.0}; double d2 = 0; int face = -1; };
+            std::vector<Far> worst(m_m.faceCount());
             tbb::parallel_for(size_t(0), cur.faces.size(), [&](size_t i) {
                 const auto& f = cur.faces[i];
-                const glm::dvec3 &a = cur.positions[f[0]], &b = cur.positions[f[1]], &c = cur.positions[f[2]];
-                for (const glm::dvec3& p : {(a + b + c) / 3.0, 0.5 * (a + b), 0.5 * (b + c), 0.5 * (c + a)})
-                    if (distToInput(p) > m_bound) { bad[origin[i]] = 1; break; }
+                if (round > 0 && !changed(cur.positions[f[0]], cur.positions[f[1]], cur.positions[f[2]])) return;
+                Far& w = worst[origin[i]];
+                twoLevel(cur.positions[f[0]], cur.positions[f[1]], cur.positions[f[2]], m_tree, [&](const glm::dvec3& p) {
+                    if (!beyondInput(p)) return true;
+                    w.face = origin[i];
+                    return false;
+                });
             });
-            // Input -> output: every input vertex and centroid.
-            const size_t nv = m_in.positions.size(), nf = m_in.faces.size();
-            std::vector<int> badInput(nv + nf, -1);
+            // Input -> result: every input vertex, then every input face's stencil.
+            std::vector<Far> far(nv + nf);
             tbb::parallel_for(size_t(0), nv + nf, [&](size_t i) {
-                glm::dvec3 p;
-                if (i < nv) p = m_in.positions[i];
-                else {
-                    const auto& f = m_in.faces[i - nv];
-                    p = (m_in.positions[f[0]] + m_in.positions[f[1]] + m_in.positions[f[2]]) / 3.0;
+                auto test = [&](const glm::dvec3& p) {
+                    if (curTree.within(p, b2)) return true;
+                    const ClosestPoint c = curTree.closest(p);
+                    if (c.distance2 > far[i].d2) far[i] = {p, c.distance2, origin[c.face]};
+                    return true;
+                };
+                if (i < nv) {
+                    if (round == 0 || changed(m_in.positions[i], m_in.positions[i], m_in.positions[i])) test(m_in.positions[i]);
+                    return;
                 }
-                const ClosestPoint c = curTree.closest(p);
-                if (c.distance2 > m_bound * m_bound) badInput[i] = origin[c.face];
+                const auto& f = m_in.faces[i - nv];
+                if (round > 0 && !changed(m_in.positions[f[0]], m_in.positions[f[1]], m_in.positions[f[2]])) return;
+                twoLevel(m_in.positions[f[0]], m_in.positions[f[1]], m_in.positions[f[2]], curTree, test);
             });
-            for (int f : badInput) if (f >= 0) bad[f] = 1;
+            // Random area-uniform points on both surfaces, drawn afresh each round with seeds of their own
+            // (never the verification's, see remesh()): the patches the grids still miss between their points.
+            const std::vector<glm::dvec3> inPts = areaUniformSamples(m_in, kEnforceSamples, 0xE4F00000ull + std::uint64_t(round));
+            const std::vector<glm::dvec3> outPts = areaUniformSamples(cur, kEnforceSamples, 0xE4F10000ull + std::uint64_t(round));
+            std::vector<Far> farRandom(inPts.size());
+            std::vector<int> offRandom(outPts.size(), -1);
+            tbb::parallel_for(size_t(0), inPts.size() + outPts.size(), [&](size_t i) {
+                if (i < inPts.size()) {
+                    if (curTree.within(inPts[i], b2)) return;
+                    const ClosestPoint c = curTree.closest(inPts[i]);
+                    farRandom[i] = {inPts[i], c.distance2, origin[c.face]};
+                } else {
+                    const glm::dvec3& q = outPts[i - inPts.size()];
+                    if (beyondInput(q)) offRandom[i - inPts.size()] = origin[curTree.closest(q).face];
+                }
+            });
+            for (int f : offRandom)
+                if (f >= 0) worst[f].face = f;
+            for (const std::vector<Far>* list : {&far, &farRandom})
+                for (const Far& x : *list)
+                    if (x.face >= 0 && x.d2 > worst[x.face].d2) worst[x.face] = x;
             size_t n = 0;
-            for (int f = 0; f < int(bad.size()); ++f) {
-                if (!bad[f] || m_m.faceDeleted(f)) continue;
-                // Split the face's longest edge; the new vertex is projected onto the input.
+            m_changed.clear();
+            const int faces = m_m.faceCount();
+            for (int f = 0; f < faces; ++f) {
+                if (m_m.faceDeleted(f)) continue;
+                if (worst[f].face < 0) continue;
+                if (worst[f].d2 > 0 && insertInputPoint(f, worst[f].p)) { ++n; continue; }
+                // A result face off the input (or an input point that could not be inserted): split its
+                // longest edge; the new vertex is projected onto the input.
                 int h = m_m.faceHalfedge(f), best = h;
                 for (int k = 0; k < 3; ++k, h = m_m.next(h)) if (length(h) > length(best)) best = h;
                 if (length(best) < 1e-6) continue;
@@ -320,7 +501,31 @@ private:
             if (!n) break;
             // A light relaxation-free flip pass keeps valences sane after the local refinement.
             equalizeValences();
+            cells.assign(m_changed);
         }
+        m_tracking = false;
+    }
+
+    // Makes the input point p (farther than the bound from the result, closest to face f) a vertex of f
+    // (see enforceBound). f may have changed since p was found: its current corners decide.
+    bool insertInputPoint(int f, const glm::dvec3& p) {
+        const int h0 = m_m.faceHalfedge(f), h1 = m_m.next(h0), h2 = m_m.next(h1);
+        const glm::dvec3 &a = m_m.pos[m_m.from(h0)], &b = m_m.pos[m_m.to(h0)], &c = m_m.pos[m_m.to(h1)];
+        const ClosestPoint cp = closestPointOnTriangle(p, a, b, c);
+        constexpr double kInside = 0.05; // barycentric margin: no sliver next to an edge
+        if (cp.bary.x > kInside && cp.bary.y > kInside && cp.bary.z > kInside) {
+            const int v = m_m.splitFace(f, p);
+            place(v, p);
+            ++m_r.refinementSplits;
+            return true;
+        }
+        // The edge opposite the smallest barycentric coordinate (x: a, opposite edge b-c = h1).
+        const int h = cp.bary.x <= cp.bary.y && cp.bary.x <= cp.bary.z ? h1 : cp.bary.y <= cp.bary.z ? h2 : h0;
+        if (length(h) < 1e-6) return false;
+        const int v = split(h);
+        ++m_r.refinementSplits;
+        tryMove(v, p);
+        return true;
     }
 
     const TriMesh& m_in;
@@ -329,7 +534,10 @@ private:
     HalfedgeMesh& m_m;
     RemeshReport& m_r;
     std::vector<double> m_kappa, m_target;
-    double m_bound = 0, m_minEdge = 0, m_maxEdge = 0;
+    double m_bound = 0, m_enforce = 0, m_minEdge = 0, m_maxEdge = 0;
+    // Enforcement rounds after the first retest only where the result changed (enforceBound).
+    bool m_tracking = false;
+    std::vector<Box> m_changed;
 };
 
 } // namespace
@@ -410,7 +618,16 @@ Result<TriMesh> remesh(const TriMesh& input, const RemeshSettings& settings, Rem
     const DistanceStats io = distanceToSurface(input, outTree), oi = distanceToSurface(out, inTree);
     r.inputToOutputMax = io.max; r.inputToOutputMean = io.mean; r.inputToOutputRms = io.rms;
     r.outputToInputMax = oi.max; r.outputToInputMean = oi.mean; r.outputToInputRms = oi.rms;
-    r.boundMet = settings.maxDistance <= 0 || (io.max <= settings.maxDistance && oi.max <= settings.maxDistance);
+    r.stencilBoundMet = settings.maxDistance <= 0 || (io.max <= settings.maxDistance && oi.max <= settings.maxDistance);
+    // The dense, independent measurement decides (surface_sample.h): random area-uniform points on both
+    // surfaces, with a seed of their own, not the points the enforcement tested.
+    DenseDistanceSettings ds;
+    ds.samples = settings.verifySamples;
+    r.inputToOutputDense = denseDistanceToSurface(input, outTree, settings.maxDistance, ds);
+    ds.seed ^= 0x9e3779b97f4a7c15ull;
+    r.outputToInputDense = denseDistanceToSurface(out, inTree, settings.maxDistance, ds);
+    r.boundMet = settings.maxDistance <= 0 ||
+                 (r.inputToOutputDense.max <= settings.maxDistance && r.outputToInputDense.max <= settings.maxDistance);
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return out;
 }

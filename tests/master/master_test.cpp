@@ -176,6 +176,19 @@ TEST(Master, bunnyPackageHasMeasuredDistancesWithinTheBound) {
     EXPECT_LE(r->inputToMaster.max, 0.1 + 1e-9);
     EXPECT_LE(r->masterToInput.max, 0.1 + 1e-9);
     EXPECT_GT(r->inputToMaster.max, 0.0); // it moved, and the move was measured
+    // Issue 16: the bound holds at 200k random area-uniform points on each surface, not only at the
+    // vertices and centroids the remesh enforced it on; bound_met follows these dense figures.
+    std::printf("bunny master: %zu faces; vertex/centroid max %.4f / %.4f mm; dense max %.4f / %.4f mm, rms %.4f / %.4f, area beyond %.5f / %.5f\n",
+                r->master.faces.size(), r->inputToMaster.max, r->masterToInput.max, r->inputToMasterDense.max, r->masterToInputDense.max,
+                r->inputToMasterDense.rms, r->masterToInputDense.rms, r->inputToMasterDense.fractionBeyond, r->masterToInputDense.fractionBeyond);
+    EXPECT_EQ(r->inputToMasterDense.samples, 200000u);
+    EXPECT_EQ(r->masterToInputDense.samples, 200000u);
+    EXPECT_LE(r->inputToMasterDense.max, 0.1);
+    EXPECT_LE(r->masterToInputDense.max, 0.1);
+    EXPECT_EQ(r->inputToMasterDense.fractionBeyond, 0.0);
+    EXPECT_EQ(r->masterToInputDense.fractionBeyond, 0.0);
+    EXPECT_GE(r->inputToMasterDense.max, r->inputToMaster.max);
+    EXPECT_GT(r->masterToInputDense.rms, 0.0);
     ASSERT_TRUE(writeMasterPackage(dir, *r, s));
     for (const char* f : {"master.glb", "master.ply", "report.json"}) EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
     const auto j = readJson(dir / "report.json");
@@ -183,6 +196,13 @@ TEST(Master, bunnyPackageHasMeasuredDistancesWithinTheBound) {
     EXPECT_NEAR(j["distance"]["input_to_master"]["max_mm"].get<double>(), r->inputToMaster.max, 1e-12);
     EXPECT_EQ(j["master"]["faces"].get<size_t>(), r->master.faces.size());
     EXPECT_TRUE(j["distance"]["bound_met"].get<bool>());
+    EXPECT_TRUE(j["distance"]["vertex_centroid_bound_met"].get<bool>());
+    EXPECT_TRUE(j["remesh"]["stencil_bound_met"].get<bool>());
+    EXPECT_NEAR(j["distance"]["input_to_master_dense"]["max_mm"].get<double>(), r->inputToMasterDense.max, 1e-12);
+    EXPECT_NEAR(j["distance"]["master_to_input_dense"]["max_mm"].get<double>(), r->masterToInputDense.max, 1e-12);
+    EXPECT_NEAR(j["distance"]["master_to_input_dense"]["rms_mm"].get<double>(), r->masterToInputDense.rms, 1e-12);
+    EXPECT_EQ(j["distance"]["input_to_master_dense"]["area_fraction_beyond_bound"].get<double>(), 0.0);
+    EXPECT_EQ(j["distance"]["master_to_input_dense"]["samples"].get<size_t>(), 200000u);
     // master.ply reads back with the same geometry in mm.
     auto ply = readScene(dir / "master.ply");
     ASSERT_TRUE(ply) << ply.message();
@@ -236,4 +256,33 @@ TEST(MasterCli, badInputsExitTwoWithAMessageAndLeaveNoOutput) {
     EXPECT_EQ(test::runCommand(vitrineCmd() + " master '" + (dir / "nan.obj").string() + "'", &log), 2); // no --out
     EXPECT_EQ(test::runCommand(vitrineCmd() + " master x.stl --out y --units furlong", &log), 2);
     EXPECT_NE(log.find("furlong"), std::string::npos) << log;
+}
+
+// Issue 16: report.json's distance.bound_met follows the dense figures, whatever the vertex/centroid
+// check says (a master whose every vertex and centroid lies within the bound, with 0.2 % of its area
+// beyond it at up to 0.08 mm).
+TEST(Master, reportBoundFollowsTheDenseFiguresNotTheVertexCheck) {
+    MasterResult r;
+    r.remeshed = true;
+    r.remesh.maxDistance = 0.05;
+    r.remesh.stencilBoundMet = true;
+    r.remesh.boundMet = false;
+    r.inputToMaster = {0.049, 0.01, 0.012, 1000};
+    r.masterToInput = {0.048, 0.01, 0.012, 2000};
+    r.inputToMasterDense.max = 0.08;
+    r.inputToMasterDense.fractionBeyond = 0.002;
+    r.inputToMasterDense.samples = 200000;
+    r.masterToInputDense.max = 0.03;
+    r.masterToInputDense.samples = 200000;
+    const auto j = nlohmann::json::parse(masterReportJson(r, MasterSettings{}));
+    EXPECT_FALSE(j["distance"]["bound_met"].get<bool>());
+    EXPECT_TRUE(j["distance"]["vertex_centroid_bound_met"].get<bool>());
+    EXPECT_FALSE(j["remesh"]["bound_met"].get<bool>());
+    EXPECT_TRUE(j["remesh"]["stencil_bound_met"].get<bool>());
+    EXPECT_DOUBLE_EQ(j["distance"]["input_to_master_dense"]["max_mm"].get<double>(), 0.08);
+    EXPECT_DOUBLE_EQ(j["distance"]["input_to_master_dense"]["area_fraction_beyond_bound"].get<double>(), 0.002);
+    // Within the bound both ways: met.
+    r.inputToMasterDense.max = 0.05;
+    r.inputToMasterDense.fractionBeyond = 0;
+    EXPECT_TRUE(nlohmann::json::parse(masterReportJson(r, MasterSettings{}))["distance"]["bound_met"].get<bool>());
 }

@@ -4,6 +4,7 @@
 #include "vitrine/pipeline/master/aabb_tree.h"
 #include "vitrine/pipeline/master/remesh.h"
 #include "vitrine/pipeline/master/repair.h"
+#include "vitrine/pipeline/master/surface_sample.h"
 
 #include "testsupport.h"
 
@@ -125,4 +126,66 @@ TEST(Remesh, openMeshKeepsItsBoundary) {
     EXPECT_EQ(boundaryLoops(*out).size(), loopsBefore);
     EXPECT_GT(r.boundaryEdges, 0u);
     EXPECT_TRUE(r.boundMet) << r.inputToOutputMax << " " << r.outputToInputMax;
+}
+
+// Issue 16: the bound holds between the sample points, not only at them. A 20 mm square rippled with a
+// 4 mm wavelength and 0.3 mm amplitude (a finely folded scan, 0.33 mm grid) remeshed with a 3 mm target:
+// the faces the iterations leave bridge the ripples (minEdge 0.75 mm is longer than the 0.52 mm chord the
+// curvature asks for), so the enforcement must bring the face interiors, not just vertices and centroids,
+// within 0.05 mm. The dense figures (200k random points per surface, their own seed) decide boundMet.
+TEST(Remesh, rippledScanMeetsTheBoundAtDenseRandomPointsNotOnlyAtVertices) {
+    TriMesh in;
+    const int n = 60;
+    const double h = 10, lambda = 4, amp = 0.3;
+    for (int j = 0; j <= n; ++j)
+        for (int i = 0; i <= n; ++i) {
+            const double x = -h + 2 * h * i / n, y = -h + 2 * h * j / n;
+            in.positions.push_back({x, y, amp * std::sin(2 * M_PI * x / lambda) * std::sin(2 * M_PI * y / lambda)});
+        }
+    for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+            const auto a = std::uint32_t(j * (n + 1) + i), b = a + 1, c = a + n + 2, d = a + n + 1;
+            in.faces.push_back({a, b, c});
+            in.faces.push_back({a, c, d});
+        }
+    RemeshSettings s;
+    s.targetEdge = 3.0;
+    s.maxDistance = 0.05;
+    s.iterations = 3;
+    RemeshReport r;
+    auto out = remesh(in, s, &r);
+    ASSERT_TRUE(out) << out.message();
+    std::printf("ripples: %zu -> %zu faces, refine %zu (%zu rounds); vertex/centroid max %.4f / %.4f; dense max %.4f / %.4f, beyond %.5f / %.5f; %.2f s\n",
+                in.faces.size(), r.outputFaces, r.refinementSplits, r.refinementRounds, r.inputToOutputMax, r.outputToInputMax,
+                r.inputToOutputDense.max, r.outputToInputDense.max, r.inputToOutputDense.fractionBeyond, r.outputToInputDense.fractionBeyond, r.seconds);
+    EXPECT_GT(r.refinementSplits, 0u); // the iterations alone did not meet it
+    EXPECT_EQ(r.inputToOutputDense.samples, 200000u);
+    EXPECT_EQ(r.outputToInputDense.samples, 200000u);
+    EXPECT_LE(r.inputToOutputDense.max, 0.05);
+    EXPECT_LE(r.outputToInputDense.max, 0.05);
+    EXPECT_EQ(r.inputToOutputDense.fractionBeyond, 0.0);
+    EXPECT_EQ(r.outputToInputDense.fractionBeyond, 0.0);
+    EXPECT_TRUE(r.boundMet);
+    // The dense max never reads below the vertex/centroid one (it includes those points).
+    EXPECT_GE(r.inputToOutputDense.max, r.inputToOutputMax);
+    EXPECT_GE(r.outputToInputDense.max, r.outputToInputMax);
+    // A second, independent draw (another seed, twice the points) agrees within 10 % of the bound.
+    const AabbTree inTree(in), outTree(*out);
+    DenseDistanceSettings other;
+    other.samples = 400000;
+    other.seed = 2026;
+    EXPECT_LE(denseDistanceToSurface(in, outTree, 0.05, other).max, 0.055);
+    EXPECT_LE(denseDistanceToSurface(*out, inTree, 0.05, other).max, 0.055);
+
+    // Without the enforcement the same remesh leaves the bound, and boundMet says so from the dense
+    // figures: the report cannot pass by construction.
+    s.refineRounds = 0;
+    RemeshReport raw;
+    ASSERT_TRUE(remesh(in, s, &raw));
+    std::printf("ripples without enforcement: vertex/centroid max %.4f / %.4f; dense max %.4f / %.4f, beyond %.5f / %.5f\n",
+                raw.inputToOutputMax, raw.outputToInputMax, raw.inputToOutputDense.max, raw.outputToInputDense.max,
+                raw.inputToOutputDense.fractionBeyond, raw.outputToInputDense.fractionBeyond);
+    EXPECT_GT(raw.outputToInputDense.max, 0.05);
+    EXPECT_GT(raw.outputToInputDense.fractionBeyond, 0.0);
+    EXPECT_FALSE(raw.boundMet);
 }

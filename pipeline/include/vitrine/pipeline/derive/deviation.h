@@ -2,7 +2,8 @@
 // Deviation of a test surface from a reference surface: the seed's Table 12, measured like
 // CloudCompare's cloud-to-mesh (C2M) distance but in both directions.
 //   Samples: every vertex plus `samplesPerSurface` area-uniform random points (fixed seed, so a run
-//   is reproducible) on EACH surface. A sample on the test surface is measured to the closest point
+//   is reproducible; the sampler of pipeline/master/surface_sample.h, which the master's bound uses
+//   too) on EACH surface. A sample on the test surface is measured to the closest point
 //   of the reference (AABB tree, pipeline/master/aabb_tree.h); a sample on the reference to the
 //   closest point of the test surface.
 //   Sign: from the closest triangle's face normal (outward for consistently oriented meshes).

@@ -24,6 +24,8 @@ public:
     // Closest point on the mesh. Thread-safe (const). maxDistance2 prunes: returns distance2 = 1e300
     // when nothing is closer than that.
     ClosestPoint closest(const glm::dvec3& p, double maxDistance2 = 1e300) const;
+    // Whether some triangle lies within sqrt(maxDistance2) of p (stops at the first one found).
+    bool within(const glm::dvec3& p, double maxDistance2) const;
     // Colour at a surface point (barycentric interpolation), or white when the mesh has none.
     glm::vec4 colorAt(const ClosestPoint& c) const;
     const TriMesh& mesh() const { return m_mesh; }

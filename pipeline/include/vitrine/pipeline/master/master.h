@@ -9,6 +9,7 @@
 #include "vitrine/pipeline/master/repair.h"
 #include "vitrine/pipeline/master/scale_align.h"
 #include "vitrine/pipeline/master/units_check.h"
+#include "vitrine/pipeline/master/surface_sample.h"
 #include "vitrine/pipeline/progress.h"
 
 #include <filesystem>
@@ -38,8 +39,9 @@ struct MasterResult {
     Classification masterClassification;
     RemeshReport remesh;
     bool remeshed = false;
-    DistanceStats inputToMaster, masterToInput; // mm, measured on the final master
     std::vector<std::string> warnings; // for the operator (the CLI prints them; report.json lists them)
+    DistanceStats inputToMaster, masterToInput; // mm, at vertices and face centroids, on the final master
+    DenseDistanceStats inputToMasterDense, masterToInputDense; // mm, area-uniform random points (surface_sample.h)
     double seconds = 0;
 };
 

@@ -9,13 +9,21 @@
 //     the local radius of curvature of the input and e = maxDistance / 2: the chord length whose
 //     sagitta is e, so that the faces' deviation stays inside the bound;
 //   - a bound on the distance to the input (mm): collapses and flips whose new faces or edges move
-//     away from the input by more than maxDistance are refused; after the iterations, the distance is
-//     MEASURED both ways (input vertices and face centroids to the result, result vertices and
-//     centroids to the input) and faces that exceed it are split (the new vertices lie on the input)
-//     until the measurement passes or refineRounds is spent. The report says whether it passed.
+//     away from the input by more than maxDistance are refused; after the iterations it is ENFORCED
+//     both ways at every input vertex and at a barycentric stencil of every face of the input and of
+//     the result (a grid of about targetEdge/3, and a grid of 2 maxDistance around the points that
+//     come within half the bound) and at 100k fresh random points per surface and round, held to 90 %
+//     of maxDistance: result faces that leave it are split, and input points beyond it become vertices
+//     of the result, until nothing fails or refineRounds is spent (docs/report.md, "How the bound is
+//     enforced and measured");
+//   - the bound is then VERIFIED independently: verifySamples random area-uniform points on each
+//     surface (surface_sample.h, a seed of their own) measured to the other surface. boundMet follows
+//     that dense measurement, never the stencil's own (issue 16: on a range scan the vertex/centroid
+//     check passed while 0.13 % of the area lay beyond the bound, up to 0.84 mm).
 //   - sharp features (dihedral angle above featureAngleDeg) and boundaries are kept: such edges are
 //     never flipped, their vertices are not relaxed and only collapse along them; corners stay.
 //   - vertex colours are carried: every vertex takes the input's colour at its projection.
+#include "vitrine/pipeline/master/surface_sample.h"
 #include "vitrine/pipeline/master/tri_mesh.h"
 
 namespace vitrine::pipeline::master {
@@ -32,7 +40,8 @@ struct RemeshSettings {
     double maxDistance = 0.05;   // mm; <= 0 disables the bound (and its refinement)
     double featureAngleDeg = 45; // dihedral angle above which an edge is a sharp feature
     int iterations = 5;
-    int refineRounds = 10;
+    int refineRounds = 20;      // enforcement rounds; after the first, only where the last one changed something
+    size_t verifySamples = 200000; // random area-uniform points per surface for the dense verification
 };
 
 struct EdgeStats {
@@ -50,8 +59,11 @@ struct RemeshReport {
     EdgeStats edges;
     double inputToOutputMax = 0, inputToOutputMean = 0, inputToOutputRms = 0; // mm
     double outputToInputMax = 0, outputToInputMean = 0, outputToInputRms = 0; // mm
+    // The stencil-free dense verification (surface_sample.h): input -> output and output -> input.
+    DenseDistanceStats inputToOutputDense, outputToInputDense;
     double maxDistance = 0;    // the bound used, mm
-    bool boundMet = true;      // both measured maxima <= maxDistance
+    bool stencilBoundMet = true; // the vertex/centroid maxima above <= maxDistance (self-checking: informative only)
+    bool boundMet = true;      // both DENSE maxima <= maxDistance (maxDistance <= 0: true)
     double seconds = 0;
 };
 
