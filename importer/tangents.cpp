@@ -296,6 +296,22 @@ glm::vec4 anyPerpendicular(const vec3& n) {
     return glm::vec4(notZero(t) ? glm::normalize(t) : vec3(1, 0, 0), 1.0f);
 }
 
+// The reference leaves a zero frame where a corner's faces give no usable gradient (every uv of its faces
+// equal, or gradients that cancel); glTF 2.0 §3.7.2.1 requires unit XYZ tangents, and a normal map read
+// through a zero frame is undefined. Such a corner gets a unit tangent perpendicular to its normal: the
+// map there carries no direction anyway.
+std::vector<glm::vec4> usableFrames(std::vector<glm::vec4> corner, const std::vector<vec3>& n, const std::vector<std::uint32_t>& idx) {
+    for (size_t c = 0; c < corner.size(); ++c) {
+        const vec3 t(corner[c]);
+        if (!(glm::dot(t, t) > 1e-12f) || !std::isfinite(t.x + t.y + t.z)) {
+            const float w = corner[c].w < 0 ? -1.0f : 1.0f;
+            corner[c] = anyPerpendicular(n[idx[c]]);
+            corner[c].w = w;
+        }
+    }
+    return corner;
+}
+
 } // namespace
 
 std::vector<glm::vec4> computeTangentsPerCorner(const std::vector<vec3>& p, const std::vector<vec3>& n,
@@ -305,7 +321,7 @@ std::vector<glm::vec4> computeTangentsPerCorner(const std::vector<vec3>& p, cons
 
 std::vector<glm::vec4> computeTangents(const std::vector<vec3>& p, const std::vector<vec3>& n,
                                        const std::vector<glm::vec2>& uv, const std::vector<std::uint32_t>& idx) {
-    const auto corner = computeTangentsPerCorner(p, n, uv, idx);
+    const auto corner = usableFrames(computeTangentsPerCorner(p, n, uv, idx), n, idx);
     std::vector<glm::vec4> out(p.size());
     std::vector<char> state(p.size(), 0); // 0 unset, 1 from a degenerate triangle, 2 from a good one
     for (size_t c = 0; c < corner.size(); ++c) {
@@ -323,7 +339,7 @@ bool generateTangentsSplitting(asset::Primitive& p, int texCoord) {
     const auto& uv = texCoord == 1 ? p.uv1 : p.uv0;
     const size_t n = p.positions.size();
     if (p.normals.size() != n || uv.size() != n) return false;
-    const auto corner = computeTangentsPerCorner(p.positions, p.normals, uv, p.indices);
+    const auto corner = usableFrames(computeTangentsPerCorner(p.positions, p.normals, uv, p.indices), p.normals, p.indices);
     std::vector<glm::vec4> tangents(n);
     std::vector<char> set(n, 0);
     std::vector<std::vector<std::uint32_t>> copies(n); // extra vertices made from vertex v

@@ -45,6 +45,7 @@ Result<TexturedLodResult> bakeTexturedLod(const master::TriMesh& master, const m
     r.name = name;
     uv::AtlasSettings as = s.atlas;
     as.masterTriangles = s.masterTriangles ? s.masterTriangles : master.faces.size();
+    if (as.partition == uv::Partition::Auto) as.partition = uv::choosePartition(master, as.featureAngleDeg); // atlas.h: the object's kind
     if (s.size > 0) as.size = s.size;
     if (progress) progress("atlas " + name, 0.0);
     auto atlas = uv::buildAtlas(lod, as, progress);

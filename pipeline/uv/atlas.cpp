@@ -54,6 +54,11 @@ Result<void> validate(const master::TriMesh& mesh, const AtlasSettings& s) {
 
 } // namespace
 
+Partition choosePartition(const master::TriMesh& mesh, double featureAngleDeg) {
+    if (mesh.faces.empty()) return Partition::Organic;
+    return detail::edgeStatistics(detail::buildMeshInfo(mesh), featureAngleDeg).partition;
+}
+
 Result<Atlas> buildAtlas(const master::TriMesh& mesh, const AtlasSettings& settings, const ProgressFn& progress) {
     const auto start = std::chrono::steady_clock::now();
     if (auto ok = validate(mesh, settings); !ok) return ok.error();

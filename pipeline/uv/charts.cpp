@@ -197,8 +197,7 @@ int renumber(std::vector<int>& chart) {
 
 } // namespace
 
-Partitioning partitionCharts(const MeshInfo& info, const AtlasSettings& settings) {
-    Partitioning p;
+EdgeStatistics edgeStatistics(const MeshInfo& info, double featureAngleDeg) {
     const size_t nf = info.normal.size();
     double total = 0, sharp = 0, flat = 0;
     for (size_t f = 0; f < nf; ++f)
@@ -207,14 +206,23 @@ Partitioning partitionCharts(const MeshInfo& info, const AtlasSettings& settings
             if (g < int(f)) continue; // each interior edge once; borders skipped
             const double l = edgeLength(info, std::uint32_t(f), k);
             total += l;
-            if (info.dihedral[f][k] > settings.featureAngleDeg) sharp += l;
+            if (info.dihedral[f][k] > featureAngleDeg) sharp += l;
             if (info.dihedral[f][k] < 2.0f) flat += l;
         }
-    p.sharpFraction = total > 0 ? sharp / total : 0;
-    p.flatFraction = total > 0 ? flat / total : 0;
-    p.used = settings.partition;
-    if (p.used == Partition::Auto)
-        p.used = p.sharpFraction >= 0.005 && p.flatFraction >= 0.5 ? Partition::Geometric : Partition::Organic;
+    EdgeStatistics e;
+    e.sharpFraction = total > 0 ? sharp / total : 0;
+    e.flatFraction = total > 0 ? flat / total : 0;
+    e.partition = e.sharpFraction >= 0.005 && e.flatFraction >= 0.5 ? Partition::Geometric : Partition::Organic;
+    return e;
+}
+
+Partitioning partitionCharts(const MeshInfo& info, const AtlasSettings& settings) {
+    Partitioning p;
+    const size_t nf = info.normal.size();
+    const EdgeStatistics e = edgeStatistics(info, settings.featureAngleDeg);
+    p.sharpFraction = e.sharpFraction;
+    p.flatFraction = e.flatFraction;
+    p.used = settings.partition == Partition::Auto ? e.partition : settings.partition;
     const double minArea = settings.minChartAreaFraction * info.totalArea;
     const float feature = float(settings.featureAngleDeg);
     if (p.used == Partition::Geometric) {

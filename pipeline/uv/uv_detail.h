@@ -49,6 +49,12 @@ struct Partitioning {
     double sharpFraction = 0, flatFraction = 0;
 };
 Partitioning partitionCharts(const MeshInfo& info, const AtlasSettings& settings);
+// Auto's statistics and verdict (atlas.h, choosePartition).
+struct EdgeStatistics {
+    double sharpFraction = 0, flatFraction = 0;
+    Partition partition = Partition::Organic;
+};
+EdgeStatistics edgeStatistics(const MeshInfo& info, double featureAngleDeg);
 
 // chart_topology.cpp. A chart is a disk when it is face-connected, its Euler characteristic
 // V - E + F is 1 and its boundary edges form one loop.

@@ -261,3 +261,25 @@ TEST(MikkTSpace, splittingNeedsNormalsAndTheUvSet) {
     EXPECT_TRUE(generateTangentsSplitting(p, 0));
     EXPECT_EQ(p.tangents.size(), 3u);
 }
+
+// Where a corner's uv gradient projects to nothing on its vertex's plane (the tangent along the vertex
+// normal: a normal that leans far from its face, as a hardened normal can), the reference leaves a zero
+// frame; the glb would then fail the Khronos validator (ACCESSOR_VECTOR3_NON_UNIT), which the package's mid
+// level once did. Every written tangent is a unit vector perpendicular to its normal.
+TEST(MikkTSpace, cornersWithoutAUsableGradientStillGetUnitTangents) {
+    asset::Primitive p;
+    p.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+    p.normals.assign(3, {1, 0, 0}); // along the u gradient
+    p.uv0 = {{0, 0}, {1, 0}, {0, 1}};
+    p.indices = {0, 1, 2};
+    const auto reference = computeTangentsPerCorner(p.positions, p.normals, p.uv0, p.indices);
+    EXPECT_EQ(glm::length(glm::vec3(reference[0])), 0.0f) << "the reference gives a frame here: the test does not test";
+    ASSERT_TRUE(generateTangentsSplitting(p));
+    for (size_t v = 0; v < p.tangents.size(); ++v) {
+        const glm::vec3 t(p.tangents[v]);
+        EXPECT_NEAR(glm::length(t), 1.0f, 1e-5f) << v;
+        EXPECT_NEAR(glm::dot(t, p.normals[v]), 0.0f, 1e-5f) << v;
+        EXPECT_EQ(std::abs(p.tangents[v].w), 1.0f) << v;
+    }
+    for (const glm::vec4& t : computeTangents(p.positions, p.normals, p.uv0, p.indices)) EXPECT_NEAR(glm::length(glm::vec3(t)), 1.0f, 1e-5f);
+}

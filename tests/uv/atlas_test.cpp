@@ -214,6 +214,15 @@ TEST(UvAtlas, hardenedNormalsAreSharedInsideChartsAndSplitAtBorders) {
     EXPECT_LT(worst, 3.0);
 }
 
+// Auto's verdict on a mesh's own edges (the bake asks it of the master for every level): a cube is machined,
+// a sphere and a bunny are not.
+TEST(UvAtlas, choosePartitionTellsMachinedFromOrganic) {
+    EXPECT_EQ(pipeline::uv::choosePartition(subdividedCube(100, 8)), Partition::Geometric);
+    EXPECT_EQ(pipeline::uv::choosePartition(uvSphere(50, 4)), Partition::Organic);
+    EXPECT_EQ(pipeline::uv::choosePartition(decimatedBunny(5000)), Partition::Organic);
+    EXPECT_EQ(pipeline::uv::choosePartition(TriMesh{}), Partition::Organic);
+}
+
 TEST(UvAtlas, torusIsCutIntoDisks) {
     const TriMesh m = torus(60, 20, 64, 24); // genus 1, 3072 triangles
     auto a = buildAtlas(m, {});

@@ -83,6 +83,13 @@ struct Atlas {
 
 Result<Atlas> buildAtlas(const master::TriMesh& mesh, const AtlasSettings& settings, const ProgressFn& progress = {});
 
+// Auto's rule on a mesh's own edges: Geometric when at least 0.5 % of the interior edge length is sharper
+// than featureAngleDeg and at least half lies flat (dihedral under 2 degrees), else Organic. The bake asks
+// it of the master, not of each level: whether an artefact is machined is the object's property, while a
+// level's tessellation moves its statistics (a 1,000-triangle gear wheel has 47 % flat edge length, its
+// 8,000-triangle level 59 %) and would give one object charts of both kinds.
+Partition choosePartition(const master::TriMesh& mesh, double featureAngleDeg = 40.0);
+
 // A picture of the layout: size x size RGB8, each chart's triangles in its own colour, triangle edges
 // darker, chart outlines black, empty texels dark grey. Image rows follow uv0's v (top row v = 0).
 // size is clamped to [16, 8192].
