@@ -61,6 +61,11 @@ void filterAndOutput(const SweepJob& job, const PlaneMap& map, DepthMap& out) {
     out.depth.assign(size_t(w) * size_t(h), 0.0f);
     out.normal.assign(size_t(w) * size_t(h) * 3, 0.0f);
     out.cost.assign(size_t(w) * size_t(h), kMaxCost);
+    const bool stages = s.keepFilterStages;
+    if (stages) {
+        out.unfiltered = map.depth;
+        out.rejected.assign(out.depth.size(), std::uint8_t(Rejection::None));
+    }
     // As with top-k: with few sources, ask at most half of them (at least one) to agree.
     const int needed = std::min<int>(s.filterMinConsistentViews, std::max<int>(1, int(job.srcDepths.size()) / 2));
     tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
@@ -74,8 +79,14 @@ void filterAndOutput(const SweepJob& job, const PlaneMap& map, DepthMap& out) {
                 const V3 n = normalized(map.normal(i));
                 const float cost = hypothesisCost(job, patch, x, y, depth, n, false);
                 out.cost[i] = cost;
-                if (cost > s.filterMaxCost) continue;
-                if (needed > 0 && consistentViews(v, job.pairs, job.srcDepths, map, x, y, s) < needed) continue;
+                if (cost > s.filterMaxCost) {
+                    if (stages) out.rejected[i] = std::uint8_t(Rejection::Cost);
+                    continue;
+                }
+                if (needed > 0 && consistentViews(v, job.pairs, job.srcDepths, map, x, y, s) < needed) {
+                    if (stages) out.rejected[i] = std::uint8_t(Rejection::Consistency);
+                    continue;
+                }
                 out.depth[i] = depth;
                 out.normal[3 * i + 0] = n.x;
                 out.normal[3 * i + 1] = n.y;
@@ -83,9 +94,12 @@ void filterAndOutput(const SweepJob& job, const PlaneMap& map, DepthMap& out) {
             }
     });
     const int minRegion = s.filterMinRegionPixels > 0 ? s.filterMinRegionPixels : std::max(16, w * h / 1000);
+    std::vector<float> beforeSpeckles;
+    if (stages) beforeSpeckles = out.depth;
     removeSpeckles(out.depth, w, h, minRegion, s.filterRegionRelativeDepthStep);
     for (size_t i = 0; i < out.depth.size(); ++i)
         if (out.depth[i] == 0) {
+            if (stages && beforeSpeckles[i] > 0) out.rejected[i] = std::uint8_t(Rejection::Speckle);
             out.normal[3 * i] = out.normal[3 * i + 1] = out.normal[3 * i + 2] = 0;
             out.cost[i] = kMaxCost;
         }

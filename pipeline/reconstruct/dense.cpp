@@ -119,6 +119,11 @@ Result<DenseResult> estimateDense(const fs::path& ws, const DenseSettings& setti
     }
     if (fused.empty()) return makeError(ws.string() + ": the dense stage found no depth in any photo (too little texture, or wrong cameras)");
     if (auto w = writeFusionConfig(ws / "stereo" / "fusion.cfg", fused); !w) return w.error();
+    if (settings.keepMaps) {
+        result.maps = std::move(maps->maps);
+        for (mvs::View& v : views) v.image = {};
+        result.mvsViews = std::move(views);
+    }
     result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     result.cpuSecondsPerMegapixelPerSource = megapixelSources > 0 ? (cpuSeconds() - cpu0) / megapixelSources : 0.0;
     return result;

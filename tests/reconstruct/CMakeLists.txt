@@ -2,7 +2,7 @@
 # structure from motion, fusion). The photo-set generator is a library of its own, vitrine_photoset, so
 # that the MVS and texturing tests can render the same kind of sets with known cameras and true depth.
 find_package(embree 3 REQUIRED)
-add_library(vitrine_photoset STATIC photo_set.cpp truth_maps.cpp)
+add_library(vitrine_photoset STATIC photo_set.cpp truth_maps.cpp surface_samples.cpp)
 target_include_directories(vitrine_photoset PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vitrine_photoset PUBLIC vitrine_pipeline vitrine_renderer vitrine_importer PRIVATE embree TBB::tbb OpenImageIO::OpenImageIO)
 vitrine_warnings(vitrine_photoset)

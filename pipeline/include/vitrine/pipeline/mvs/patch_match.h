@@ -72,7 +72,11 @@ struct MvsSettings {
     int maxImageSize = 2000;        // longest side; larger views are box-filtered down first (0 = never)
     int threads = 0;                // 0 = TBB's default. The output is byte-identical for any count.
     std::uint64_t seed = 1;         // the per-pixel random numbers are a hash of seed, view, pixel, sweep
+    bool keepFilterStages = false;  // diagnostics: fill DepthMap::unfiltered and DepthMap::rejected
 };
+
+// Which filter removed a pixel (DepthMap::rejected; docs/mvs.md, "Filtering").
+enum class Rejection : std::uint8_t { None = 0, Cost = 1, Consistency = 2, Speckle = 3 };
 
 // One view's result, at the working resolution (the view's, or smaller when above maxImageSize).
 // Exactly what COLMAP's depth_maps/*.geometric.bin and normal_maps/*.geometric.bin hold.
@@ -83,6 +87,10 @@ struct DepthMap {
     std::vector<float> normal;             // unit, camera frame, facing the camera (n . ray < 0); xyz per pixel; 0 where invalid
                                            // (COLMAP's .bin holds the x plane, then y, then z: its writer reorders)
     std::vector<float> cost;               // photometric cost 1 - NCC (top-k mean) in [0,2]; 2 where invalid
+    // Only with MvsSettings::keepFilterStages (empty otherwise): the depth of the final hypothesis before
+    // any filter, and per pixel the first filter that removed it (Rejection).
+    std::vector<float> unfiltered;
+    std::vector<std::uint8_t> rejected;
 };
 struct DepthMaps {
     std::vector<DepthMap> maps; // one per input view, same order

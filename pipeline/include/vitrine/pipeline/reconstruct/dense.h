@@ -16,6 +16,7 @@ struct DenseSettings {
     mvs::MvsSettings mvs;                 // its maxImageSize is ignored: the undistorter already sized the images
     mvs::ViewSelectionSettings selection;
     double depthMargin = 0.25;            // each view's depth range: its sparse points' 1st-99th percentile, widened by this
+    bool keepMaps = false;                // diagnostics: return the maps in DenseResult::maps as well
 };
 
 struct DenseViewFigures {
@@ -28,6 +29,8 @@ struct DenseResult {
     std::vector<DenseViewFigures> views;
     double seconds = 0.0;
     double cpuSecondsPerMegapixelPerSource = 0.0; // process CPU time / (megapixels x sources), the bench's figure
+    std::vector<mvs::DepthMap> maps;              // with DenseSettings::keepMaps: one per view, in `views`' order
+    std::vector<mvs::View> mvsViews;              // with keepMaps: the views as the MVS saw them (intrinsics, depth ranges; no images)
 };
 
 // Reads workspace/sparse (text model, PINHOLE cameras as image_undistorter leaves them) and the
