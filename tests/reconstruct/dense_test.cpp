@@ -4,6 +4,7 @@
 // sense of the DTU benchmark (Aanæs et al. 2016): accuracy, the distance of each fused point to the true
 // surface; completeness, the fraction of the true object's visible surface within 0.5 mm of the mesh.
 #include "photo_set.h"
+#include "surface_samples.h"
 #include "testsupport.h"
 
 #include "vitrine/mesh_readers.h"
@@ -71,48 +72,56 @@ TEST(ReconstructDense, patchMatchMapsFuseIntoTheTrueSurface) {
     double meanAcc = 0;
     for (double d : acc) meanAcc += d / double(acc.size());
 
-    // Completeness: the object's vertices that at least two cameras see, to the Poisson mesh.
+    // Completeness: area samples of the true surface that at least two cameras see (object and turntable
+    // apart), to the Poisson mesh and to the fused points.
     auto meshScene = readScene(fused->meshPly);
     ASSERT_TRUE(meshScene.ok()) << meshScene.message();
     auto mesh = pipeline::master::meshFromScene(*meshScene);
     ASSERT_TRUE(mesh.ok()) << mesh.message();
     const pipeline::master::AabbTree recon(*mesh);
-    // The fused points as degenerate triangles: the same closest-point tree answers point-cloud distances.
-    pipeline::master::TriMesh cloud;
-    for (const auto& p : *points) {
-        cloud.faces.push_back({std::uint32_t(cloud.positions.size()), std::uint32_t(cloud.positions.size()), std::uint32_t(cloud.positions.size())});
-        cloud.positions.push_back(glm::dvec3(p.position));
-    }
-    const pipeline::master::AabbTree cloudTree(cloud);
-    std::vector<double> toMesh, toCloud;
-    // The DTU-style threshold scaled to this set's footprint: 2 mm is about 3 px here (0.5 mm at the
-    // issue's 0.15 mm/px).
-    constexpr double kCompleteMm = 2.0;
-    size_t visible = 0, within = 0;
-    for (const glm::dvec3& v : set->object.positions) {
-        if (camerasSeeing(*set, v) < 2) continue;
-        ++visible;
-        const double toSurface = std::sqrt(recon.closest(v).distance2);
-        within += toSurface <= kCompleteMm;
-        toMesh.push_back(toSurface);
-        toCloud.push_back(std::sqrt(cloudTree.closest(v).distance2));
-    }
-    const double completeness = visible ? double(within) / double(visible) : 0.0;
-    std::printf("dense: %zu views, mean coverage %.3f, %.1f s (%.2f CPU-s per MP per source); fused %zu points, accuracy mean %.3f mm, "
-                "median %.3f, p90 %.3f mm; Poisson %zu faces; completeness (within 2 mm, about 3 px) %.3f of %zu visible vertices\n",
-                dense->views.size(), meanCoverage, mvsSeconds, dense->cpuSecondsPerMegapixelPerSource, points->size(), meanAcc,
-                percentile(acc, 0.5), percentile(acc, 0.9), mesh->faces.size(), completeness, visible);
-    std::printf("truth -> mesh: median %.3f p90 %.3f mm; truth -> fused points: median %.3f p90 %.3f mm\n", percentile(toMesh, 0.5),
-                percentile(toMesh, 0.9), percentile(toCloud, 0.5), percentile(toCloud, 0.9));
-    // Measured (shared 2-core machine): 63,058 points, accuracy median 0.032 mm, p90 0.112 mm, mean 0.101 mm;
-    // completeness 0.80 within 2 mm. The thresholds leave about 3x on accuracy; completeness is bounded by
-    // this set's 60-degree steps between photos of a ring (the grazing sides get few consistent views).
-    // Without the half-pixel shift at fusion the median was 0.44 mm (at 320x240).
-    EXPECT_GT(points->size(), 20000u);
+    const auto samples = visibleSurfaceSamples(*set, 100000, 2);
+    std::vector<double> toMesh(samples.size());
+    for (size_t i = 0; i < samples.size(); ++i)
+        toMesh[i] = std::sqrt(recon.closest(samples[i].position).distance2);
+    std::vector<glm::dvec3> cloud;
+    for (const auto& p : *points)
+        cloud.push_back(glm::dvec3(p.position));
+    const auto toCloud = distancesToPoints(samples, cloud);
+    // The DTU-style thresholds: 0.5 mm (the issue's), and 2 mm, about 3 px of this set's 0.6 mm footprint
+    // (0.5 mm at the 0.15 mm/px).
+    const Completeness mesh05 = completenessWithin(samples, toMesh, 0.5),
+                       mesh2 = completenessWithin(samples, toMesh, 2.0);
+    const Completeness points05 = completenessWithin(samples, toCloud, 0.5),
+                       points2 = completenessWithin(samples, toCloud, 2.0);
+    std::printf("dense: %zu views, mean coverage %.3f, %.1f s (%.2f CPU-s per MP per source); fused %zu "
+                "points, accuracy mean %.3f mm, "
+                "median %.3f, p90 %.3f mm; Poisson %zu faces\n",
+                dense->views.size(), meanCoverage, mvsSeconds, dense->cpuSecondsPerMegapixelPerSource,
+                points->size(), meanAcc, percentile(acc, 0.5), percentile(acc, 0.9), mesh->faces.size());
+    std::printf("completeness (%zu object, %zu turntable samples): mesh within 0.5 mm object %.3f turntable "
+                "%.3f, within 2 mm object %.3f "
+                "turntable %.3f; fused points within 0.5 mm object %.3f turntable %.3f, within 2 mm object "
+                "%.3f turntable %.3f\n",
+                mesh2.objectSamples, mesh2.turntableSamples, mesh05.object, mesh05.turntable, mesh2.object,
+                mesh2.turntable, points05.object, points05.turntable, points2.object, points2.turntable);
+    // Measured (shared 2-core machine): 130,040 points, accuracy median 0.031 mm, p90 0.099 mm, mean 0.076
+    // mm; fused points within 0.5 mm of 0.476 of the object and 0.618 of the turntable, within 2 mm of 0.768
+    // and 0.968; the mesh within 0.5 mm of 0.728 and 0.962, within 2 mm of 0.743 and 0.970. With fusion's
+    // former 2 px reprojection error: 63,760 points, mean 0.102 mm, points within 0.5 mm of 0.333 and 0.281
+    // (one point per about 4x4 pixels; docs/reconstruct.md, "Coverage"), within 2 mm of 0.791 and 0.969, the
+    // mesh of 0.786 and 0.971 within 2 mm. The object's loss is its underside, seen at grazing angles from
+    // 2-3 cameras of this set's 60-degree steps. Without the half-pixel shift at fusion the median was 0.44
+    // mm (at 320x240).
+    EXPECT_GT(points->size(), 100000u);
     EXPECT_GT(meanCoverage, 0.3);
     EXPECT_LT(percentile(acc, 0.5), 0.1);
     EXPECT_LT(percentile(acc, 0.9), 0.3);
-    EXPECT_GT(completeness, 0.75);
+    EXPECT_GT(mesh2.object, 0.68);
+    EXPECT_GT(mesh05.object, 0.65);
+    EXPECT_GT(mesh2.turntable, 0.9);
+    EXPECT_GT(points2.object, 0.7);
+    EXPECT_GT(points05.object, 0.42);
+    EXPECT_GT(points05.turntable, 0.5);
 }
 
 TEST(ReconstructDense, refusesAWorkspaceWithoutAModel) {

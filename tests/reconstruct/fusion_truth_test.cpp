@@ -51,6 +51,10 @@ TEST(FusionTruth, TrueMapsFuseOntoTheTrueSurface) {
     fs_.colmap.threads = 2;
     fs_.mapsAtPixelCentres = false; // trueMaps samples at the integer coordinates, as COLMAP's own stereo does
     fs_.poissonDepth = 6; // 5.4 mm cells over the 345 mm disc: enough to measure; depth 7 took 41-253 s on the shared machine
+    // COLMAP's 2 px: with the 1 px default the cloud is twice as dense (82,834 points, mean 0.012 mm), and at
+    // this coarse depth the trim at 7 then keeps a bubble closing the open base (mesh mean 0.95 mm); at
+    // depth 9-10 it does not (docs/reconstruct.md, "Coverage"). A trim by distance to the points is open.
+    fs_.maxReprojError = 2.0;
     auto r = rc::fuseAndMesh(ws, fs_);
     ASSERT_TRUE(r.ok()) << r.message();
     auto points = rc::readFusedPly(r->fusedPly);

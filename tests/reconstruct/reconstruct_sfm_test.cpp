@@ -5,8 +5,10 @@
 // (degrees) and centre error (mm, and relative to the object's size) are measured. The same photos then
 // go through the sequential matcher.
 #include "photo_set.h"
+#include "surface_samples.h"
 #include "testsupport.h"
 
+#include "vitrine/mesh_readers.h"
 #include "vitrine/pipeline/master/aabb_tree.h"
 #include "vitrine/pipeline/reconstruct/reconstruct.h"
 
@@ -127,6 +129,44 @@ TEST(ReconstructSfm, TurntableSetRegistersAndRecoversTheTrueCameras) {
                 2.0 * 400.0 / set->cameras[0].fx);
     EXPECT_LT(accMedian, 1.0);
     EXPECT_LT(accP90, 3.0);
+    // Coverage of the scan, DTU-style: area samples of the true surface that two or more cameras see, to
+    // the fused points and to scan.ply (in the true frame), object and turntable apart.
+    std::vector<glm::dvec3> cloud;
+    for (const auto& p : *fusedPoints) {
+        const Eigen::Vector3d x =
+            sA * Eigen::Vector3d(p.position.x, p.position.y, p.position.z) + T.block<3, 1>(0, 3);
+        cloud.push_back({x.x(), x.y(), x.z()});
+    }
+    auto scanScene = readScene(dir / "out" / "scan.ply");
+    ASSERT_TRUE(scanScene.ok()) << scanScene.message();
+    auto scan = pipeline::master::meshFromScene(*scanScene);
+    ASSERT_TRUE(scan.ok()) << scan.message();
+    for (auto& v : scan->positions) {
+        const Eigen::Vector3d x = sA * Eigen::Vector3d(v.x, v.y, v.z) + T.block<3, 1>(0, 3);
+        v = {x.x(), x.y(), x.z()};
+    }
+    const auto samples = visibleSurfaceSamples(*set, 100000, 2);
+    const auto toCloud = distancesToPoints(samples, cloud);
+    const pipeline::master::AabbTree scanTree(*scan);
+    std::vector<double> toScan(samples.size());
+    for (size_t i = 0; i < samples.size(); ++i)
+        toScan[i] = std::sqrt(scanTree.closest(samples[i].position).distance2);
+    const Completeness points2 = completenessWithin(samples, toCloud, 2.0),
+                       scan05 = completenessWithin(samples, toScan, 0.5),
+                       scan2 = completenessWithin(samples, toScan, 2.0);
+    std::printf("     coverage of the true surface (%zu object, %zu turntable samples): fused points within "
+                "2 mm: object %.3f, turntable %.3f; "
+                "scan.ply (%zu faces) within 0.5 mm: object %.3f, turntable %.3f; within 2 mm: object %.3f, "
+                "turntable %.3f\n",
+                scan2.objectSamples, scan2.turntableSamples, points2.object, points2.turntable,
+                scan->faces.size(), scan05.object, scan05.turntable, scan2.object, scan2.turntable);
+    // Measured (docs/reconstruct.md, "Coverage"; shared 2-core machine): scan.ply within 2 mm of 0.687 of the
+    // object and 0.966 of the turntable, the fused points of 0.712 and 0.970. With fusion's former 2 px
+    // reprojection error the scan covered 0.39 and 0.01 (a pixel of the 320 px maps is about 1.2 mm); the
+    // object's underside, seen at grazing angles by the low ring alone, is most of what is left.
+    EXPECT_GT(scan2.object, 0.6);
+    EXPECT_GT(scan2.turntable, 0.85);
+    EXPECT_GT(points2.object, 0.6);
     EXPECT_LT(maxRot, kMaxRotationErrorDeg);
     EXPECT_LT(maxCentre, kMaxCentreErrorRel * set->objectSizeMm);
     EXPECT_LT(model->meanReprojectionError(), 1.0);

@@ -76,10 +76,13 @@ std::string reconstructReportJson(const ReconstructResult& result, const Reconst
 struct FuseSettings {
     ColmapSettings colmap;
     std::string inputType = "geometric"; // which maps: stereo/*/NAME.geometric.bin or .photometric.bin
-    // stereo_fusion (COLMAP's defaults): a fused point needs this many consistent pixels, within these
-    // reprojection (px), relative depth and normal (degrees) errors of one another.
+    // stereo_fusion: a fused point needs this many consistent pixels, within these reprojection (px),
+    // relative depth and normal (degrees) errors of the first one. COLMAP's defaults except the
+    // reprojection error, 1 px instead of 2: each fused point takes every pixel within that radius of
+    // its reprojection in every view, so 2 px left one point per about 4x4 pixels of each view, a cloud
+    // too sparse for the Poisson trim, which then removed most of the scan (docs/reconstruct.md, "Coverage").
     int minNumPixels = 5;
-    double maxReprojError = 2.0, maxDepthError = 0.01, maxNormalError = 10.0;
+    double maxReprojError = 1.0, maxDepthError = 0.01, maxNormalError = 10.0;
     // poisson_mesher (Kazhdan & Hoppe 2013, screened Poisson): octree depth and the trim value, which
     // removes the surface where the sample density is low (COLMAP's default trim is 10; 0 keeps all).
     int poissonDepth = 11;
