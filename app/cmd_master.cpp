@@ -59,9 +59,13 @@ int run(std::span<const std::string> args) {
         return kExitUsage;
     }
     const auto& r = *result;
-    std::printf("master: %zu -> %zu faces; input->master max %.4f mean %.4f rms %.4f mm; master->input max %.4f mm",
-                r.readFaces, r.master.faces.size(), r.inputToMaster.max, r.inputToMaster.mean, r.inputToMaster.rms, r.masterToInput.max);
-    if (r.remeshed) std::printf("; bound %.4f mm %s", r.remesh.maxDistance, r.remesh.boundMet ? "met" : "NOT met");
+    // The dense, area-uniform figures: the ones the bound is judged by (report.json "distance", docs/report.md).
+    const auto &in = r.inputToMasterDense, &out = r.masterToInputDense;
+    std::printf("master: %zu -> %zu faces; input->master max %.4f mean %.4f rms %.4f mm; master->input max %.4f mm (%zu + %zu points)",
+                r.readFaces, r.master.faces.size(), in.max, in.mean, in.rms, out.max, in.samples, out.samples);
+    if (r.remeshed && r.remesh.maxDistance > 0)
+        std::printf("; bound %.4f mm %s (%.3f %% / %.3f %% of the area beyond)", r.remesh.maxDistance, r.remesh.boundMet ? "met" : "NOT met",
+                    100 * in.fractionBeyond, 100 * out.fractionBeyond);
     std::printf("; %.2f s\n", r.seconds);
     return r.remeshed && !r.remesh.boundMet ? kExitCheckFailed : kExitOk;
 }
