@@ -8,6 +8,7 @@
 #include "vitrine/mesh_readers.h"
 #include "vitrine/pipeline/package/output_folder.h"
 #include "vitrine/pipeline/reconstruct/dense.h"
+#include "vitrine/pipeline/reconstruct/markers.h"
 #include "vitrine/pipeline/reconstruct/reconstruct.h"
 
 #include <cstdio>
@@ -24,7 +25,7 @@ Turns photographs of one object (one camera, one size; 20 or more, all around it
 COLMAP (Debian package colmap) for the cameras (SIFT features on the CPU, matching, incremental mapping,
 undistortion), Vitrine's own multi-view PatchMatch stereo for a depth and normal map per photo, then
 COLMAP's depth-map fusion and screened Poisson meshing. Writes
-  DIR/scan.ply       the surface (in the model's unit: no marker scale yet, see below), vertex colours
+  DIR/scan.ply       the surface in mm (in the marker frame, below), vertex colours
   DIR/fused.ply      the fused dense points with normals
   DIR/sparse/        the cameras and sparse points in COLMAP's text format
   DIR/images/        the undistorted photos (pinhole), at most --max-image-size px per side
@@ -45,18 +46,26 @@ COLMAP's depth-map fusion and screened Poisson meshing. Writes
                                  order (photos taken in order around a turntable; much faster for many)
   --min-registered F             fail when fewer than this fraction of the photos register (default 0.75)
   --colmap PATH                  the COLMAP executable (default: colmap on PATH)
+  --markers aruco:DICT[:SIZE_MM] the printed ArUco markers on the turntable: their dictionary (4X4_50,
+                                 5X5_100, 6X6_250, ARUCO_ORIGINAL, ...) and the side of a marker's black
+                                 square in mm (default aruco:4X4_50:40, the sheet in assets/markers/)
+  --scale A:B=MM                 the measured distance between the centres of markers A and B, in mm; it
+                                 sets the scale (the marker size, when given, is then only checked)
 
-Scale: this build has no marker detection yet, so the scan keeps the arbitrary unit of the structure from
-motion, and the exit code says so.
+Scale and orientation: the markers are found in every undistorted photo, their corners triangulated with
+the cameras, and the scale (mm) comes from their known side or from --scale. The scan, fused.ply and
+sparse/ are then in the marker frame: mm, +Y the turntable's normal (up), the origin on the turntable under
+the object. Without markers the scan keeps the structure from motion's arbitrary unit, and exits 1.
 
-Exit codes: 0 written (only with --sparse-only); 1 written, but the scan has no scale in mm (no markers);
-2 bad input or usage (too few photos, unreadable or mismatched photos, photos that do not register, COLMAP
-missing or failing, no depth found), nothing written.
+Exit codes: 0 written, in mm; 1 written, but without a scale in mm (no markers found, or --scale could not
+be used); 2 bad input or usage (bad option values, too few photos, unreadable or mismatched photos, photos
+that do not register, COLMAP missing or failing, no depth found), nothing written.
 )";
 
 int run(std::span<const std::string> args) {
     const std::vector<OptionSpec> spec{{"--out"},     {"--max-image-size"}, {"--max-features"}, {"--threads"},           {"--matcher"},
-                                       {"--sources"}, {"--min-registered"}, {"--colmap"},       {"--sparse-only", false}};
+                                       {"--sources"}, {"--min-registered"}, {"--colmap"},       {"--sparse-only", false},
+                                       {"--markers"}, {"--scale"}};
     auto fail = [](const std::string& m) {
         std::fprintf(stderr, "vitrine reconstruct: %s\n", m.c_str());
         return kExitUsage;
@@ -99,6 +108,19 @@ int run(std::span<const std::string> args) {
         s.minRegisteredFraction = *x;
     }
     if (auto v = a.get("--colmap")) s.colmap.binary = *v;
+    rc::MarkerSettings ms;
+    if (auto v = a.get("--markers")) {
+        auto spec = rc::parseMarkerSpec(*v);
+        if (!spec) return fail(spec.message());
+        ms.spec = *spec;
+    }
+    if (auto v = a.get("--scale")) {
+        auto d = rc::parseKnownDistance(*v);
+        if (!d) return fail(d.message());
+        ms.distance = *d;
+    }
+    if (!(ms.spec.sizeMm > 0) && !ms.distance)
+        return fail("--markers " + ms.spec.dictionary + " without a size needs --scale A:B=MM (or give the size: aruco:" + ms.spec.dictionary + ":SIZE_MM)");
 
     std::vector<fs::path> photos(a.positional.begin(), a.positional.end());
     auto folder = pipeline::package::OutputFolder::open(*outArg, pipeline::package::OutputMode::Replace, photos, {}, "vitrine reconstruct");
@@ -111,13 +133,37 @@ int run(std::span<const std::string> args) {
     for (const auto& st : r->stages) total += st.seconds;
     std::printf("%zu of %zu photos registered, %zu sparse points, mean reprojection error %.3f px, mean track length %.2f, %.1f s\n", r->photosRegistered,
                 r->photosGiven, r->model.points.size(), r->model.meanReprojectionError(), r->model.meanTrackLength(), total);
-    const std::string noScale = "the scan keeps the structure from motion's arbitrary unit: no markers were detected (marker scale is not part of this build yet)";
+    // Markers: scale and orientation, applied to the sparse model before the dense stage so that every
+    // file of the workspace (sparse/, the depth maps, fused.ply, scan.ply) is in the one marker frame.
+    auto markers = rc::scaleFromMarkers(stage, ms, progress);
+    std::string note;
+    const rc::MarkerResult* mr = nullptr;
+    if (markers) {
+        rc::transformModel(r->model, markers->toMarkerFrame);
+        if (auto w = rc::writeTextModel(stage / "sparse", r->model); !w) return fail(w.message());
+        mr = &*markers;
+        std::printf("markers: %zu ids in %zu of %zu photos, %zu corners triangulated (%.2f px rms); scale %.6g mm per unit from %s; "
+                    "edge residual rms %.3f %% max %.3f %%; plane rms %.3f mm\n",
+                    markers->markers.size(), markers->photosWithMarkers, markers->photosSearched, markers->cornersTriangulated,
+                    markers->cornerReprojectionRmsPx, markers->scale, markers->scaleSource.c_str(), markers->edgeResidualRmsPercent,
+                    markers->edgeResidualMaxPercent, markers->planeRmsMm);
+        if (markers->sizeScale && markers->distanceScale)
+            std::printf("markers: the marker size gives %.6g mm per unit, --scale %.6g (%+.3f %%); --scale is used\n", *markers->sizeScale,
+                        *markers->distanceScale, 100 * (*markers->sizeScale / *markers->distanceScale - 1));
+        if (!markers->distanceProblem.empty()) note = markers->distanceProblem + "; the scale is from the marker size";
+    } else {
+        note = "the scan keeps the structure from motion's arbitrary unit: " + markers.message();
+    }
+    const bool scaled = markers.ok() && markers->distanceProblem.empty();
+    const int exitCode = scaled ? kExitOk : kExitCheckFailed;
     if (a.has("--sparse-only")) {
-        const std::string note = "--sparse-only: no depth maps; the workspace holds the sparse model and the undistorted images";
-        if (auto w = writeFileAtomically(stage / "report.json", std::string_view(rc::reconstructReportJson(*r, s, note))); !w) return fail(w.message());
+        const std::string sparseNote = "--sparse-only: no depth maps; the workspace holds the sparse model and the undistorted images" + (note.empty() ? "" : "; " + note);
+        if (auto w = writeFileAtomically(stage / "report.json", std::string_view(rc::reconstructReportJson(*r, s, sparseNote, nullptr, nullptr, 0, mr))); !w)
+            return fail(w.message());
         if (auto p = folder->publish(); !p) return fail(p.message());
-        std::printf("%s: sparse model (text) and undistorted images\n", folder->out().string().c_str());
-        return kExitOk;
+        std::printf("%s: sparse model (text) and undistorted images%s\n", folder->out().string().c_str(), note.empty() ? ", in mm" : "");
+        if (!note.empty()) std::printf("%s\n", note.c_str());
+        return exitCode;
     }
     auto dense = rc::estimateDense(stage, ds, progress);
     if (!dense) return fail(dense.message());
@@ -134,15 +180,16 @@ int run(std::span<const std::string> args) {
     size_t faces = 0;
     for (const auto& m : scan->meshes)
         for (const auto& p : m.primitives) faces += p.indices.size() / 3;
-    if (auto w = writeFileAtomically(stage / "report.json", std::string_view(rc::reconstructReportJson(*r, s, noScale, &*dense, &*fused, faces))); !w)
+    if (auto w = writeFileAtomically(stage / "report.json", std::string_view(rc::reconstructReportJson(*r, s, note, &*dense, &*fused, faces, mr))); !w)
         return fail(w.message());
     if (auto p = folder->publish(); !p) return fail(p.message());
     double coverage = 0;
     for (const auto& v : dense->views) coverage += v.coverage / double(dense->views.size());
     std::printf("depth maps: %zu photos, mean coverage %.0f %%, %.1f s; fused %zu points; scan %zu faces\n", dense->views.size(), 100 * coverage,
                 dense->seconds, fused->fusedPoints, faces);
-    std::printf("%s/scan.ply: %s\n", folder->out().string().c_str(), noScale.c_str());
-    return kExitCheckFailed;
+    if (mr) std::printf("%s/scan.ply: in mm, in the marker frame (+Y up, origin on the turntable under the object)\n", folder->out().string().c_str());
+    if (!note.empty()) std::printf("%s/scan.ply: %s\n", folder->out().string().c_str(), note.c_str());
+    return exitCode;
 }
 
 const Registrar kRegistrar{{"reconstruct", "photographs -> COLMAP structure from motion -> sparse model and dense workspace", kUsage, run}};

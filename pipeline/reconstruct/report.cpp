@@ -1,5 +1,6 @@
 // report.json of `vitrine reconstruct` (docs/reconstruct.md, "report.json").
 #include "vitrine/pipeline/reconstruct/dense.h"
+#include "vitrine/pipeline/reconstruct/markers.h"
 #include "vitrine/pipeline/reconstruct/reconstruct.h"
 
 #include <sstream>
@@ -29,7 +30,7 @@ std::string num(double v) {
 } // namespace
 
 std::string reconstructReportJson(const ReconstructResult& r, const ReconstructSettings& s, const std::string& note, const DenseResult* dense,
-                                  const FuseResult* fuse, size_t meshFaces) {
+                                  const FuseResult* fuse, size_t meshFaces, const MarkerResult* markers) {
     std::ostringstream o;
     o << "{\n  \"reconstruct\": {\n";
     o << "    \"photos_given\": " << r.photosGiven << ",\n";
@@ -69,6 +70,8 @@ std::string reconstructReportJson(const ReconstructResult& r, const ReconstructS
         for (size_t i = 0; i < fuse->stages.size(); ++i) o << (i ? ", " : "") << quoted(fuse->stages[i].stage) << ": " << num(fuse->stages[i].seconds);
         o << "}}";
     }
+    o << ",\n    \"units\": " << (markers ? "\"mm\"" : "\"structure from motion (arbitrary)\"");
+    if (markers) o << ",\n    \"markers\": " << markerReportJson(*markers);
     if (!note.empty()) o << ",\n    \"note\": " << quoted(note);
     o << "\n  }\n}\n";
     return o.str();

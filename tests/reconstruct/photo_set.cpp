@@ -4,6 +4,7 @@
 #include "vitrine/renderer/scene_renderer.h"
 
 #include <OpenImageIO/imageio.h>
+#include <opencv2/aruco.hpp>
 
 #include <cmath>
 #include <numbers>
@@ -114,6 +115,50 @@ asset::Primitive disc(double radius, double y, int rings = 24, int segments = 96
     return p;
 }
 
+// Prints the spec's ArUco markers into the turntable's texture (disc's planar UVs: u = 0.5 + 0.5 x / radius,
+// v = 0.5 + 0.5 z / radius, row 0 at v = 0 as in glTF), each texel the mean of 4 x 4 samples so that the
+// edges are anti-aliased where they cross texels. Returns the markers' true corners.
+std::vector<TrueMarker> printMarkers(ImageData& tex, const PhotoSetSpec& spec, double radius, double y) {
+    std::vector<TrueMarker> out;
+    auto dict = cv::aruco::getPredefinedDictionary(cv::aruco::PREDEFINED_DICTIONARY_NAME(spec.markerDictionary));
+    const int cells = dict->markerSize + 2; // the code's bits and a black border of one cell
+    const double s = spec.markerSizeMm, margin = s / cells;
+    for (int k = 0; k < spec.markerCount; ++k) {
+        cv::Mat bits;
+        cv::aruco::drawMarker(dict, k, cells, bits, 1); // one pixel per cell, 0 black, 255 white
+        const double a = 2 * kPi * (k + 0.5) / spec.markerCount;
+        const glm::dvec3 c(spec.markerRingRadiusMm * std::cos(a), y, spec.markerRingRadiusMm * std::sin(a));
+        TrueMarker m;
+        m.id = k;
+        m.corners = {c + glm::dvec3(-s / 2, 0, -s / 2), c + glm::dvec3(s / 2, 0, -s / 2), c + glm::dvec3(s / 2, 0, s / 2), c + glm::dvec3(-s / 2, 0, s / 2)};
+        out.push_back(m);
+        auto texel = [&](double x) { return (x / radius * 0.5 + 0.5) * tex.width; };
+        const int x0 = std::max(0, int(texel(c.x - s / 2 - margin)) - 1), x1 = std::min(tex.width - 1, int(texel(c.x + s / 2 + margin)) + 1);
+        const int z0 = std::max(0, int(texel(c.z - s / 2 - margin)) - 1), z1 = std::min(tex.height - 1, int(texel(c.z + s / 2 + margin)) + 1);
+        for (int j = z0; j <= z1; ++j)
+            for (int i = x0; i <= x1; ++i) {
+                double sum = 0;
+                int n = 0, inside = 0;
+                for (int sj = 0; sj < 4; ++sj)
+                    for (int si = 0; si < 4; ++si) {
+                        const double wx = (2 * (i + (si + 0.5) / 4) / tex.width - 1) * radius, wz = (2 * (j + (sj + 0.5) / 4) / tex.height - 1) * radius;
+                        const double lx = (wx - c.x) / s + 0.5, lz = (wz - c.z) / s + 0.5; // marker coordinates, [0,1] on the black square
+                        const double mm = margin / s;
+                        if (lx < -mm || lx >= 1 + mm || lz < -mm || lz >= 1 + mm) continue;
+                        ++inside;
+                        double v = 0.95; // the white margin
+                        if (lx >= 0 && lx < 1 && lz >= 0 && lz < 1) v = bits.at<unsigned char>(int(lz * cells), int(lx * cells)) ? 0.95 : 0.05;
+                        sum += v, ++n;
+                    }
+                if (!inside) continue;
+                const double old = tex.get(i, j, 0);
+                const float v = float((sum + old * (16 - n)) / 16.0);
+                for (int ch = 0; ch < 3; ++ch) tex.set(i, j, ch, v);
+            }
+    }
+    return out;
+}
+
 void addTextured(asset::Scene& s, asset::Primitive prim, ImageData texture, float roughness) {
     s.images.push_back(std::move(texture));
     asset::Texture t;
@@ -170,13 +215,20 @@ Result<PhotoSet> makePhotoSet(const std::filesystem::path& dir, const PhotoSetSp
     asset::Primitive object = bumpyObject(R, rng);
     double bottom = 1e300;
     for (const auto& v : object.positions) bottom = std::min(bottom, double(v.y));
-    asset::Primitive table = disc(2.3 * R, bottom + 0.02 * R); // the object sinks slightly into the disc, as if resting on it
+    const double tableRadius = spec.tableRadiusScale * R, tableY = bottom + 0.02 * R;
+    asset::Primitive table = disc(tableRadius, tableY); // the object sinks slightly into the disc, as if resting on it
+    set.tableHeightMm = tableY;
     append(set.object, object);
     append(set.surface, object);
     append(set.surface, table);
     set.objectSizeMm = pipeline::master::bounds(set.object).diagonal();
     addTextured(scene, std::move(object), richTexture(2048, 1024, 9000, 1.5f, 24.0f, rng, false), 0.8f);
-    addTextured(scene, std::move(table), richTexture(1024, 1024, 6000, 1.0f, 7.0f, rng, true), 0.9f);
+    const bool markers = spec.markerSizeMm > 0;
+    const int tableSide = markers ? 2048 : 1024;
+    const float texelScale = markers ? 2.0f : 1.0f;
+    ImageData tableTexture = richTexture(tableSide, tableSide, 6000, 1.0f * texelScale, 7.0f * texelScale, rng, true);
+    if (markers) set.markers = printMarkers(tableTexture, spec, tableRadius, tableY);
+    addTextured(scene, std::move(table), std::move(tableTexture), 0.9f);
 
     // Cameras on rings around the object, looking at a point a little below its centre.
     const glm::dvec3 target(0.0, -0.15 * R, 0.0);

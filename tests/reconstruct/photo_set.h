@@ -12,6 +12,7 @@
 #include "vitrine/pipeline/reconstruct/workspace.h"
 #include "vitrine/result.h"
 
+#include <array>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -30,6 +31,25 @@ struct PhotoSetSpec {
     double vignetting = 0.35;              // relative fall-off in the corners
     double noiseSigma = 0.006;             // read noise (linear), plus shot noise 0.01 * sqrt(value)
     int jpegQuality = 92;
+    // ArUco markers printed on the turntable (none when markerSizeMm is 0): markerCount markers with ids
+    // 0, 1, ... of OpenCV's dictionary markerDictionary (cv::aruco::PREDEFINED_DICTIONARY_NAME; 0 is
+    // DICT_4X4_50), markerSizeMm the black square's side, their centres on a circle of markerRingRadiusMm
+    // around the turntable's centre, all printed upright as on one sheet: each marker's top edge (corner 0
+    // to corner 1) along world +X, its left edge (corner 0 to corner 3) along +Z, with a white margin of
+    // one cell. With markers the turntable's texture has 2048 texels a side instead of 1024 (the same
+    // speckle sizes in mm), and the disc's radius is tableRadiusScale x objectRadiusMm.
+    double markerSizeMm = 0;
+    int markerCount = 8;
+    double markerRingRadiusMm = 135.0;
+    int markerDictionary = 0;
+    double tableRadiusScale = 2.3;
+};
+
+// A marker on the turntable: its four corners in world mm, in ArUco's order (top-left, top-right,
+// bottom-right, bottom-left as printed).
+struct TrueMarker {
+    int id = -1;
+    std::array<glm::dvec3, 4> corners{};
 };
 
 // A camera of the set, in COLMAP's conventions (PINHOLE: no distortion).
@@ -60,6 +80,8 @@ struct PhotoSet {
     pipeline::master::TriMesh object;          // the textured object alone (mm)
     pipeline::master::TriMesh surface;         // object + turntable disc (mm): what the cameras see
     double objectSizeMm = 0;                   // the object's bounding-box diagonal
+    double tableHeightMm = 0;                  // world y of the turntable's top (the marker plane)
+    std::vector<TrueMarker> markers;           // empty unless the spec asked for markers
     std::shared_ptr<const TruthSurface> rays;  // over `surface`
 };
 

@@ -67,11 +67,14 @@ Result<ReconstructResult> reconstructSparse(const std::vector<std::filesystem::p
 // registered (and which did not), mean reprojection error (px), sparse points, mean track length, the
 // camera, seconds per stage. `note` (may be empty) says what was not done.
 // With `dense` and `fuse` (either may be null) it also holds the dense stage: per photo its source views and
-// depth-map coverage, the fused points, the mesh's faces and their seconds.
+// depth-map coverage, the fused points, the mesh's faces and their seconds. With `markers`, the marker
+// scale and frame (markers.h, markerReportJson), and `scaled` says whether the files are in mm.
 struct DenseResult;
 struct FuseResult;
+struct MarkerResult;
 std::string reconstructReportJson(const ReconstructResult& result, const ReconstructSettings& settings, const std::string& note,
-                                  const DenseResult* dense = nullptr, const FuseResult* fuse = nullptr, size_t meshFaces = 0);
+                                  const DenseResult* dense = nullptr, const FuseResult* fuse = nullptr, size_t meshFaces = 0,
+                                  const MarkerResult* markers = nullptr);
 
 struct FuseSettings {
     ColmapSettings colmap;
