@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <array>
 #include <cmath>
 #include <utility>
 
@@ -25,6 +26,79 @@ const std::vector<std::pair<std::string, int>>& dictionaries() {
         {"APRILTAG_16h5", cv::aruco::DICT_APRILTAG_16h5}, {"APRILTAG_25h9", cv::aruco::DICT_APRILTAG_25h9},
         {"APRILTAG_36h10", cv::aruco::DICT_APRILTAG_36h10}, {"APRILTAG_36h11", cv::aruco::DICT_APRILTAG_36h11}};
     return d;
+}
+
+float bilinear(const cv::Mat& img, double x, double y) {
+    const int x0 = int(std::floor(x)), y0 = int(std::floor(y));
+    if (x0 < 0 || y0 < 0 || x0 + 1 >= img.cols || y0 + 1 >= img.rows) return NAN;
+    const float fx = float(x - x0), fy = float(y - y0);
+    const float* r0 = img.ptr<float>(y0);
+    const float* r1 = img.ptr<float>(y0 + 1);
+    return (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x0 + 1]) + fy * ((1 - fx) * r1[x0] + fx * r1[x0 + 1]);
+}
+
+// The marker's corners as the intersections of its four sides, each side a line fitted (total least
+// squares) through sub-pixel edge points: along the middle 70 % of the side, the place on a profile
+// across the edge where the linear intensity crosses halfway between the black border and the white
+// margin. A straight edge blurred by a symmetric point spread crosses that level exactly at the edge in
+// linear light, and the corners' rounding by the blur does not enter. OpenCV coordinates (pixel centres
+// at integers). Returns false (corners unchanged) where a side has too few edge points.
+bool refineBySides(const cv::Mat& linear, std::vector<cv::Point2f>& quad) {
+    if (quad.size() != 4) return false;
+    cv::Point2d centre(0, 0);
+    for (const auto& p : quad) centre += cv::Point2d(p) / 4.0;
+    std::array<cv::Vec3d, 4> lines; // a x + b y = c with (a, b) unit
+    for (int k = 0; k < 4; ++k) {
+        const cv::Point2d a = quad[size_t(k)], b = quad[size_t((k + 1) % 4)];
+        const double len = std::hypot(b.x - a.x, b.y - a.y);
+        if (len < 8) return false;
+        cv::Point2d t = (b - a) / len, n(-t.y, t.x);
+        if ((0.5 * (a + b) - centre).dot(n) < 0) n = -n; // outwards
+        // The profile reaches about a quarter of the black border inwards and as far into the margin.
+        const double reach = std::clamp(len / 12.0, 1.5, 6.0);
+        std::vector<cv::Point2d> pts;
+        const int samples = std::max(8, int(len));
+        for (int i = 0; i < samples; ++i) {
+            const cv::Point2d p = a + (0.15 + 0.7 * (i + 0.5) / samples) * len * t;
+            const int steps = 32;
+            std::vector<float> prof(steps + 1);
+            bool ok = true;
+            for (int j = 0; j <= steps; ++j) {
+                const cv::Point2d q = p + (-reach + 2 * reach * j / steps) * n;
+                prof[size_t(j)] = bilinear(linear, q.x, q.y);
+                ok &= std::isfinite(prof[size_t(j)]);
+            }
+            if (!ok) continue;
+            const float lo = prof.front(), hi = prof.back(), mid = 0.5f * (lo + hi);
+            if (!(hi - lo > 0.05f)) continue; // no contrast: occluded or washed out
+            // The crossing nearest the middle of the profile.
+            double best = NAN;
+            for (int j = 0; j < steps; ++j)
+                if ((prof[size_t(j)] - mid) * (prof[size_t(j + 1)] - mid) <= 0 && prof[size_t(j + 1)] != prof[size_t(j)]) {
+                    const double f = j + (mid - prof[size_t(j)]) / (prof[size_t(j + 1)] - prof[size_t(j)]);
+                    if (!std::isfinite(best) || std::abs(f - steps / 2.0) < std::abs(best - steps / 2.0)) best = f;
+                }
+            if (std::isfinite(best)) pts.push_back(p + (-reach + 2 * reach * best / steps) * n);
+        }
+        if (pts.size() < 6) return false;
+        cv::Vec4f line;
+        std::vector<cv::Point2f> fp(pts.begin(), pts.end());
+        cv::fitLine(fp, line, cv::DIST_L2, 0, 0.01, 0.01);
+        const double la = -line[1], lb = line[0];
+        lines[size_t(k)] = {la, lb, la * line[2] + lb * line[3]};
+    }
+    std::vector<cv::Point2f> out(4);
+    for (int k = 0; k < 4; ++k) {
+        // Corner k is where side k-1 (from corner k-1 to k) meets side k.
+        const cv::Vec3d& l1 = lines[size_t((k + 3) % 4)];
+        const cv::Vec3d& l2 = lines[size_t(k)];
+        const double det = l1[0] * l2[1] - l1[1] * l2[0];
+        if (std::abs(det) < 1e-6) return false;
+        out[size_t(k)] = cv::Point2f(float((l1[2] * l2[1] - l1[1] * l2[2]) / det), float((l1[0] * l2[2] - l1[2] * l2[0]) / det));
+        if (cv::norm(cv::Point2d(out[size_t(k)]) - cv::Point2d(quad[size_t(k)])) > 3.0) return false; // not the same corner
+    }
+    quad = out;
+    return true;
 }
 
 } // namespace
@@ -73,8 +147,10 @@ Result<std::vector<DetectedMarker>> detectArucoMarkers(const std::filesystem::pa
             }
             cv::Mat linear;
             cv::LUT(grey, lut, linear);
-            for (auto& quad : corners)
+            for (auto& quad : corners) {
                 cv::cornerSubPix(linear, quad, cv::Size(3, 3), cv::Size(-1, -1), cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 0.01));
+                refineBySides(linear, quad);
+            }
         }
     } catch (const cv::Exception& e) {
         return makeError(image.string() + ": marker detection failed: " + e.what());
