@@ -188,13 +188,26 @@ Result<MarkerResult> scaleFromDetections(const SparseModel& model, const std::ve
     r.planeRmsMm = r.scale * svd.singularValues()(2) / std::sqrt(double(pts.size()));
     r.upInModel = G(n);
 
-    // +X: the top edge of the lowest-numbered marker whose corners 0 and 1 are known, laid into the plane.
+    // +X: the top and bottom edges (corner 0 to 1, 3 to 2) of the lowest-numbered marker with them, laid
+    // into the plane, averaged with those of every other marker whose edges point the same way within 5
+    // degrees (markers printed upright on one sheet all do; markers laid out one by one need not).
+    auto edgeDirection = [&](const MarkerFigures& m) -> std::optional<Eigen::Vector3d> {
+        Eigen::Vector3d d = Eigen::Vector3d::Zero();
+        if (m.corners[0] && m.corners[1]) d += E(*m.corners[1] - *m.corners[0]);
+        if (m.corners[3] && m.corners[2]) d += E(*m.corners[2] - *m.corners[3]);
+        d -= d.dot(n) * n;
+        if (d.norm() < 1e-12) return std::nullopt;
+        return d.normalized();
+    };
     Eigen::Vector3d x = svd.matrixV().col(0);
+    std::optional<Eigen::Vector3d> reference;
     for (const auto& m : r.markers)
-        if (m.corners[0] && m.corners[1]) {
-            x = E(*m.corners[1] - *m.corners[0]);
-            break;
-        }
+        if ((reference = edgeDirection(m))) break;
+    if (reference) {
+        x = Eigen::Vector3d::Zero();
+        for (const auto& m : r.markers)
+            if (auto d = edgeDirection(m); d && d->dot(*reference) > std::cos(5.0 * 3.14159265358979323846 / 180.0)) x += *d, ++r.markersAlongX;
+    }
     x = (x - x.dot(n) * n).normalized();
     const Eigen::Vector3d z = x.cross(n);
 
@@ -257,7 +270,7 @@ std::string markerReportJson(const MarkerResult& r) {
     for (size_t i = 0; i < r.markers.size(); ++i) {
         int corners = 0;
         for (const auto& k : r.markers[i].corners) corners += k ? 1 : 0;
-        o << (i ? ", " : "") << "{\"id\": " << r.markers[i].id << ", \"photos\": " << r.markers[i].photos.size() << ", \"corners_triangulated\": " << corners << "}";
+        o << (i ? ", " : "") << "{\"id\": " << r.markers[i].id << ", \"photos\": " << r.markers[i].photos.size() << ", \"corners\": " << corners << "}";
     }
     o << "],\n      \"corners_triangulated\": " << r.cornersTriangulated << ", \"corners_rejected\": " << r.cornersRejected
       << ", \"observations_rejected\": " << r.observationsRejected << ", \"corner_reprojection_rms_px\": " << num(r.cornerReprojectionRmsPx)
@@ -268,7 +281,7 @@ std::string markerReportJson(const MarkerResult& r) {
     if (r.sizeScale && r.distanceScale) o << ", \"distance_by_size_scale_mm\": " << num(r.distanceMeasuredWithSizeScaleMm);
     if (!r.distanceProblem.empty()) o << ", \"distance_problem\": " << quoted(r.distanceProblem);
     o << ",\n      \"plane_rms_mm\": " << num(r.planeRmsMm) << ", \"up_in_sfm_frame\": [" << num(r.upInModel.x) << ", " << num(r.upInModel.y) << ", "
-      << num(r.upInModel.z) << "], \"origin_from\": " << quoted(r.originFrom)
+      << num(r.upInModel.z) << "], \"origin_from\": " << quoted(r.originFrom) << ", \"markers_along_x\": " << r.markersAlongX
       << ", \"frame\": \"mm; +Y the marker plane's normal towards the cameras; origin on the plane under the object; +X along the lowest-numbered marker's top edge\"}";
     return o.str();
 }

@@ -121,9 +121,9 @@ TEST(Markers, TriangulationScaleAndPlaneOnSyntheticCameras) {
     const double upErr = angleDeg(A * glm::dvec3(0, 1, 0), {0, 1, 0}), xErr = angleDeg(A * glm::dvec3(1, 0, 0), {1, 0, 0});
     const double originErr = glm::length(r->toMarkerFrame.apply(toSfm.apply(glm::dvec3(0.0))));
     std::printf("synthetic (20 cameras, 0.3 px noise): size scale error %+.4f %%, --scale error %+.4f %%, edge residual rms %.3f %% max %.3f %%, "
-                "corner rms %.3f px, plane rms %.4f mm, up error %.4f deg, +X error %.4f deg, origin error %.3f mm (%s)\n",
+                "corner rms %.3f px, plane rms %.4f mm, up error %.4f deg, +X error %.4f deg, origin error %.3f mm (%s), +X from %zu markers\n",
                 100 * sizeErr, 100 * distErr, r->edgeResidualRmsPercent, r->edgeResidualMaxPercent, r->cornerReprojectionRmsPx, r->planeRmsMm, upErr, xErr,
-                originErr, r->originFrom.c_str());
+                originErr, r->originFrom.c_str(), r->markersAlongX);
     EXPECT_LT(std::abs(sizeErr), 0.002);
     EXPECT_LT(std::abs(distErr), 0.0005);
     EXPECT_NEAR(r->distanceMeasuredWithSizeScaleMm, 270.0, 0.5);
@@ -134,6 +134,7 @@ TEST(Markers, TriangulationScaleAndPlaneOnSyntheticCameras) {
     EXPECT_LT(xErr, 0.2);
     EXPECT_LT(originErr, 1.0);
     EXPECT_EQ(r->originFrom, "object points");
+    EXPECT_EQ(r->markersAlongX, 8u);
 
     // Without --scale the size is used; an unknown marker in --scale falls back to it and says why.
     s.distance = rc::KnownDistance{0, 31, 270.0};

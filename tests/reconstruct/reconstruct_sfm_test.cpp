@@ -3,11 +3,17 @@
 // to a similarity. The recovered camera centres are aligned to the true ones (Umeyama 1991, "Least-squares
 // estimation of transformation parameters between two point patterns"); then each camera's rotation error
 // (degrees) and centre error (mm, and relative to the object's size) are measured. The same photos then
-// go through the sequential matcher.
+// go through the sequential matcher. The turntable carries 8 ArUco markers of the default sheet's
+// dictionary and size (4X4_50, 40 mm) and the run gives --scale between two opposite ones, so the scan
+// must come out in mm in the marker frame (+Y up, origin on the turntable): the similarity to the truth
+// must then be the identity up to a turn about +Y... and since the test's markers are printed upright
+// along world +X, up to nothing: its scale error, up-axis and +X errors, and origin error are measured.
 #include "photo_set.h"
 #include "testsupport.h"
 
 #include "vitrine/pipeline/master/aabb_tree.h"
+#include "vitrine/mesh_readers.h"
+#include "vitrine/pipeline/reconstruct/markers.h"
 #include "vitrine/pipeline/reconstruct/reconstruct.h"
 
 #include <Eigen/Geometry>
@@ -34,11 +40,14 @@ double rotationAngleDeg(const glm::dmat3& A, const glm::dmat3& B) {
 constexpr double kMaxRotationErrorDeg = 0.5;
 constexpr double kMaxCentreErrorRel = 0.01;  // of the object's bounding-box diagonal
 constexpr double kMaxFocalErrorRel = 0.01;
+// The scan's extent against the true object's, per axis (mm): 5 mm is about 3 % of the 150 mm object.
+constexpr double kMaxSizeErrorMm = 5.0;
 
 TEST(ReconstructSfm, TurntableSetRegistersAndRecoversTheTrueCameras) {
     PhotoSetSpec spec;
     spec.width = 640, spec.height = 480;
     spec.photosPerRing = 10;
+    spec.markerSizeMm = rc::kDefaultMarkerSizeMm;
     const auto dir = scratchDir("rc_sfm");
     const auto t0 = std::chrono::steady_clock::now();
     auto set = makePhotoSet(dir / "photos", spec);
@@ -49,16 +58,24 @@ TEST(ReconstructSfm, TurntableSetRegistersAndRecoversTheTrueCameras) {
     for (const auto& p : set->photos) cmd += " " + p.string();
     // The depth maps at half the photos' size, from 4 sources each, keep the dense stage to about a minute.
     cmd += " --out " + (dir / "out").string() + " --threads 2 --max-features 1500 --max-image-size 320 --sources 4";
+    const double knownMm = 2 * spec.markerRingRadiusMm; // markers 0 and 4 are opposite on the ring
+    cmd += " --scale 0:4=" + std::to_string(knownMm);
     std::string output;
     const int rc = runCommand(cmd, &output);
     const auto t2 = std::chrono::steady_clock::now();
-    ASSERT_EQ(rc, 1) << output; // written, but without a marker scale (exit 1, docs/reconstruct.md)
+    ASSERT_EQ(rc, 0) << output; // written, in mm (docs/reconstruct.md)
     EXPECT_NE(output.find("20 of 20 photos registered"), std::string::npos) << output;
-    EXPECT_NE(output.find("arbitrary unit"), std::string::npos) << output;
+    EXPECT_NE(output.find("in mm, in the marker frame"), std::string::npos) << output;
     const std::string report = readText(dir / "out" / "report.json");
     EXPECT_NE(report.find("\"photos_registered\": 20,"), std::string::npos) << report;
     EXPECT_NE(report.find("\"photos_given\": 20,"), std::string::npos) << report;
     EXPECT_NE(report.find("\"fused_points\""), std::string::npos) << report;
+    EXPECT_NE(report.find("\"units\": \"mm\""), std::string::npos) << report;
+    EXPECT_NE(report.find("\"scale_source\": \"--scale 0:4\""), std::string::npos) << report;
+    auto reportNumber = [&](const std::string& key) {
+        const size_t at = report.find("\"" + key + "\": ");
+        return at == std::string::npos ? NAN : std::strtod(report.c_str() + at + key.size() + 4, nullptr);
+    };
     for (const char* f : {"images/photo_000.jpg", "stereo/fusion.cfg", "stereo/patch-match.cfg", "stereo/depth_maps/photo_000.jpg.geometric.bin",
                           "stereo/normal_maps/photo_000.jpg.geometric.bin", "colmap/colmap.log", "scan.ply", "fused.ply", ".vitrine-package"})
         EXPECT_TRUE(fs::exists(dir / "out" / f)) << f;
@@ -103,6 +120,19 @@ TEST(ReconstructSfm, TurntableSetRegistersAndRecoversTheTrueCameras) {
         maxCentre = std::max(maxCentre, dc), sumCentre += dc;
     }
     const double n = double(model->images.size());
+    // The marker frame against the truth's (world y shifted to the turntable's top): the similarity found
+    // above must be the identity.
+    const double scaleErr = 1.0 / scale - 1.0; // recovered mm per true mm, minus one
+    const double sizeScaleErr = reportNumber("size_scale") / reportNumber("distance_scale") / scale - 1.0;
+    const double upErr = std::acos(std::clamp(A[1][1], -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
+    const double xErr = std::acos(std::clamp(A[0][0], -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
+    const Eigen::Vector3d originInTruth = T.block<3, 1>(0, 3); // where the recovered origin lands in the true world
+    const double originHorizontal = std::hypot(originInTruth.x(), originInTruth.z()), originHeight = originInTruth.y() - set->tableHeightMm;
+    std::printf("markers: %g corners triangulated, scale error %+.4f %% (--scale 0:4=%g), by the marker size %+.4f %%; edge residual rms %.3f %% "
+                "max %.3f %%; plane rms %.3f mm; up-axis error %.4f deg, +X error %.4f deg; origin %.2f mm off the object's axis, %.3f mm off the table\n",
+                reportNumber("corners_triangulated"), 100 * scaleErr, knownMm,
+                100 * sizeScaleErr, reportNumber("edge_residual_rms_percent"), reportNumber("edge_residual_max_percent"), reportNumber("plane_rms_mm"), upErr,
+                xErr, originHorizontal, originHeight);
     const double t3 = std::chrono::duration<double>(std::chrono::steady_clock::now() - t2).count();
     std::printf("SfM: %zu/%zu registered, %zu points, mean reprojection error %.3f px, mean track length %.2f; focal %.2f px (true %.2f)\n"
                 "     rotation error mean %.4f max %.4f deg; centre error mean %.3f max %.3f mm (object %.1f mm: max %.3f %%)\n"
@@ -125,6 +155,47 @@ TEST(ReconstructSfm, TurntableSetRegistersAndRecoversTheTrueCameras) {
     const double accMedian = acc[acc.size() / 2], accP90 = acc[acc.size() * 9 / 10];
     std::printf("     dense: %zu fused points, accuracy median %.3f mm, p90 %.3f mm (about %.2f mm per pixel at 320 px)\n", acc.size(), accMedian, accP90,
                 2.0 * 400.0 / set->cameras[0].fx);
+    // The scan's size in mm: the extent (0.5th to 99.5th percentile per axis) of what stands above the
+    // marker plane (y > 3 mm), fused points and scan.ply's vertices, against the true object's bounding box
+    // in the marker frame (world y minus the table's height).
+    const auto trueBox = pipeline::master::bounds(set->object);
+    auto extent = [&](const std::vector<glm::dvec3>& pts, const char* what) {
+        std::array<std::vector<double>, 3> axis;
+        for (const auto& p : pts)
+            if (p.y > 3.0)
+                for (int k = 0; k < 3; ++k) axis[size_t(k)].push_back(p[k]);
+        if (axis[0].size() < 100) return glm::dvec3(0.0);
+        glm::dvec3 size;
+        for (int k = 0; k < 3; ++k) {
+            auto& v = axis[size_t(k)];
+            std::sort(v.begin(), v.end());
+            size[k] = k == 1 ? v[v.size() * 995 / 1000] : v[v.size() * 995 / 1000] - v[v.size() * 5 / 1000];
+        }
+        std::printf("     %s above the plane: %.1f x %.1f (height) x %.1f mm; true object %.1f x %.1f x %.1f mm\n", what, size.x, size.y, size.z,
+                    trueBox.max.x - trueBox.min.x, trueBox.max.y - set->tableHeightMm, trueBox.max.z - trueBox.min.z);
+        return size;
+    };
+    std::vector<glm::dvec3> fusedMm;
+    for (const auto& p : *fusedPoints) fusedMm.push_back(glm::dvec3(p.position));
+    const glm::dvec3 fusedSize = extent(fusedMm, "fused.ply");
+    auto scanMesh = readPly(dir / "out" / "scan.ply");
+    ASSERT_TRUE(scanMesh.ok()) << scanMesh.message();
+    std::vector<glm::dvec3> scanMm;
+    for (const auto& m : scanMesh->meshes)
+        for (const auto& p : m.primitives)
+            for (const auto& v : p.positions) scanMm.push_back(glm::dvec3(v));
+    const glm::dvec3 scanSize = extent(scanMm, "scan.ply");
+    const glm::dvec3 trueSize(trueBox.max.x - trueBox.min.x, trueBox.max.y - set->tableHeightMm, trueBox.max.z - trueBox.min.z);
+    for (int k = 0; k < 3; ++k) {
+        EXPECT_NEAR(fusedSize[k], trueSize[k], kMaxSizeErrorMm) << "fused.ply, axis " << k;
+        EXPECT_NEAR(scanSize[k], trueSize[k], kMaxSizeErrorMm) << "scan.ply, axis " << k;
+    }
+    EXPECT_LT(std::abs(scaleErr), 0.002);
+    EXPECT_LT(std::abs(sizeScaleErr), 0.02);
+    EXPECT_LT(upErr, 0.2);
+    EXPECT_LT(xErr, 0.5);
+    EXPECT_LT(originHorizontal, 10.0);
+    EXPECT_LT(std::abs(originHeight), 1.0);
     EXPECT_LT(accMedian, 1.0);
     EXPECT_LT(accP90, 3.0);
     EXPECT_LT(maxRot, kMaxRotationErrorDeg);
@@ -133,28 +204,27 @@ TEST(ReconstructSfm, TurntableSetRegistersAndRecoversTheTrueCameras) {
     EXPECT_GT(model->points.size(), 2000u);
 
     // The same photos with the sequential matcher (each photo with the next 10 in name order: the first
-    // ring, then the second) and fewer features, through the library: every photo must still register.
-    rc::ReconstructSettings seq;
-    seq.colmap.threads = 2;
-    seq.maxFeatures = 1000;
-    seq.maxImageSize = 640;
-    seq.matcher = rc::Matcher::Sequential;
-    auto r = rc::reconstructSparse(set->photos, dir / "sequential", seq);
-    ASSERT_TRUE(r.ok()) << r.message();
-    EXPECT_EQ(r->photosRegistered, set->photos.size());
-    EXPECT_TRUE(r->unregistered.empty());
-    EXPECT_EQ(r->model.images.size(), set->photos.size());
-    bool sawSequential = false;
-    std::string stages;
-    for (const auto& st : r->stages) {
-        sawSequential |= st.stage == "sequential_matcher";
-        char b[64];
-        std::snprintf(b, sizeof b, " %s %.1f s", st.stage.c_str(), st.seconds);
-        stages += b;
-    }
-    EXPECT_TRUE(sawSequential);
-    std::printf("     sequential, 1000 features: %zu/%zu registered, %zu points, mean reprojection error %.3f px;%s\n", r->photosRegistered,
-                r->photosGiven, r->model.points.size(), r->model.meanReprojectionError(), stages.c_str());
+    // ring, then the second) and fewer features, through the CLI with --sparse-only, looking for markers
+    // of another dictionary: every photo must still register, and without a marker scale the command
+    // exits 1, naming the markers it looked for.
+    std::string seqCmd = vitrineBinary().string() + " reconstruct";
+    for (const auto& p : set->photos) seqCmd += " " + p.string();
+    seqCmd += " --out " + (dir / "sequential").string() + " --threads 2 --max-features 1000 --max-image-size 640 --matcher sequential --sparse-only" +
+              " --markers aruco:6X6_250:40";
+    std::string seqOut;
+    EXPECT_EQ(runCommand(seqCmd, &seqOut), 1) << seqOut;
+    EXPECT_TRUE(contains(seqOut, "20 of 20 photos registered")) << seqOut;
+    EXPECT_TRUE(contains(seqOut, "no ArUco markers of dictionary 6X6_250 (40 mm) found in the 20 photos")) << seqOut;
+    const std::string seqReport = readText(dir / "sequential" / "report.json");
+    EXPECT_TRUE(contains(seqReport, "\"sequential_matcher\"")) << seqReport;
+    EXPECT_TRUE(contains(seqReport, "\"units\": \"structure from motion (arbitrary)\"")) << seqReport;
+    EXPECT_FALSE(contains(seqReport, "\"markers\":")) << seqReport;
+    auto seqModel = rc::readTextModel(dir / "sequential" / "sparse");
+    ASSERT_TRUE(seqModel.ok()) << seqModel.message();
+    EXPECT_EQ(seqModel->images.size(), set->photos.size());
+    std::printf("     sequential, 1000 features, --sparse-only: %zu/%zu registered, %zu points, mean reprojection error %.3f px; %s\n", seqModel->images.size(),
+                set->photos.size(), seqModel->points.size(), seqModel->meanReprojectionError(),
+                seqReport.substr(seqReport.find("\"seconds\""), seqReport.find('}', seqReport.find("\"seconds\"")) - seqReport.find("\"seconds\"") + 1).c_str());
 }
 
 } // namespace

@@ -9,8 +9,9 @@
 // The marker frame (the frame every file of a scaled reconstruction is in): millimetres; +Y is the
 // turntable's normal, pointing to the side the cameras are on (glTF's and the renderer's +Y up); the
 // origin lies on the marker plane, under the object's centre; +X is the direction of the top edge
-// (corner 0 to corner 1) of the lowest-numbered marker found, laid into the plane; +Z = X x Y (towards
-// the sheet's bottom edge when the markers are printed upright on one sheet).
+// (corner 0 to corner 1) of the lowest-numbered marker found, laid into the plane (averaged over the
+// markers that point the same way, as on one sheet); +Z = X x Y (towards the sheet's bottom edge when the
+// markers are printed upright on one sheet).
 #include "vitrine/pipeline/progress.h"
 #include "vitrine/pipeline/reconstruct/workspace.h"
 #include "vitrine/result.h"
@@ -131,6 +132,7 @@ struct MarkerResult {
     double planeRmsMm = 0;               // distance of the corners to their least-squares plane, after scaling
     glm::dvec3 upInModel{0.0};           // the plane's normal in the structure from motion's frame
     std::string originFrom;              // "object points", "camera axes" or "markers"
+    size_t markersAlongX = 0;            // markers whose top and bottom edges gave +X
     Similarity toMarkerFrame;            // structure from motion -> marker frame (mm)
 };
 
