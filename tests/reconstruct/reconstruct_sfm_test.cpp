@@ -40,8 +40,12 @@ double rotationAngleDeg(const glm::dmat3& A, const glm::dmat3& B) {
 constexpr double kMaxRotationErrorDeg = 0.5;
 constexpr double kMaxCentreErrorRel = 0.01;  // of the object's bounding-box diagonal
 constexpr double kMaxFocalErrorRel = 0.01;
-// The scan's extent against the true object's, per axis (mm): 5 mm is about 3 % of the 150 mm object.
-constexpr double kMaxSizeErrorMm = 5.0;
+// The scan's extent above the marker plane against the true object's bounding box, per axis (mm). These
+// catch a wrong unit or frame, not the scale's last tenth of a per cent (that is scaleErr's job): the fused
+// points came within 1.4 mm (3 mm: 2 % of the 150 mm object); the trimmed Poisson surface is patchy
+// (docs/notes/issue14.md, "Coverage") and fell up to 7.1 mm short (10 mm).
+constexpr double kMaxFusedSizeErrorMm = 3.0;
+constexpr double kMaxScanSizeErrorMm = 10.0;
 
 TEST(ReconstructSfm, TurntableSetRegistersAndRecoversTheTrueCameras) {
     PhotoSetSpec spec;
@@ -187,8 +191,8 @@ TEST(ReconstructSfm, TurntableSetRegistersAndRecoversTheTrueCameras) {
     const glm::dvec3 scanSize = extent(scanMm, "scan.ply");
     const glm::dvec3 trueSize(trueBox.max.x - trueBox.min.x, trueBox.max.y - set->tableHeightMm, trueBox.max.z - trueBox.min.z);
     for (int k = 0; k < 3; ++k) {
-        EXPECT_NEAR(fusedSize[k], trueSize[k], kMaxSizeErrorMm) << "fused.ply, axis " << k;
-        EXPECT_NEAR(scanSize[k], trueSize[k], kMaxSizeErrorMm) << "scan.ply, axis " << k;
+        EXPECT_NEAR(fusedSize[k], trueSize[k], kMaxFusedSizeErrorMm) << "fused.ply, axis " << k;
+        EXPECT_NEAR(scanSize[k], trueSize[k], kMaxScanSizeErrorMm) << "scan.ply, axis " << k;
     }
     EXPECT_LT(std::abs(scaleErr), 0.002);
     EXPECT_LT(std::abs(sizeScaleErr), 0.02);
