@@ -41,11 +41,13 @@ constexpr double kMaxRotationErrorDeg = 0.5;
 constexpr double kMaxCentreErrorRel = 0.01;  // of the object's bounding-box diagonal
 constexpr double kMaxFocalErrorRel = 0.01;
 // The scan's extent above the marker plane against the true object's bounding box, per axis (mm). These
-// catch a wrong unit or frame, not the scale's last tenth of a per cent (that is scaleErr's job): the fused
-// points came within 1.4 mm (3 mm: 2 % of the 150 mm object); the trimmed Poisson surface is patchy
-// (docs/notes/issue14.md, "Coverage") and fell up to 7.1 mm short (10 mm).
+// catch a wrong unit or frame, not the scale's last tenth of a per cent (that is scaleErr's job). The fused
+// points came within 1.9 mm in three runs (bound 3 mm: 2 % of the 150 mm object). The trimmed Poisson
+// surface is patchy (docs/notes/issue14.md, "Coverage") and, COLMAP's threads not being repeatable, fell
+// 3.5, 7.1 and 10.9 mm short on one side in three runs: it may be up to 15 mm (10 %) smaller than the
+// object, and at most 3 mm larger.
 constexpr double kMaxFusedSizeErrorMm = 3.0;
-constexpr double kMaxScanSizeErrorMm = 10.0;
+constexpr double kMaxScanShortfallMm = 15.0, kMaxScanExcessMm = 3.0;
 
 TEST(ReconstructSfm, TurntableSetRegistersAndRecoversTheTrueCameras) {
     PhotoSetSpec spec;
@@ -192,7 +194,8 @@ TEST(ReconstructSfm, TurntableSetRegistersAndRecoversTheTrueCameras) {
     const glm::dvec3 trueSize(trueBox.max.x - trueBox.min.x, trueBox.max.y - set->tableHeightMm, trueBox.max.z - trueBox.min.z);
     for (int k = 0; k < 3; ++k) {
         EXPECT_NEAR(fusedSize[k], trueSize[k], kMaxFusedSizeErrorMm) << "fused.ply, axis " << k;
-        EXPECT_NEAR(scanSize[k], trueSize[k], kMaxScanSizeErrorMm) << "scan.ply, axis " << k;
+        EXPECT_GT(scanSize[k], trueSize[k] - kMaxScanShortfallMm) << "scan.ply, axis " << k;
+        EXPECT_LT(scanSize[k], trueSize[k] + kMaxScanExcessMm) << "scan.ply, axis " << k;
     }
     EXPECT_LT(std::abs(scaleErr), 0.002);
     EXPECT_LT(std::abs(sizeScaleErr), 0.02);
