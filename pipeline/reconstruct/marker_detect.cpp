@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cmath>
+#include <optional>
 #include <utility>
 
 namespace vitrine::pipeline::reconstruct {
@@ -37,6 +38,28 @@ float bilinear(const cv::Mat& img, double x, double y) {
     return (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x0 + 1]) + fy * ((1 - fx) * r1[x0] + fx * r1[x0 + 1]);
 }
 
+// Where the profile through p along the unit direction n (from p - reach n to p + reach n) crosses
+// halfway between its two ends' levels, as the signed offset along n; the crossing nearest p where there
+// are several; NaN without contrast (under 0.05 in linear light) or outside the image.
+double halfCrossing(const cv::Mat& linear, const cv::Point2d& p, const cv::Point2d& n, double reach) {
+    constexpr int steps = 32;
+    std::array<float, steps + 1> prof;
+    for (int j = 0; j <= steps; ++j) {
+        const cv::Point2d q = p + (-reach + 2 * reach * j / steps) * n;
+        prof[size_t(j)] = bilinear(linear, q.x, q.y);
+        if (!std::isfinite(prof[size_t(j)])) return NAN;
+    }
+    const float lo = prof.front(), hi = prof.back(), mid = 0.5f * (lo + hi);
+    if (!(std::abs(hi - lo) > 0.05f)) return NAN; // no contrast: occluded or washed out
+    double best = NAN;
+    for (int j = 0; j < steps; ++j)
+        if ((prof[size_t(j)] - mid) * (prof[size_t(j + 1)] - mid) <= 0 && prof[size_t(j + 1)] != prof[size_t(j)]) {
+            const double f = j + (mid - prof[size_t(j)]) / (prof[size_t(j + 1)] - prof[size_t(j)]);
+            if (!std::isfinite(best) || std::abs(f - steps / 2.0) < std::abs(best - steps / 2.0)) best = f;
+        }
+    return std::isfinite(best) ? -reach + 2 * reach * best / steps : NAN;
+}
+
 // The marker's corners as the intersections of its four sides, each side a line fitted (total least
 // squares) through sub-pixel edge points: along the middle 70 % of the side, the place on a profile
 // across the edge where the linear intensity crosses halfway between the black border and the white
@@ -60,25 +83,8 @@ bool refineBySides(const cv::Mat& linear, std::vector<cv::Point2f>& quad) {
         const int samples = std::max(8, int(len));
         for (int i = 0; i < samples; ++i) {
             const cv::Point2d p = a + (0.15 + 0.7 * (i + 0.5) / samples) * len * t;
-            const int steps = 32;
-            std::vector<float> prof(steps + 1);
-            bool ok = true;
-            for (int j = 0; j <= steps; ++j) {
-                const cv::Point2d q = p + (-reach + 2 * reach * j / steps) * n;
-                prof[size_t(j)] = bilinear(linear, q.x, q.y);
-                ok &= std::isfinite(prof[size_t(j)]);
-            }
-            if (!ok) continue;
-            const float lo = prof.front(), hi = prof.back(), mid = 0.5f * (lo + hi);
-            if (!(hi - lo > 0.05f)) continue; // no contrast: occluded or washed out
-            // The crossing nearest the middle of the profile.
-            double best = NAN;
-            for (int j = 0; j < steps; ++j)
-                if ((prof[size_t(j)] - mid) * (prof[size_t(j + 1)] - mid) <= 0 && prof[size_t(j + 1)] != prof[size_t(j)]) {
-                    const double f = j + (mid - prof[size_t(j)]) / (prof[size_t(j + 1)] - prof[size_t(j)]);
-                    if (!std::isfinite(best) || std::abs(f - steps / 2.0) < std::abs(best - steps / 2.0)) best = f;
-                }
-            if (std::isfinite(best)) pts.push_back(p + (-reach + 2 * reach * best / steps) * n);
+            const double off = halfCrossing(linear, p, n, reach);
+            if (std::isfinite(off)) pts.push_back(p + off * n);
         }
         if (pts.size() < 6) return false;
         cv::Vec4f line;
@@ -98,6 +104,67 @@ bool refineBySides(const cv::Mat& linear, std::vector<cv::Point2f>& quad) {
         if (cv::norm(cv::Point2d(out[size_t(k)]) - cv::Point2d(quad[size_t(k)])) > 3.0) return false; // not the same corner
     }
     quad = out;
+    return true;
+}
+
+// The square through the middle of the marker's black border (cells: the marker's side in cells, its code
+// and the one-cell border; bits: the code as drawn, 255 for white): each side's border is crossed twice,
+// by the outer edge (white margin to black) and, where the code cell next to it is white, by its inner
+// edge (black to white). Any blur or tone curve that moves edges by the same amount towards the white (or
+// the black) side moves these two towards each other, and their middle stays: the border's centre lines
+// form a square of side (cells - 1) / cells x SIZE whatever the edges' bias, which the side of the outer
+// square (quad, from refineBySides) keeps. Returns false where a side has fewer than 3 inner edge points.
+bool borderCentreSquare(const cv::Mat& linear, const std::vector<cv::Point2f>& quad, const cv::Mat& bits, int cells, std::array<cv::Point2d, 4>& centre) {
+    std::vector<cv::Point2f> unit{{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+    const cv::Mat H = cv::getPerspectiveTransform(unit, quad);
+    auto map = [&](double u, double v) {
+        const double* h = H.ptr<double>(0);
+        const double w = h[6] * u + h[7] * v + h[8];
+        return cv::Point2d((h[0] * u + h[1] * v + h[2]) / w, (h[3] * u + h[4] * v + h[5]) / w);
+    };
+    cv::Point2d mid(0, 0);
+    for (const auto& p : quad) mid += cv::Point2d(p) / 4.0;
+    std::array<cv::Vec3d, 4> lines;
+    const double c1 = 1.0 / cells;
+    for (int k = 0; k < 4; ++k) {
+        const cv::Point2d a = quad[size_t(k)], b = quad[size_t((k + 1) % 4)];
+        const double len = std::hypot(b.x - a.x, b.y - a.y);
+        const cv::Point2d t = (b - a) / len;
+        cv::Point2d n(-t.y, t.x);
+        if ((0.5 * (a + b) - mid).dot(n) < 0) n = -n; // outwards
+        const double c = n.dot(a);                   // the outer side: n . x = c
+        std::vector<double> inner;                   // n . x - c of the inner edge's points (negative)
+        for (int i = 1; i < cells - 1; ++i) {
+            // The code cell next to the border along side k, and where the inner edge runs in (u, v).
+            int row, col;
+            double u0, v0, du, dv;
+            switch (k) {
+            case 0: row = 1, col = i, u0 = i * c1, v0 = c1, du = c1, dv = 0; break;                      // top, left to right
+            case 1: row = i, col = cells - 2, u0 = 1 - c1, v0 = i * c1, du = 0, dv = c1; break;          // right, top to bottom
+            case 2: row = cells - 2, col = cells - 1 - i, u0 = (cells - i) * c1, v0 = 1 - c1, du = -c1, dv = 0; break; // bottom, right to left
+            default: row = cells - 1 - i, col = 1, u0 = c1, v0 = (cells - i) * c1, du = 0, dv = -c1; break; // left, bottom to top
+            }
+            if (!bits.at<unsigned char>(row, col)) continue;
+            for (double f : {0.3, 0.5, 0.7}) {
+                const cv::Point2d p = map(u0 + f * du, v0 + f * dv);
+                const double reach = std::max(0.4 * len / cells, 1.0);
+                const double off = halfCrossing(linear, p, n, reach);
+                if (std::isfinite(off)) inner.push_back(n.dot(p + off * n) - c);
+            }
+        }
+        if (inner.size() < 3) return false;
+        std::nth_element(inner.begin(), inner.begin() + std::ptrdiff_t(inner.size() / 2), inner.end());
+        const double d = inner[inner.size() / 2];
+        if (!(d < -0.25 * len / cells && d > -2.0 * len / cells)) return false; // not the border's inner edge
+        lines[size_t(k)] = {n.x, n.y, c + 0.5 * d};
+    }
+    for (int k = 0; k < 4; ++k) {
+        const cv::Vec3d& l1 = lines[size_t((k + 3) % 4)];
+        const cv::Vec3d& l2 = lines[size_t(k)];
+        const double det = l1[0] * l2[1] - l1[1] * l2[0];
+        if (std::abs(det) < 1e-6) return false;
+        centre[size_t(k)] = cv::Point2d((l1[2] * l2[1] - l1[1] * l2[2]) / det, (l1[0] * l2[2] - l1[2] * l2[0]) / det);
+    }
     return true;
 }
 
@@ -130,6 +197,8 @@ Result<std::vector<DetectedMarker>> detectArucoMarkers(const std::filesystem::pa
     if (grey.empty()) return makeError(image.string() + ": cannot read the image");
     std::vector<std::vector<cv::Point2f>> corners;
     std::vector<int> ids;
+    std::vector<std::optional<std::array<cv::Point2d, 4>>> centres;
+    int cells = 0;
     try {
         auto dict = cv::aruco::getPredefinedDictionary(cv::aruco::PREDEFINED_DICTIONARY_NAME(dictionary));
         auto params = cv::aruco::DetectorParameters::create();
@@ -147,9 +216,16 @@ Result<std::vector<DetectedMarker>> detectArucoMarkers(const std::filesystem::pa
             }
             cv::Mat linear;
             cv::LUT(grey, lut, linear);
-            for (auto& quad : corners) {
+            cells = dict->markerSize + 2;
+            for (size_t i = 0; i < corners.size() && i < ids.size(); ++i) {
+                auto& quad = corners[i];
                 cv::cornerSubPix(linear, quad, cv::Size(3, 3), cv::Size(-1, -1), cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 0.01));
-                refineBySides(linear, quad);
+                centres.emplace_back();
+                if (!refineBySides(linear, quad)) continue;
+                cv::Mat bits;
+                dict->drawMarker(ids[i], cells, bits, 1);
+                std::array<cv::Point2d, 4> c;
+                if (borderCentreSquare(linear, quad, bits, cells, c)) centres.back() = c;
             }
         }
     } catch (const cv::Exception& e) {
@@ -162,6 +238,10 @@ Result<std::vector<DetectedMarker>> detectArucoMarkers(const std::filesystem::pa
         m.id = ids[i];
         // OpenCV puts the centre of pixel (0, 0) at (0, 0), COLMAP its top-left corner: +0.5 px.
         for (int k = 0; k < 4; ++k) m.corners[size_t(k)] = glm::dvec2(corners[i][size_t(k)].x + 0.5, corners[i][size_t(k)].y + 0.5);
+        if (i < centres.size() && centres[i]) {
+            m.borderFraction = double(cells - 1) / double(cells);
+            for (int k = 0; k < 4; ++k) m.borderCorners[size_t(k)] = glm::dvec2((*centres[i])[size_t(k)].x + 0.5, (*centres[i])[size_t(k)].y + 0.5);
+        }
         out.push_back(m);
     }
     return out;

@@ -67,6 +67,7 @@ Result<MarkerResult> scaleFromDetections(const SparseModel& model, const std::ve
     // Observations per (marker id, corner).
     std::map<std::pair<int, int>, std::vector<PixelObservation>> observations;
     std::map<int, std::vector<std::string>> photosOf;
+    std::map<int, double> borderFraction;
     for (size_t i = 0; i < model.images.size(); ++i) {
         const ModelImage& im = model.images[i];
         const CameraModel* cam = model.camera(im.cameraId);
@@ -79,6 +80,10 @@ Result<MarkerResult> scaleFromDetections(const SparseModel& model, const std::ve
             photosOf[m.id].push_back(im.name);
             ++r.detections;
             for (int k = 0; k < 4; ++k) observations[{m.id, k}].push_back({view, m.corners[size_t(k)]});
+            if (m.borderFraction > 0) {
+                borderFraction[m.id] = m.borderFraction;
+                for (int k = 0; k < 4; ++k) observations[{m.id, 4 + k}].push_back({view, m.borderCorners[size_t(k)]});
+            }
         }
         if (!detections[i].empty()) ++r.photosWithMarkers;
     }
@@ -106,6 +111,13 @@ Result<MarkerResult> scaleFromDetections(const SparseModel& model, const std::ve
             sum2 += p->rmsPx * p->rmsPx * double(p->used);
             kept += p->used;
         }
+        // The border's centre square, where photos measured it (marker_detect.cpp).
+        for (int k = 0; k < 4; ++k) {
+            const auto& obs = observations[{id, 4 + k}];
+            if (int(obs.size()) < settings.minPhotosPerCorner) continue;
+            if (auto p = triangulatePoint(obs, settings.triangulation)) f.borderCorners[size_t(k)] = p->X;
+        }
+        f.borderFraction = borderFraction.count(id) ? borderFraction[id] : 0.0;
         r.markers.push_back(std::move(f));
     }
     r.cornerReprojectionRmsPx = kept ? std::sqrt(sum2 / double(kept)) : 0.0;
@@ -114,16 +126,24 @@ Result<MarkerResult> scaleFromDetections(const SparseModel& model, const std::ve
                          " corners could be triangulated (each needs two photos that agree within " +
                          std::to_string(settings.triangulation.maxReprojectionPx).substr(0, 4) + " px); a plane needs 4");
 
-    // Scale from the markers' sides: each complete marker has four edges of SIZE mm.
-    std::vector<double> lengths;
+    // Scale from the markers' sides: each complete marker has four edges of SIZE mm, and its border's
+    // centre square four of borderFraction x SIZE, which the edges' bias does not shorten; that square is
+    // used where all four of its corners were triangulated.
+    std::vector<double> lengths, known; // measured (model units) and true (mm), per edge
     if (settings.spec.sizeMm > 0)
         for (const auto& m : r.markers) {
-            if (!centreOf(m)) continue;
-            for (int k = 0; k < 4; ++k) lengths.push_back(glm::length(*m.corners[size_t(k)] - *m.corners[size_t((k + 1) % 4)]));
+            const bool border = m.borderFraction > 0 && m.borderCorners[0] && m.borderCorners[1] && m.borderCorners[2] && m.borderCorners[3];
+            if (!border && !centreOf(m)) continue;
+            const auto& c = border ? m.borderCorners : m.corners;
+            for (int k = 0; k < 4; ++k) {
+                lengths.push_back(glm::length(*c[size_t(k)] - *c[size_t((k + 1) % 4)]));
+                known.push_back(settings.spec.sizeMm * (border ? m.borderFraction : 1.0));
+            }
+            r.edgesFromBorder += border ? 4 : 0;
         }
     if (!lengths.empty()) {
         std::vector<double> ratios;
-        for (double l : lengths) ratios.push_back(settings.spec.sizeMm / l);
+        for (size_t i = 0; i < lengths.size(); ++i) ratios.push_back(known[i] / lengths[i]);
         r.sizeScale = median(ratios);
     }
     // Scale from the known distance between two markers' centres.
@@ -161,8 +181,8 @@ Result<MarkerResult> scaleFromDetections(const SparseModel& model, const std::ve
     }
     r.edges = lengths.size();
     double e2 = 0;
-    for (double l : lengths) {
-        const double rel = (r.scale * l - settings.spec.sizeMm) / settings.spec.sizeMm;
+    for (size_t i = 0; i < lengths.size(); ++i) {
+        const double rel = (r.scale * lengths[i] - known[i]) / known[i];
         e2 += rel * rel;
         r.edgeResidualMaxPercent = std::max(r.edgeResidualMaxPercent, 100 * std::abs(rel));
     }
@@ -274,7 +294,7 @@ std::string markerReportJson(const MarkerResult& r) {
     }
     o << "],\n      \"corners_triangulated\": " << r.cornersTriangulated << ", \"corners_rejected\": " << r.cornersRejected
       << ", \"observations_rejected\": " << r.observationsRejected << ", \"corner_reprojection_rms_px\": " << num(r.cornerReprojectionRmsPx)
-      << ",\n      \"scale_mm_per_unit\": " << num(r.scale) << ", \"scale_source\": " << quoted(r.scaleSource) << ", \"edges\": " << r.edges
+      << ",\n      \"scale_mm_per_unit\": " << num(r.scale) << ", \"scale_source\": " << quoted(r.scaleSource) << ", \"edges\": " << r.edges << ", \"edges_from_border_centre\": " << r.edgesFromBorder
       << ", \"edge_residual_rms_percent\": " << num(r.edgeResidualRmsPercent) << ", \"edge_residual_max_percent\": " << num(r.edgeResidualMaxPercent);
     if (r.sizeScale) o << ", \"size_scale\": " << num(*r.sizeScale);
     if (r.distanceScale) o << ", \"distance_scale\": " << num(*r.distanceScale);

@@ -194,8 +194,8 @@ TEST(Markers, DetectorOnRenderedPhotosAndScaleWithTheTrueCameras) {
     ASSERT_EQ(set->markers.size(), 8u);
     auto dict = rc::arucoDictionary("4X4_50");
     ASSERT_TRUE(dict.ok());
-    std::vector<double> errs;
-    size_t visible = 0, found = 0, wrong = 0;
+    std::vector<double> errs, borderErrs;
+    size_t visible = 0, found = 0, wrong = 0, withBorder = 0;
     for (size_t i = 0; i < set->photos.size(); ++i) {
         const TruthCamera& c = set->cameras[i];
         auto det = rc::detectArucoMarkers(set->photos[i], *dict);
@@ -219,15 +219,32 @@ TEST(Markers, DetectorOnRenderedPhotosAndScaleWithTheTrueCameras) {
             if (!d) continue;
             ++found;
             for (int k = 0; k < 4; ++k) errs.push_back(glm::length(d->corners[size_t(k)] - px[size_t(k)]));
+            // The border's centre square: the true corners pulled towards the centre to 5/6 of the side.
+            if (d->borderFraction > 0) {
+                ++withBorder;
+                EXPECT_NEAR(d->borderFraction, 5.0 / 6.0, 1e-12);
+                glm::dvec3 mc(0.0);
+                for (const auto& X : m.corners) mc += X / 4.0;
+                for (int k = 0; k < 4; ++k) {
+                    const glm::dvec3 X = mc + d->borderFraction * (m.corners[size_t(k)] - mc), p = c.R * X + c.t;
+                    borderErrs.push_back(glm::length(d->borderCorners[size_t(k)] - glm::dvec2(c.fx * p.x / p.z + c.cx, c.fy * p.y / p.z + c.cy)));
+                }
+            }
         }
         for (const auto& x : *det) wrong += x.id < 0 || x.id >= int(set->markers.size());
     }
     ASSERT_FALSE(errs.empty());
     std::sort(errs.begin(), errs.end());
     const double med = errs[errs.size() / 2], p90 = errs[errs.size() * 9 / 10], mx = errs.back();
+    ASSERT_FALSE(borderErrs.empty());
+    std::sort(borderErrs.begin(), borderErrs.end());
+    const double bmed = borderErrs[borderErrs.size() / 2], bmax = borderErrs.back();
     std::printf("detector (6 photos 640x480, 40 mm markers at about 1.6 px/mm): %zu of %zu unoccluded markers found, %zu wrong ids; corner error median %.3f "
-                "p90 %.3f max %.3f px\n",
-                found, visible, wrong, med, p90, mx);
+                "p90 %.3f max %.3f px; border centre square in %zu of them, corner error median %.3f max %.3f px\n",
+                found, visible, wrong, med, p90, mx, withBorder, bmed, bmax);
+    EXPECT_GE(double(withBorder), 0.9 * double(found));
+    EXPECT_LT(bmed, 0.3);
+    EXPECT_LT(bmax, 1.0);
     EXPECT_EQ(wrong, 0u);
     EXPECT_GE(double(found), 0.9 * double(visible));
     EXPECT_LT(med, 0.3);
@@ -241,15 +258,16 @@ TEST(Markers, DetectorOnRenderedPhotosAndScaleWithTheTrueCameras) {
     ASSERT_TRUE(r.ok()) << r.message();
     const double upErr = angleDeg(r->upInModel, {0, 1, 0});
     const glm::dvec3 origin = r->toMarkerFrame.apply(glm::dvec3(0, set->tableHeightMm, 0)); // the table under the object's centre
-    std::printf("truth workspace: %zu markers, %zu corners (%.3f px rms), scale %.5f (error %+.3f %%), edge residual rms %.3f %% max %.3f %%, plane rms "
+    std::printf("truth workspace: %zu markers, %zu corners (%.3f px rms), %zu of %zu edges from border squares, scale %.5f (error %+.3f %%), edge residual rms %.3f %% max %.3f %%, plane rms "
                 "%.3f mm, up error %.4f deg, origin error %.2f mm (%s)\n",
-                r->markers.size(), r->cornersTriangulated, r->cornerReprojectionRmsPx, r->scale, 100 * (r->scale - 1), r->edgeResidualRmsPercent,
+                r->markers.size(), r->cornersTriangulated, r->cornerReprojectionRmsPx, r->edgesFromBorder, r->edges, r->scale, 100 * (r->scale - 1), r->edgeResidualRmsPercent,
                 r->edgeResidualMaxPercent, r->planeRmsMm, upErr, glm::length(origin), r->originFrom.c_str());
     EXPECT_EQ(r->markers.size(), 8u);
-    // The size scale keeps a bias of about +0.3 % here: the photos' tone curve (a soft shoulder after the
-    // sRGB decoding is undone) still shifts the sides' half-level crossings into the black squares. The
-    // marker centres do not move with it, hence the tighter bound on --scale below.
-    EXPECT_LT(std::abs(r->scale - 1), 0.005);
+    // The goal, 0.2 %. From the outer squares alone the size scale kept a bias of +0.31 % here
+    // (the photos' tone curve moves the edges' half-level crossings into the black); the border's centre
+    // squares do not move with it.
+    EXPECT_GE(2 * r->edgesFromBorder, r->edges);
+    EXPECT_LT(std::abs(r->scale - 1), 0.002);
     EXPECT_LT(upErr, 0.2);
     EXPECT_LT(r->planeRmsMm, 0.2);
     // The origin is the median of the sparse points above the plane: within 10 mm of the lumpy object's

@@ -55,6 +55,11 @@ Result<KnownDistance> parseKnownDistance(const std::string& text);
 struct DetectedMarker {
     int id = -1;
     std::array<glm::dvec2, 4> corners{};
+    // The square through the middle of the black border, where it could be measured (borderFraction > 0):
+    // side borderFraction x SIZE (5/6 for 4X4), free of the bias that blur and the tone curve give the
+    // outer edges (marker_detect.cpp); the size scale uses it.
+    double borderFraction = 0;
+    std::array<glm::dvec2, 4> borderCorners{};
 };
 // Detects the markers of `dictionary` (arucoDictionary's value) in an image file. Errors: an unreadable image.
 Result<std::vector<DetectedMarker>> detectArucoMarkers(const std::filesystem::path& image, int dictionary);
@@ -109,6 +114,8 @@ struct MarkerFigures {
     int id = -1;
     std::vector<std::string> photos;             // where it was detected
     std::array<std::optional<glm::dvec3>, 4> corners; // triangulated, in the structure from motion's frame
+    std::array<std::optional<glm::dvec3>, 4> borderCorners; // the border's centre square (DetectedMarker), triangulated
+    double borderFraction = 0;
 };
 
 struct MarkerResult {
@@ -121,7 +128,7 @@ struct MarkerResult {
     double cornerReprojectionRmsPx = 0;  // over the kept observations
     // Scale: mm per structure-from-motion unit.
     std::optional<double> sizeScale;     // median of SIZE / measured over the complete markers' edges
-    size_t edges = 0;
+    size_t edges = 0, edgesFromBorder = 0; // edges used for the size scale; those from the border's centre square
     double edgeResidualRmsPercent = 0, edgeResidualMaxPercent = 0; // (scale x measured - SIZE) / SIZE, with the scale used
     std::optional<double> distanceScale; // from the KnownDistance
     double distanceMeasuredWithSizeScaleMm = 0; // the known distance as the size scale measures it (both given)
