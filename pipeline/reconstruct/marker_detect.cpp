@@ -77,7 +77,7 @@ bool refineBySides(const cv::Mat& linear, std::vector<cv::Point2f>& quad) {
         if (len < 8) return false;
         cv::Point2d t = (b - a) / len, n(-t.y, t.x);
         if ((0.5 * (a + b) - centre).dot(n) < 0) n = -n; // outwards
-        // The profile reaches about a quarter of the black border inwards and as far into the margin.
+        // The profile reaches half a border cell (1/12 of the side for 4X4) inwards and as far into the margin.
         const double reach = std::clamp(len / 12.0, 1.5, 6.0);
         std::vector<cv::Point2d> pts;
         const int samples = std::max(8, int(len));
