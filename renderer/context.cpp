@@ -1,6 +1,7 @@
 #include "vitrine/renderer/context.h"
 
 #include "vitrine/renderer/vk_check.h"
+#include "keep_modules.h"
 
 #include <algorithm>
 #include <cctype>
@@ -105,6 +106,7 @@ Result<std::unique_ptr<Context>> Context::create(const ContextSettings& settings
         if (VkResult r = vkCreateInstance(&ici, nullptr, &ctx->m_instance); r != VK_SUCCESS)
             return makeError(std::string("cannot create a Vulkan instance (") + resultName(r) +
                              "): is a Vulkan driver installed? (Debian: mesa-vulkan-drivers for lavapipe)");
+        detail::keepVulkanModulesLoaded(); // sanitizer builds: no false leak reports at exit (keep_modules.h)
         if (ctx->m_validation) {
             auto fn = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
                 vkGetInstanceProcAddr(ctx->m_instance, "vkCreateDebugUtilsMessengerEXT"));
