@@ -10,6 +10,7 @@
 // back: the gear wheel of tests/process lost 1.3 dB against its own plain level that way.
 #include "uv_detail.h"
 
+#include <array>
 #include <cmath>
 
 namespace vitrine::pipeline::uv::detail {
@@ -25,25 +26,23 @@ void buildPrimitive(const TriMesh& mesh, const std::vector<Chart>& charts, doubl
     for (size_t c = 0; c < charts.size(); ++c) {
         const Chart& ch = charts[c];
         const size_t nt = ch.faces.size();
-        // Unit face normals and, per local vertex, the chart's triangles around it.
+        // Unit face normals, each corner's interior angle (the Thürmer-Wüthrich weight), and per local
+        // vertex the chart's corners at it (triangle, corner).
         std::vector<glm::dvec3> faceN(nt, glm::dvec3(0));
-        std::vector<std::vector<std::uint32_t>> around(ch.vertices.size());
+        std::vector<std::array<double, 3>> angle(nt);
+        std::vector<std::vector<std::pair<std::uint32_t, int>>> around(ch.vertices.size());
         for (size_t t = 0; t < nt; ++t) {
             const auto& L = ch.local[t];
-            const glm::dvec3 n = glm::cross(mesh.positions[ch.vertices[L[1]]] - mesh.positions[ch.vertices[L[0]]],
-                                            mesh.positions[ch.vertices[L[2]]] - mesh.positions[ch.vertices[L[0]]]);
+            const glm::dvec3 p[3] = {mesh.positions[ch.vertices[L[0]]], mesh.positions[ch.vertices[L[1]]], mesh.positions[ch.vertices[L[2]]]};
+            const glm::dvec3 n = glm::cross(p[1] - p[0], p[2] - p[0]);
             const double len = glm::length(n);
             if (len > 0) faceN[t] = n / len;
-            for (int k = 0; k < 3; ++k) around[L[k]].push_back(std::uint32_t(t));
+            for (int k = 0; k < 3; ++k) {
+                const glm::dvec3 a = p[(k + 1) % 3] - p[k], b = p[(k + 2) % 3] - p[k];
+                angle[t][size_t(k)] = std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
+                around[L[k]].push_back({std::uint32_t(t), k});
+            }
         }
-        // The interior angle of triangle t at local vertex v (the Thürmer-Wüthrich weight).
-        auto angleAt = [&](std::uint32_t t, std::uint32_t v) {
-            const auto& L = ch.local[t];
-            const int k = L[0] == v ? 0 : L[1] == v ? 1 : 2;
-            const glm::dvec3 p = mesh.positions[ch.vertices[L[k]]];
-            const glm::dvec3 a = mesh.positions[ch.vertices[L[(k + 1) % 3]]] - p, b = mesh.positions[ch.vertices[L[(k + 2) % 3]]] - p;
-            return std::atan2(glm::length(glm::cross(a, b)), glm::dot(a, b));
-        };
         // Per local vertex, its output copies: (normal, output index).
         std::vector<std::vector<std::pair<glm::vec3, std::uint32_t>>> copies(ch.vertices.size());
         for (size_t t = 0; t < nt; ++t) {
@@ -52,8 +51,8 @@ void buildPrimitive(const TriMesh& mesh, const std::vector<Chart>& charts, doubl
             for (int k = 0; k < 3; ++k) {
                 const std::uint32_t v = ch.local[t][k];
                 glm::dvec3 sum(0.0);
-                for (std::uint32_t g : around[v])
-                    if (glm::dot(faceN[g], faceN[t]) >= cosCrease) sum += faceN[g] * angleAt(g, v);
+                for (const auto& [g, kg] : around[v])
+                    if (glm::dot(faceN[g], faceN[t]) >= cosCrease) sum += faceN[g] * angle[g][size_t(kg)];
                 const double len = glm::length(sum);
                 const glm::vec3 n = len > 0 ? glm::vec3(sum / len) : glm::vec3(0, 0, 1);
                 std::uint32_t index = 0;
