@@ -194,6 +194,9 @@ int run(std::span<const std::string> args) {
     step(pictureSize > 0 ? 4 : 3, steps, "UV atlas and baked maps");
     std::vector<pipeline::package::TexturedLodResult> baked;
     bakeSettings.masterTriangles = master->master.faces.size();
+    // Auto is decided on the master (uv::choosePartition): once here, not again for every level.
+    if (bakeSettings.atlas.partition == pipeline::uv::Partition::Auto)
+        bakeSettings.atlas.partition = pipeline::uv::choosePartition(master->master, bakeSettings.atlas.featureAngleDeg);
     for (const auto& l : derived->lods) {
         auto r = pipeline::package::bakeTexturedLod(master->master, l.mesh, l.spec.name, stage, bakeSettings, progress);
         if (!r) return usage(r.message());
