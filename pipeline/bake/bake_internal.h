@@ -2,6 +2,7 @@
 // Internal pieces of the baker (pipeline/bake/*.cpp); not a public interface.
 #include "vitrine/asset.h"
 #include "vitrine/pipeline/bake/bake.h"
+#include "vitrine/pipeline/bake/master_rays.h"
 #include "vitrine/pipeline/master/tri_mesh.h"
 #include "vitrine/result.h"
 
@@ -31,21 +32,9 @@ struct TexelHit {
 std::vector<TexelHit> rasterise(const std::vector<glm::vec2>& uv, const std::vector<std::uint32_t>& indices,
                                 int res, std::size_t* overlaps = nullptr);
 
-// rays.cpp: Embree 3 queries against the master (the only file that includes Embree).
-struct RayHit {
-    bool hit = false;
-    float t = 0;            // mm along the unit direction
-    std::uint32_t prim = 0; // master face
-    float u = 0, v = 0;     // barycentrics of the face's second and third vertex
-};
-class MasterRays {
-  public:
-    static Result<std::unique_ptr<MasterRays>> build(const master::TriMesh& mesh);
-    virtual ~MasterRays() = default;
-    // Nearest hit in (0, tmax] along dir (unit), origin in mm.
-    virtual RayHit intersect(const glm::dvec3& origin, const glm::vec3& dir, float tmax) const = 0;
-    virtual bool occluded(const glm::dvec3& origin, const glm::vec3& dir, float tmax) const = 0;
-};
+// rays.cpp: Embree 3 queries against the master (the public interface: vitrine/pipeline/bake/master_rays.h).
+using bake::MasterRays;
+using bake::RayHit;
 
 // maps.cpp: the level-0 texel values before dilation, in channels kR..kAlphaSq, and the coverage.
 enum Channel { kR = 0, kG, kB, kNx, kNy, kNz, kHeight, kOcclusion, kAlphaSq, kChannels };

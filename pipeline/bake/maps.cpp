@@ -138,6 +138,8 @@ Level0 bakeLevel0(const master::TriMesh& master, const MasterRays& rays, const a
         smp.nTangent =
             glm::vec3(glm::dot(glm::vec3(nm), t), glm::dot(glm::vec3(nm), b), glm::dot(glm::vec3(nm), n));
         smp.colour = colours ? glm::vec3(col) : s.material.baseColor;
+        if (s.colour)
+            if (const auto c = s.colour->at(h.prim, h.u, h.v, q)) smp.colour = *c;
 
         // Ambient occlusion (cosine-weighted hemisphere about the master's shading normal; Pharr et al. PBRT
         // 3 §13.6.3 Malley's method), distance-limited to aoDist. A texel's occlusionRays are shared out

@@ -2,14 +2,14 @@
 // CPU ray tracing"). Vertices are stored relative to the bounding-box centre so that float precision is
 // spent on the object, not on its distance from the origin. The scene is built ROBUST (watertight
 // traversal): a ray through a shared edge does not slip between its two triangles.
-#include "bake_internal.h"
+#include "vitrine/pipeline/bake/master_rays.h"
 
 #include <embree3/rtcore.h>
 
 #include <limits>
 #include <string>
 
-namespace vitrine::pipeline::bake::detail {
+namespace vitrine::pipeline::bake {
 namespace {
 
 class EmbreeRays final : public MasterRays {
@@ -107,4 +107,4 @@ Result<std::unique_ptr<MasterRays>> MasterRays::build(const master::TriMesh& mes
     return std::unique_ptr<MasterRays>(std::move(rays));
 }
 
-} // namespace vitrine::pipeline::bake::detail
+} // namespace vitrine::pipeline::bake

@@ -22,6 +22,8 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,6 +37,18 @@ struct MaterialClass {
     float glossiness = 0.4f;   // g0 in [0,1]; the renderer's default plaster has roughness 0.6
 };
 
+// Where the diffuse map's colour comes from when not from the master's vertex colours: the photographs
+// projected onto the master (pipeline/texture/projective.h) or a textured scan's own texture. The baker asks
+// it once per supersample, from many threads at once.
+class SurfaceColour {
+  public:
+    virtual ~SurfaceColour() = default;
+    // Linear RGB at the point p (mm) of the master's face `face`, (u, v) the barycentrics of its second and
+    // third vertex; nullopt where this source has no colour (no photo sees the point): the baker then uses
+    // the master's vertex colour, or the material's base colour.
+    virtual std::optional<glm::vec3> at(std::uint32_t face, float u, float v, const glm::dvec3& p) const = 0;
+};
+
 struct BakeSettings {
     int size = 1024;              // level-0 width = height, texels; 1..16384
     int supersample = 2;          // samples per texel side (baked at size * supersample, box-filtered); 1..4
@@ -46,6 +60,7 @@ struct BakeSettings {
     int occlusionRays = 32; // hemisphere rays per level-0 texel, shared by its supersamples; 0: none
     double occlusionDistanceRel = 0.05; // occlusion rays' length, fraction of the master's diagonal
     double creaseAngleDeg = 45.0; // the master's normals split where faces meet at more than this (its remesher's feature angle)
+    std::shared_ptr<const SurfaceColour> colour; // null: the master's vertex colours (or material.baseColor)
 };
 
 struct BakeReport {
