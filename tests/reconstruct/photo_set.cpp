@@ -1,6 +1,7 @@
 // The generated photo set (photo_set.h): scene, cameras, rendering and the phone-like degradation.
 #include "photo_set.h"
 
+#include "vitrine/colour.h"
 #include "vitrine/renderer/scene_renderer.h"
 
 #include <OpenImageIO/imageio.h>
@@ -159,7 +160,7 @@ std::vector<TrueMarker> printMarkers(ImageData& tex, const PhotoSetSpec& spec, d
     return out;
 }
 
-void addTextured(asset::Scene& s, asset::Primitive prim, ImageData texture, float roughness) {
+void addTextured(asset::Scene& s, asset::Primitive prim, ImageData texture, float roughness, bool unlit) {
     s.images.push_back(std::move(texture));
     asset::Texture t;
     t.image = int(s.images.size()) - 1;
@@ -169,6 +170,12 @@ void addTextured(asset::Scene& s, asset::Primitive prim, ImageData texture, floa
     m.metallicFactor = 0.0f;
     m.roughnessFactor = roughness;
     m.specularFactor = 0.3f; // a matte, mostly Lambertian surface: photogrammetry assumes one
+    if (unlit) { // the texture as emission, nothing reflected
+        m.emissiveTexture = m.baseColorTexture;
+        m.emissiveFactor = glm::vec3(1.0f);
+        m.baseColorFactor = glm::vec4(0.0f, 0.0f, 0.0f, 1.0f);
+        m.specularFactor = 0.0f;
+    }
     s.materials.push_back(m);
     prim.material = int(s.materials.size()) - 1;
     asset::Mesh mesh;
@@ -221,14 +228,20 @@ Result<PhotoSet> makePhotoSet(const std::filesystem::path& dir, const PhotoSetSp
     append(set.object, object);
     append(set.surface, object);
     append(set.surface, table);
+    set.textureStart = {0, std::uint32_t(object.positions.size())};
+    set.surfaceUv = object.uv0;
+    set.surfaceUv.insert(set.surfaceUv.end(), table.uv0.begin(), table.uv0.end());
     set.objectSizeMm = pipeline::master::bounds(set.object).diagonal();
-    addTextured(scene, std::move(object), richTexture(2048, 1024, 9000, 1.5f, 24.0f, rng, false), 0.8f);
+    set.surfaceTexture.push_back(richTexture(2048, 1024, int(9000 / (spec.textureFeatureScale * spec.textureFeatureScale)), float(1.5 * spec.textureFeatureScale),
+                                               float(24.0 * spec.textureFeatureScale), rng, false));
+    addTextured(scene, std::move(object), set.surfaceTexture.back(), 0.8f, spec.unlit);
     const bool markers = spec.markerSizeMm > 0;
     const int tableSide = markers ? 2048 : 1024;
     const float texelScale = markers ? 2.0f : 1.0f;
     ImageData tableTexture = richTexture(tableSide, tableSide, 6000, 1.0f * texelScale, 7.0f * texelScale, rng, true);
     if (markers) set.markers = printMarkers(tableTexture, spec, tableRadius, tableY);
-    addTextured(scene, std::move(table), std::move(tableTexture), 0.9f);
+    set.surfaceTexture.push_back(tableTexture);
+    addTextured(scene, std::move(table), std::move(tableTexture), 0.9f, spec.unlit);
 
     // Cameras on rings around the object, looking at a point a little below its centre.
     const glm::dvec3 target(0.0, -0.15 * R, 0.0);
@@ -268,8 +281,8 @@ Result<PhotoSet> makePhotoSet(const std::filesystem::path& dir, const PhotoSetSp
     rs.width = spec.width, rs.height = spec.height;
     rs.format = render::OutputFormat::Exr; // linear radiance: the degradation below is applied in linear light
     rs.environment.kind = render::EnvironmentSpec::Kind::Uniform;
-    rs.environment.radiance = glm::vec3(0.42f);
-    rs.lights.push_back({glm::normalize(glm::vec3(0.3f, -1.0f, -0.4f)), 1.6f, glm::vec3(1.0f)}); // fixed in the world, like a studio lamp
+    rs.environment.radiance = glm::vec3(spec.unlit ? 0.0f : 0.42f);
+    if (!spec.unlit) rs.lights.push_back({glm::normalize(glm::vec3(0.3f, -1.0f, -0.4f)), 1.6f, glm::vec3(1.0f)}); // fixed in the world, like a studio lamp
     rs.camera.kind = render::CameraSpec::Kind::Gltf;
     auto renderer = render::SceneRenderer::create(**ctx, scene, rs);
     if (!renderer) return makeError("photo set: " + renderer.message());
@@ -279,17 +292,19 @@ Result<PhotoSet> makePhotoSet(const std::filesystem::path& dir, const PhotoSetSp
         rs.camera.gltfIndex = int(i);
         auto img = (*renderer)->renderToImage(rs);
         if (!img) return makeError("photo set: " + img.message());
+        const float gain = spec.gainJitter > 0 ? float(1.0 + spec.gainJitter * (2.0 * std::uniform_real_distribution<double>(0.0, 1.0)(rng) - 1.0)) : 1.0f;
+        set.gains.push_back(gain);
         std::vector<std::uint8_t> rgb(size_t(spec.width) * spec.height * 3);
         for (int y = 0; y < spec.height; ++y)
             for (int x = 0; x < spec.width; ++x) {
                 const double dx = x + 0.5 - 0.5 * spec.width, dy = y + 0.5 - 0.5 * spec.height;
                 const float vig = float(1.0 - spec.vignetting * (dx * dx + dy * dy) / rmax2);
                 for (int c = 0; c < 3; ++c) {
-                    float v = img->get(x, y, c) * vig;
+                    float v = img->get(x, y, c) * vig * gain;
                     v += gauss(rng) * std::sqrt(float(spec.noiseSigma * spec.noiseSigma) + 1e-4f * std::max(v, 0.0f));
                     // A phone-like tone curve (a soft shoulder, 1.6x gain) before the sRGB encoding.
                     v = std::max(v, 0.0f);
-                    const float toned = 1.6f * v / (1.0f + 0.6f * v);
+                    const float toned = spec.toneCurve ? 1.6f * v / (1.0f + 0.6f * v) : v;
                     rgb[(size_t(y) * spec.width + x) * 3 + size_t(c)] = std::uint8_t(std::lround(255.0f * std::clamp(srgbEncode(std::min(toned, 1.0f)), 0.0f, 1.0f)));
                 }
             }
@@ -302,6 +317,23 @@ Result<PhotoSet> makePhotoSet(const std::filesystem::path& dir, const PhotoSetSp
     set.rays = makeTruthSurface(set.surface);
     if (!set.rays) return makeError("photo set: Embree could not build the ray-casting scene");
     return set;
+}
+
+glm::vec3 trueAlbedo(const PhotoSet& set, std::uint32_t face, float u, float v) {
+    const auto& F = set.surface.faces[face];
+    const size_t t = F[0] >= set.textureStart.back() ? set.textureStart.size() - 1 : 0;
+    const glm::vec2 uv = (1.0f - u - v) * set.surfaceUv[F[0]] + u * set.surfaceUv[F[1]] + v * set.surfaceUv[F[2]];
+    const ImageData& img = set.surfaceTexture[t];
+    const float x = uv.x * float(img.width) - 0.5f, y = std::clamp(uv.y * float(img.height) - 0.5f, 0.0f, float(img.height - 1));
+    const int x0 = int(std::floor(x)), y0 = std::min(int(y), img.height - 1), y1 = std::min(y0 + 1, img.height - 1);
+    const float fx = x - float(x0), fy = y - float(y0);
+    auto at = [&](int xx, int yy) {
+        xx = ((xx % img.width) + img.width) % img.width;
+        glm::vec3 c;
+        for (int ch = 0; ch < 3; ++ch) c[ch] = float(colour::srgbDecode(img.get(xx, yy, ch)));
+        return c;
+    };
+    return glm::mix(glm::mix(at(x0, y0), at(x0 + 1, y0), fx), glm::mix(at(x0, y1), at(x0 + 1, y1), fx), fy);
 }
 
 } // namespace vitrine::test

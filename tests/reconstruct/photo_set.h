@@ -43,6 +43,16 @@ struct PhotoSetSpec {
     double markerRingRadiusMm = 135.0;
     int markerDictionary = 0;
     double tableRadiusScale = 2.3;
+    // For the texturing tests: unlit materials that emit their texture (a photo then shows the albedo
+    // itself, whatever the angle), each photo's exposure multiplied by a gain drawn uniformly from
+    // [1 - gainJitter, 1 + gainJitter] (the photos' differing exposures that colour levelling removes), and
+    // the plain sRGB encoding instead of the phone-like tone curve.
+    // textureFeatureScale > 1 makes the object's disks that many times larger (and fewer), for tests that
+    // need a texture the photos resolve.
+    bool unlit = false;
+    double textureFeatureScale = 1.0;
+    double gainJitter = 0;
+    bool toneCurve = true;
 };
 
 // A marker on the turntable: its four corners in world mm, in ArUco's order (top-left, top-right,
@@ -83,7 +93,16 @@ struct PhotoSet {
     double tableHeightMm = 0;                  // world y of the turntable's top (the marker plane)
     std::vector<TrueMarker> markers;           // empty unless the spec asked for markers
     std::shared_ptr<const TruthSurface> rays;  // over `surface`
+    // The true albedo (sRGB-encoded RGBA8 textures) and uv0 per vertex of `surface` (the object's vertices
+    // first, then the disc's): surfaceTexture[i] is the texture of the vertices from textureStart[i] on.
+    std::vector<glm::vec2> surfaceUv;
+    std::vector<ImageData> surfaceTexture;
+    std::vector<std::uint32_t> textureStart;
+    std::vector<double> gains;                 // each photo's exposure gain (1 without gainJitter)
 };
+
+// The true linear albedo at barycentrics (u, v) of face `face` of set.surface (bilinear, wrapping in x).
+glm::vec3 trueAlbedo(const PhotoSet& set, std::uint32_t face, float u, float v);
 
 // Renders the set into `dir` (photo_000.jpg, ...). Errors: no Vulkan device, a validation message, a
 // write failure.

@@ -64,7 +64,7 @@ struct ProjectSettings {
     bool level = true;             // global colour levelling
     double levelSmoothness = 1.0;  // weight of the gains' smoothness inside a region against the seams' agreement
     double featherMm = 0;          // strip half-width along the seams; 0: 3 x the master's mean edge, at least 0.5 % of its diagonal
-    double outlierLog = 0.2;       // rejection: |log colour - log median| above this in any channel
+    double outlierLog = 0.35;      // rejection: |log colour - log median| above this in any channel (a factor of 1.42)
     int robustViews = 5;           // photos per point for the per-point median check
 };
 
