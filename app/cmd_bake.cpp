@@ -4,6 +4,7 @@
 
 #include "vitrine/pipeline/package/output_folder.h"
 #include "vitrine/mesh_readers.h"
+#include "vitrine/pipeline/package/scan_colour.h"
 #include "vitrine/pipeline/package/textured_lod.h"
 
 #include <cstdio>
@@ -26,6 +27,10 @@ textured DIR/derived/NAME.glb (NAME = DERIVED's file stem), and a "bake" section
   --units mm|cm|m|in    unit of PLY/OBJ/STL inputs (default mm; glTF is always metres)
   --max-distance REL    ray search distance, fraction of the master's diagonal (default 0.02)
   --normal-bits 8|16    normal map precision (default 8)
+  --scan auto|none|FILE the diffuse map's source (default auto: the scan named by the report.json beside
+                        MASTER, when it has a base colour texture, in the master's frame by that report's
+                        scale.total_transform; none: the master's vertex colours; FILE: that textured scan,
+                        with the report's transform and units when there is one)
 
 Exit codes: 0 written, 1 written but more than 0.5 % of the rays found no master surface, 2 bad arguments or input.
 )";
@@ -41,7 +46,7 @@ Result<pipeline::master::TriMesh> readMesh(const std::string& path, const MeshRe
 }
 
 int run(std::span<const std::string> args) {
-    const std::vector<OptionSpec> spec{{"--out"}, {"--size"}, {"--units"}, {"--max-distance"}, {"--normal-bits"}};
+    const std::vector<OptionSpec> spec{{"--out"}, {"--size"}, {"--units"}, {"--max-distance"}, {"--normal-bits"}, {"--scan"}};
     auto parsed = parseArgs(args, spec);
     auto fail = [](const std::string& m) {
         std::fprintf(stderr, "vitrine bake: %s\n", m.c_str());
@@ -83,6 +88,15 @@ int run(std::span<const std::string> args) {
     if (!master) return fail(master.message());
     auto lod = readMesh(parsed->positional[1], read);
     if (!lod) return fail(lod.message());
+    // A textured scan is the diffuse map's source (package/scan_colour.h, docs/bake.md).
+    if (const std::string scan = parsed->get("--scan").value_or("auto"); scan != "none") {
+        std::string note;
+        auto texture = pipeline::package::scanTextureForMaster(parsed->positional[0], *master, scan == "auto" ? "" : scan, read, &note);
+        if (!texture) return fail(texture.message());
+        if (scan != "auto" && !*texture) return fail(scan + ": has no base colour texture to bake the diffuse map from");
+        std::fprintf(stderr, "vitrine bake: %s\n", note.c_str());
+        s.bake.colour = *texture;
+    }
     const std::string name = std::filesystem::path(parsed->positional[1]).stem().string();
     auto r = pipeline::package::bakeTexturedLod(*master, *lod, name, *out, s, pipeline::stderrProgress());
     if (!r) return fail(r.message());

@@ -5,6 +5,7 @@
 #include "master_args.h"
 
 #include "vitrine/pipeline/package/output_folder.h"
+#include "vitrine/pipeline/package/scan_colour.h"
 #include "vitrine/pipeline/master/master.h"
 
 #include <cstdio>
@@ -49,6 +50,11 @@ int run(std::span<const std::string> args) {
     auto result = pipeline::master::buildMaster(scan, s, pipeline::stderrProgress());
     if (!result) {
         std::fprintf(stderr, "vitrine master: %s\n", result.message().c_str());
+        return kExitUsage;
+    }
+    // A textured scan colours the master's vertices from its own texture (package/scan_colour.h).
+    if (auto t = pipeline::package::useScanTexture(scan, s, *result); !t) {
+        std::fprintf(stderr, "vitrine master: %s\n", t.message().c_str());
         return kExitUsage;
     }
     for (const auto& warning : result->warnings) std::fprintf(stderr, "vitrine master: %s\n", warning.c_str());

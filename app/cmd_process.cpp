@@ -13,6 +13,7 @@
 #include "vitrine/mesh_readers.h"
 #include "vitrine/pipeline/derive/derive.h"
 #include "vitrine/pipeline/package/output_folder.h"
+#include "vitrine/pipeline/package/scan_colour.h"
 #include "vitrine/pipeline/package/textured_lod.h"
 #include "vitrine/pipeline/report/image_metrics.h"
 #include "vitrine/pipeline/report/report_html.h"
@@ -124,6 +125,8 @@ int run(std::span<const std::string> args) {
     step(1, steps, "master model");
     auto master = pipeline::master::buildMaster(scan, *masterSettings, progress);
     if (!master) return usage(master.message());
+    // A textured scan colours the master's vertices and every level's diffuse map from its own texture.
+    if (auto t = pipeline::package::useScanTexture(scan, *masterSettings, *master, &bakeSettings.bake); !t) return usage(t.message());
     for (const auto& w : master->warnings) std::fprintf(stderr, "vitrine process: %s\n", w.c_str());
     if (auto w = pipeline::master::writeMasterPackage(stage, *master, *masterSettings); !w) return usage(w.message());
     checksPassed &= !master->remeshed || master->remesh.boundMet;

@@ -4,6 +4,7 @@
 #include "vitrine/gltf_writer.h"
 #include "vitrine/ply_writer.h"
 #include "vitrine/pipeline/master/aabb_tree.h"
+#include "vitrine/pipeline/master/base_colour.h"
 #include "vitrine/pipeline/master/surface_sample.h"
 
 #include <nlohmann/json.hpp>
@@ -21,6 +22,7 @@ Result<MasterResult> buildMaster(const std::filesystem::path& scan, const Master
     r.sourcePath = scan.string();
     auto scene = readScene(scan, s.read);
     if (!scene) return scene.error();
+    r.scanTextured = hasSampledBaseColourTexture(*scene);
     report("read", 1.0);
     auto mesh = meshFromScene(*scene);
     if (!mesh) return mesh.error();
@@ -157,6 +159,7 @@ std::string masterReportJson(const MasterResult& r, const MasterSettings& s) {
     j["source"] = r.sourcePath;
     j["unit_to_mm"] = s.read.unitToMm;
     j["read"] = {{"vertices", r.readVertices}, {"faces", r.readFaces}};
+    if (!r.colourSource.empty()) j["colour_source"] = r.colourSource;
     const RepairReport& p = r.repair;
     j["repair"] = {{"input_vertices", p.inputVertices}, {"input_faces", p.inputFaces}, {"welded_vertices", p.weldedVertices},
                    {"degenerate_faces", p.degenerateFaces}, {"duplicate_faces", p.duplicateFaces},

@@ -39,6 +39,8 @@ struct MasterResult {
     Classification masterClassification;
     RemeshReport remesh;
     bool remeshed = false;
+    bool scanTextured = false;         // the scan has a base colour texture with UVs (master/base_colour.h)
+    std::string colourSource;          // where master's vertex colours come from, when not the scan's vertices (report.json "colour_source")
     std::vector<std::string> warnings; // for the operator (the CLI prints them; report.json lists them)
     DistanceStats inputToMaster, masterToInput; // mm, at vertices and face centroids, on the final master
     DenseDistanceStats inputToMasterDense, masterToInputDense; // mm, area-uniform random points (surface_sample.h)
