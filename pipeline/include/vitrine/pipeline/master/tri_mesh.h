@@ -30,8 +30,9 @@ struct Box {
 // geometry + vertex colour model: when any primitive carries colour (COLOR_0 or a base colour texture),
 // every vertex gets primitiveColours' value (a primitive without either gets its material's base colour),
 // so a textured photogrammetry scan keeps its colours at the mesh's resolution (texture detail finer than
-// the vertex spacing is lost; the baker re-bakes the diffuse map from these colours). Texture coordinates
-// are dropped. Error when the scene has no triangles.
+// the vertex spacing is lost here). Texture coordinates are dropped: `vitrine master`, `process` and `bake`
+// read a textured scan again for its texture (bake/scan_texture.h, package/scan_colour.h), which then
+// colours the master's vertices and the derived models' diffuse maps. Error when the scene has no triangles.
 Result<TriMesh> meshFromScene(const asset::Scene& scene);
 
 // Linear RGBA per vertex: COLOR_0 x the base colour factor x the base colour texture (diffuse texture and
