@@ -148,6 +148,7 @@ int run(std::span<const std::string> args) {
     std::vector<pipeline::report::Picture> pictures;
     PictureCamera camera;
     std::optional<ImageData> masterPicture, lowPlain;
+    std::string evidenceReference = "pictures/master.png"; // what the derived models' pictures are compared with
     // The evidence is shown on the lightest level.
     const std::string evidenceLod =
         std::min_element(derived->lods.begin(), derived->lods.end(), [](const auto& x, const auto& y) { return x.mesh.faces.size() < y.mesh.faces.size(); })
@@ -171,6 +172,16 @@ int run(std::span<const std::string> args) {
                        "master model (" + std::to_string(master->master.faces.size()) + " faces)", "Scan and master");
         if (!m) return usage(m.message());
         masterPicture = std::move(*m);
+        // A textured scan: the evidence's reference is the scan with its texture, not the master (package/scan_colour.h).
+        auto reference = pipeline::package::texturedScanReference(scan, *masterSettings, *master);
+        if (!reference) return usage(reference.message());
+        if (*reference) {
+            evidenceReference = "pictures/scan_textured.png";
+            auto r = renderPicture(**reference, scan.string(), stage / evidenceReference, camera, PictureStyle::Shaded);
+            if (!r) return usage(r.message());
+            masterPicture = std::move(*r);
+            pictures.push_back({evidenceReference, "the scan with its texture, in the master's frame and material (the evidence's reference)", "Scan and master"});
+        }
         if (masterDeviationRange) {
             char caption[160];
             std::snprintf(caption, sizeof caption, "the master's signed deviation from the scan, blue -%.3g mm, white 0, red +%.3g mm (the bound)",
@@ -244,8 +255,8 @@ int run(std::span<const std::string> args) {
             char b[512];
             // Identical images have an infinite PSNR, which JSON cannot hold: it is written as 999.
             std::snprintf(b, sizeof b,
-                          R"({"model": "%s", "image": "%s", "reference": "pictures/master.png", "psnr_db": %.3f, "mean_delta_e00": %.4f, "p95_delta_e00": %.4f, "pixels": %zu})",
-                          model.c_str(), image.c_str(), std::min(c.psnrDb, 999.0), c.meanDeltaE00, c.p95DeltaE00, c.pixels);
+                          R"({"model": "%s", "image": "%s", "reference": "%s", "psnr_db": %.3f, "mean_delta_e00": %.4f, "p95_delta_e00": %.4f, "pixels": %zu})",
+                          model.c_str(), image.c_str(), evidenceReference.c_str(), std::min(c.psnrDb, 999.0), c.meanDeltaE00, c.p95DeltaE00, c.pixels);
             return std::string(b);
         };
         char cam[256];
@@ -258,8 +269,8 @@ int run(std::span<const std::string> args) {
                                      "], \"maps_bring_closer\": " + (closer ? "true" : "false") + ", \"maps_hurt\": " + (hurt ? "true" : "false") +
                                      ", \"note\": \"the with-maps render leaves out the occlusion map: the master is rendered without ambient occlusion\"}";
         if (auto w = pipeline::package::mergeReportSection(stage, "evidence", evidence); !w) return usage(w.message());
-        std::printf("evidence (%s vs master): without maps PSNR %.2f dB, mean dE00 %.3f; with maps PSNR %.2f dB, mean dE00 %.3f%s\n",
-                    evidenceLod.c_str(), without->psnrDb, without->meanDeltaE00, with->psnrDb, with->meanDeltaE00,
+        std::printf("evidence (%s vs %s): without maps PSNR %.2f dB, mean dE00 %.3f; with maps PSNR %.2f dB, mean dE00 %.3f%s\n",
+                    evidenceLod.c_str(), evidenceReference == "pictures/master.png" ? "master" : "the textured scan", without->psnrDb, without->meanDeltaE00, with->psnrDb, with->meanDeltaE00,
                     hurt ? "  (the maps make it WORSE: check the bake)" : closer ? "" : "  (no gain: the low-poly model already matches)");
     }
     char total[64];

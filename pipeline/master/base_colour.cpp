@@ -28,8 +28,8 @@ const std::vector<float>& decodeTable(PixelType t) {
     return t == PixelType::U8 ? u8 : u16;
 }
 
-// A texel index after the wrap mode (OpenGL 4.6 §8.14.2, Table 8.20: repeat is i mod n, mirrored repeat
-// reflects every other copy, clamp-to-edge holds the border texel).
+// A texel index after the wrap mode (OpenGL 4.6 §8.14.2; glTF 2.0 §3.8.4.3): repeat is i mod n, mirrored repeat
+// reflects every other copy, clamp-to-edge holds the border texel.
 int wrapIndex(int i, int n, asset::Wrap w) {
     switch (w) {
     case asset::Wrap::ClampToEdge: return std::clamp(i, 0, n - 1);

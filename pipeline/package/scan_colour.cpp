@@ -105,4 +105,30 @@ Result<std::shared_ptr<const bake::ScanTexture>> scanTextureForMaster(const std:
     return *texture;
 }
 
+Result<std::optional<asset::Scene>> texturedScanReference(const std::filesystem::path& scan, const master::MasterSettings& settings,
+                                                          const master::MasterResult& m) {
+    if (!m.scanTextured) return std::optional<asset::Scene>();
+    auto scene = readScene(scan, settings.read);
+    if (!scene) return scene.error();
+    for (asset::Material& mat : scene->materials) {
+        asset::Material ref = master::scanMaterial(mat.name, true);
+        const bool specGloss = mat.workflow == asset::Workflow::SpecularGlossiness;
+        ref.baseColorFactor = master::baseColourFactor(mat);
+        ref.baseColorTexture = specGloss ? mat.diffuseTexture : mat.baseColorTexture;
+        ref.doubleSided = mat.doubleSided;
+        mat = ref;
+    }
+    // The similarity as a node matrix (column-major: the columns of s R, then the translation).
+    const master::Similarity& t = m.scale.total;
+    asset::Node root;
+    root.name = "master frame";
+    glm::dmat4 local(t.scale * t.rotation);
+    local[3] = glm::dvec4(t.translation, 1.0);
+    root.local = glm::mat4(local);
+    root.children = scene->roots;
+    scene->nodes.push_back(root);
+    scene->roots = {int(scene->nodes.size() - 1)};
+    return std::optional<asset::Scene>(std::move(*scene));
+}
+
 } // namespace vitrine::pipeline::package

@@ -1,5 +1,5 @@
 // A textured scan through the command line (package/scan_colour.h): `vitrine process` and `vitrine bake`
-// take the diffuse from the scan's texture by themselves; a scan whose texture file is missing is an input
+// take the diffuse from the scan's texture by themselves, and the evidence's reference is the textured scan; a scan whose texture file is missing is an input
 // error (exit 2, nothing written) naming the file; a --scan that is not the master's is refused.
 #include "scan_texture_fixtures.h"
 #include "testsupport.h"
@@ -15,8 +15,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
-int vitrine(const std::string& args, std::string* out) { return test::runCommand(q(test::vitrineBinary()) + " " + args, out); }
+// Shell-quoted path (appended, not "literal" + string: GCC 12's -Wrestrict misfires on that).
+std::string q(const fs::path& p) {
+    std::string s(1, '\'');
+    return s.append(p.string()).append(1, '\'');
+}
+int vitrine(const std::string& args, std::string* out) { return test::runCommand(q(test::vitrineBinary()).append(" ").append(args), out); }
 
 // A small textured sphere (radius 20 mm, 3,200 triangles) as an OBJ + MTL + PNG in dir.
 void smallScan(const fs::path& dir, const std::string& texture, glm::vec3 offset = glm::vec3(0.0f), const std::string& stem = "scan") {
@@ -70,10 +74,17 @@ TEST(BakeScanTextureCli, processAndBakeTakeTheDiffuseFromTheScansTexture) {
     smallScan(dir, "albedo.png");
     const fs::path pkg = dir / "package";
     std::string out;
-    const int code = vitrine("process " + q(dir / "scan.obj") + " --out " + q(pkg) + " --picture-size 0 --lod low:800 --size 128", &out);
-    ASSERT_TRUE(code == 0 || code == 1) << out; // 1: a check (bound, budget) that this tiny scan may miss
+    // With pictures: the evidence compares the low-poly model with the textured scan, which its maps must
+    // bring it closer to (the master's vertex colours, the reference of an untextured scan, cannot hold the
+    // texture: against them the maps would count as making it worse, exit 1).
+    const int code = vitrine("process " + q(dir / "scan.obj") + " --out " + q(pkg) + " --picture-size 192 --lod low:800 --size 128", &out);
+    ASSERT_EQ(code, 0) << out;
+    EXPECT_TRUE(test::contains(out, "evidence (low vs the textured scan)")) << out;
     const std::string report = test::readText(pkg / "report.json");
     EXPECT_TRUE(test::contains(report, "\"colour_source\": \"the scan's base colour texture")) << report.substr(0, 2000);
+    EXPECT_TRUE(test::contains(report, "\"reference\": \"pictures/scan_textured.png\"")) << report;
+    EXPECT_TRUE(test::contains(report, "\"maps_bring_closer\": true")) << report;
+    EXPECT_TRUE(fs::is_regular_file(pkg / "pictures" / "scan_textured.png"));
 
     // The bake alone finds the scan through the package's report.json.
     const std::string bake = "bake " + q(pkg / "master.glb") + " " + q(pkg / "derived" / "low.glb") + " --out " + q(pkg) + " --size 128";

@@ -171,7 +171,7 @@ TEST(BakeScanTexture, objWithMtlKeepsItsTexture) {
 }
 
 // Two materials and textures (north and south hemispheres), a base colour factor, and the south's u in
-// [1, 2] under a MIRRORED_REPEAT wrapS (glTF 2.0 §3.8.3): it reads the image mirrored left to right.
+// [1, 2] under a MIRRORED_REPEAT wrapS (glTF 2.0 §3.8.4.3): it reads the image mirrored left to right.
 TEST(BakeScanTexture, gltfWithTwoMaterialsAndWrapModesKeepsItsTexture) {
     const fs::path dir = test::scratchDir("scan_texture_gltf");
     asset::Primitive north = sphereBand(kR, kNu, kNv, 0, kNv / 2, 0.0f), south = sphereBand(kR, kNu, kNv, kNv / 2, kNv, 1.0f);

@@ -1,6 +1,6 @@
 // The CPU sampler of base colour textures (master/base_colour.h), shared by the master's vertex colours and
 // the baker's diffuse from a textured scan: exact sRGB decoding, bilinear filtering with the sampler's wrap
-// modes applied to each texel index (glTF 2.0 §3.8.3; OpenGL 4.6 §8.14.2), KHR_texture_transform.
+// modes applied to each texel index (glTF 2.0 §3.8.4.3; OpenGL 4.6 §8.14.2), KHR_texture_transform.
 #include "vitrine/colour.h"
 #include "vitrine/pipeline/master/base_colour.h"
 

@@ -8,10 +8,10 @@
 //     way, as every photogrammetry exporter writes it), decoded per texel with the exact piecewise curve of
 //     IEC 61966-2-1 (vitrine/colour.h) before the interpolation, never after; float images (EXR, HDR) are
 //     linear already;
-//   - uv in glTF convention, (0,0) the top-left of the image (the importer turns an OBJ's vt, whose v runs
-//     up, into this: importer/obj_reader.cpp), after KHR_texture_transform;
+//   - uv in glTF convention, (0,0) the top-left of the image (glTF 2.0 §3.8.2; the importer turns an OBJ's
+//     vt, whose v runs up, into this: importer/obj_reader.cpp), after KHR_texture_transform;
 //   - bilinear filtering (the samplers' LINEAR magnification) with the sampler's wrap modes applied to each
-//     of the four texel indices, as a GPU does (glTF 2.0 §3.8.3, samplers: wrapS/wrapT are the GL wrap
+//     of the four texel indices, as a GPU does (glTF 2.0 §3.8.4.3, "Wrapping": wrapS/wrapT are the GL wrap
 //     modes; OpenGL 4.6 §8.14.2 applies them to the texel coordinates i0, i1, j0, j1), so that a Repeat
 //     texture blends its left and right columns at the border and a ClampToEdge one does not.
 // The map keeps a pointer to the scene's image: the scene must outlive it.

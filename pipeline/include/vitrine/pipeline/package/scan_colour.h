@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace vitrine::pipeline::package {
@@ -30,5 +31,15 @@ Result<std::shared_ptr<const bake::ScanTexture>> useScanTexture(const std::files
 Result<std::shared_ptr<const bake::ScanTexture>> scanTextureForMaster(const std::filesystem::path& masterFile, const master::TriMesh& masterMesh,
                                                                       const std::filesystem::path& scan, const MeshReadOptions& read,
                                                                       std::string* note);
+
+// The evidence's reference for a textured scan (`vitrine process`, docs/bake.md): the master's vertex colours
+// cannot hold texture detail finer than its vertices, so the derived models are compared with the scan
+// itself: as read, with its base colour textures, factors and COLOR_0, under one root node applying
+// master.scale.total (the master's frame), every material otherwise the master's (scanMaterial: dielectric,
+// roughness kScanRoughness; the scan's other maps dropped), so that its render differs from the master's by
+// the texture detail only. nullopt for an untextured scan (master.scanTextured false). Errors: the scan
+// cannot be read again (naming the file).
+Result<std::optional<asset::Scene>> texturedScanReference(const std::filesystem::path& scan, const master::MasterSettings& settings,
+                                                          const master::MasterResult& master);
 
 } // namespace vitrine::pipeline::package
