@@ -86,6 +86,10 @@ TEST(BakeScanTextureCli, processAndBakeTakeTheDiffuseFromTheScansTexture) {
     EXPECT_TRUE(test::contains(report, "\"maps_bring_closer\": true")) << report;
     EXPECT_TRUE(fs::is_regular_file(pkg / "pictures" / "scan_textured.png"));
 
+    // `vitrine master` alone colours the master from the texture too.
+    EXPECT_EQ(vitrine("master " + q(dir / "scan.obj") + " --out " + q(dir / "master_only"), &out), 0) << out;
+    EXPECT_TRUE(test::contains(test::readText(dir / "master_only" / "report.json"), "\"colour_source\": \"the scan's base colour texture"));
+
     // The bake alone finds the scan through the package's report.json.
     const std::string bake = "bake " + q(pkg / "master.glb") + " " + q(pkg / "derived" / "low.glb") + " --out " + q(pkg) + " --size 128";
     EXPECT_EQ(vitrine(bake, &out), 0) << out;
