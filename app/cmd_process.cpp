@@ -13,6 +13,7 @@
 #include "vitrine/mesh_readers.h"
 #include "vitrine/pipeline/derive/derive.h"
 #include "vitrine/pipeline/package/output_folder.h"
+#include "vitrine/pipeline/package/scan_colour.h"
 #include "vitrine/pipeline/package/textured_lod.h"
 #include "vitrine/pipeline/report/image_metrics.h"
 #include "vitrine/pipeline/report/report_html.h"
@@ -124,6 +125,8 @@ int run(std::span<const std::string> args) {
     step(1, steps, "master model");
     auto master = pipeline::master::buildMaster(scan, *masterSettings, progress);
     if (!master) return usage(master.message());
+    // A textured scan colours the master's vertices and every level's diffuse map from its own texture.
+    if (auto t = pipeline::package::useScanTexture(scan, *masterSettings, *master, &bakeSettings.bake); !t) return usage(t.message());
     for (const auto& w : master->warnings) std::fprintf(stderr, "vitrine process: %s\n", w.c_str());
     if (auto w = pipeline::master::writeMasterPackage(stage, *master, *masterSettings); !w) return usage(w.message());
     checksPassed &= !master->remeshed || master->remesh.boundMet;
@@ -145,6 +148,7 @@ int run(std::span<const std::string> args) {
     std::vector<pipeline::report::Picture> pictures;
     PictureCamera camera;
     std::optional<ImageData> masterPicture, lowPlain;
+    std::string evidenceReference = "pictures/master.png"; // what the derived models' pictures are compared with
     // The evidence is shown on the lightest level.
     const std::string evidenceLod =
         std::min_element(derived->lods.begin(), derived->lods.end(), [](const auto& x, const auto& y) { return x.mesh.faces.size() < y.mesh.faces.size(); })
@@ -168,6 +172,16 @@ int run(std::span<const std::string> args) {
                        "master model (" + std::to_string(master->master.faces.size()) + " faces)", "Scan and master");
         if (!m) return usage(m.message());
         masterPicture = std::move(*m);
+        // A textured scan: the evidence's reference is the scan with its texture, not the master (package/scan_colour.h).
+        auto reference = pipeline::package::texturedScanReference(scan, *masterSettings, *master);
+        if (!reference) return usage(reference.message());
+        if (*reference) {
+            evidenceReference = "pictures/scan_textured.png";
+            auto r = renderPicture(**reference, scan.string(), stage / evidenceReference, camera, PictureStyle::Shaded);
+            if (!r) return usage(r.message());
+            masterPicture = std::move(*r);
+            pictures.push_back({evidenceReference, "the scan with its texture, in the master's frame and material (the evidence's reference)", "Scan and master"});
+        }
         if (masterDeviationRange) {
             char caption[160];
             std::snprintf(caption, sizeof caption, "the master's signed deviation from the scan, blue -%.3g mm, white 0, red +%.3g mm (the bound)",
@@ -241,8 +255,8 @@ int run(std::span<const std::string> args) {
             char b[512];
             // Identical images have an infinite PSNR, which JSON cannot hold: it is written as 999.
             std::snprintf(b, sizeof b,
-                          R"({"model": "%s", "image": "%s", "reference": "pictures/master.png", "psnr_db": %.3f, "mean_delta_e00": %.4f, "p95_delta_e00": %.4f, "pixels": %zu})",
-                          model.c_str(), image.c_str(), std::min(c.psnrDb, 999.0), c.meanDeltaE00, c.p95DeltaE00, c.pixels);
+                          R"({"model": "%s", "image": "%s", "reference": "%s", "psnr_db": %.3f, "mean_delta_e00": %.4f, "p95_delta_e00": %.4f, "pixels": %zu})",
+                          model.c_str(), image.c_str(), evidenceReference.c_str(), std::min(c.psnrDb, 999.0), c.meanDeltaE00, c.p95DeltaE00, c.pixels);
             return std::string(b);
         };
         char cam[256];
@@ -255,8 +269,8 @@ int run(std::span<const std::string> args) {
                                      "], \"maps_bring_closer\": " + (closer ? "true" : "false") + ", \"maps_hurt\": " + (hurt ? "true" : "false") +
                                      ", \"note\": \"the with-maps render leaves out the occlusion map: the master is rendered without ambient occlusion\"}";
         if (auto w = pipeline::package::mergeReportSection(stage, "evidence", evidence); !w) return usage(w.message());
-        std::printf("evidence (%s vs master): without maps PSNR %.2f dB, mean dE00 %.3f; with maps PSNR %.2f dB, mean dE00 %.3f%s\n",
-                    evidenceLod.c_str(), without->psnrDb, without->meanDeltaE00, with->psnrDb, with->meanDeltaE00,
+        std::printf("evidence (%s vs %s): without maps PSNR %.2f dB, mean dE00 %.3f; with maps PSNR %.2f dB, mean dE00 %.3f%s\n",
+                    evidenceLod.c_str(), evidenceReference == "pictures/master.png" ? "master" : "the textured scan", without->psnrDb, without->meanDeltaE00, with->psnrDb, with->meanDeltaE00,
                     hurt ? "  (the maps make it WORSE: check the bake)" : closer ? "" : "  (no gain: the low-poly model already matches)");
     }
     char total[64];
