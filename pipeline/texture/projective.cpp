@@ -39,7 +39,21 @@ class Projection final : public ProjectedColour {
         return sample(v, px) * glm::exp(logGain - viewGain[size_t(l)]);
     }
 
+    std::vector<float> irradiance; // per vertex, relative; empty: no shading removed
+
+    float irradianceAt(std::uint32_t face, float u, float v) const override {
+        if (irradiance.empty() || face >= faces.size()) return 1.0f;
+        const auto& T = faces[face];
+        return (1.0f - u - v) * irradiance[T[0]] + u * irradiance[T[1]] + v * irradiance[T[2]];
+    }
+
     std::optional<glm::vec3> at(std::uint32_t face, float u, float v, const glm::dvec3& p) const override {
+        auto c = radianceAt(face, u, v, p);
+        if (c && !irradiance.empty()) *c /= irradianceAt(face, u, v);
+        return c;
+    }
+
+    std::optional<glm::vec3> radianceAt(std::uint32_t face, float u, float v, const glm::dvec3& p) const override {
         if (face >= faces.size()) return std::nullopt;
         const std::int32_t own = label[face];
         if (own < 0) return std::nullopt;
@@ -137,7 +151,9 @@ Result<std::shared_ptr<const ProjectedColour>> projectPhotos(const master::TriMe
     for (const auto& p : master.positions)
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return makeError("texture: the master has a non-finite vertex");
     if (s.depthDownscale < 1 || s.depthDownscale > 16 || s.maxCandidates < 1 || s.bpIterations < 0 || !(s.smoothness >= 0) ||
-        !(s.outlierLog > 0) || !(s.featherMm >= 0) || s.robustViews < 0 || s.robustViews > 8 || !(s.levelSmoothness >= 0))
+        !(s.outlierLog > 0) || !(s.featherMm >= 0) || s.robustViews < 0 || s.robustViews > 8 || !(s.levelSmoothness >= 0) ||
+        s.occlusionRays < 0 || s.occlusionRays > 1024 || !(s.keyConeDeg >= 0 && s.keyConeDeg <= 180) || s.keyDirections < 1 ||
+        s.keyDirections > 4096 || !(s.minIrradiance > 0 && s.minIrradiance <= 1))
         return makeError("texture: a projection setting is out of range");
     std::erase_if(views, [&](const PhotoView& v) { return std::find(s.exclude.begin(), s.exclude.end(), v.name) != s.exclude.end(); });
     if (views.empty()) return makeError("texture: no photos to project (all held out, or none given)");
@@ -196,6 +212,24 @@ Result<std::shared_ptr<const ProjectedColour>> projectPhotos(const master::TriMe
     P->F = buildFeather(master, P->L, float(w));
     if (progress) progress("texture: levelling", 1.0);
     const auto t3 = Clock::now();
+    if (s.removeShading) {
+        // The vertices' colours before any division, for the fit.
+        std::vector<glm::vec3> radiance(master.positions.size(), glm::vec3(0.0f));
+        std::vector<std::uint8_t> valid(master.positions.size(), 0);
+        for (size_t f = 0; f < master.faces.size(); ++f) {
+            if (P->label[f] < 0) continue;
+            for (int k = 0; k < 3; ++k) {
+                const auto v = master.faces[f][size_t(k)];
+                if (valid[v]) continue;
+                if (const auto c = P->radianceAt(std::uint32_t(f), k == 1 ? 1.0f : 0.0f, k == 2 ? 1.0f : 0.0f, master.positions[v]))
+                    radiance[v] = *c, valid[v] = 1;
+            }
+        }
+        P->rep.lighting = estimateLighting(master, radiance, valid, **rays, s, P->irradiance);
+        if (!P->rep.lighting.estimated) P->irradiance.clear();
+        if (progress) progress("texture: shading", 1.0);
+    }
+    const auto t4 = Clock::now();
 
     ProjectReport& r = P->rep;
     r.views = P->views.size();
@@ -213,7 +247,8 @@ Result<std::shared_ptr<const ProjectedColour>> projectPhotos(const master::TriMe
     r.secondsVisibility = std::chrono::duration<double>(t1 - t0).count();
     r.secondsSelection = std::chrono::duration<double>(t2 - t1).count();
     r.secondsLevelling = std::chrono::duration<double>(t3 - t2).count();
-    r.secondsTotal = std::chrono::duration<double>(t3 - t0).count();
+    r.secondsShading = std::chrono::duration<double>(t4 - t3).count();
+    r.secondsTotal = std::chrono::duration<double>(t4 - t0).count();
     return std::shared_ptr<const ProjectedColour>(std::move(P));
 }
 

@@ -105,4 +105,9 @@ struct Feather {
 };
 Feather buildFeather(const master::TriMesh& mesh, const VertexLabels& labels, float w);
 
+// shading.cpp: the capture lighting fitted to the vertices' projected colours (radiance, where valid);
+// fills `irradiance` per vertex (relative, >= minIrradiance; 1 where nothing was estimated).
+LightingEstimate estimateLighting(const master::TriMesh& mesh, const std::vector<glm::vec3>& radiance, const std::vector<std::uint8_t>& valid,
+                                  const bake::MasterRays& rays, const ProjectSettings& settings, std::vector<float>& irradiance);
+
 } // namespace vitrine::pipeline::texture::detail

@@ -160,7 +160,7 @@ std::vector<TrueMarker> printMarkers(ImageData& tex, const PhotoSetSpec& spec, d
     return out;
 }
 
-void addTextured(asset::Scene& s, asset::Primitive prim, ImageData texture, float roughness, bool unlit) {
+void addTextured(asset::Scene& s, asset::Primitive prim, ImageData texture, float roughness, bool unlit, float specular) {
     s.images.push_back(std::move(texture));
     asset::Texture t;
     t.image = int(s.images.size()) - 1;
@@ -169,7 +169,7 @@ void addTextured(asset::Scene& s, asset::Primitive prim, ImageData texture, floa
     m.baseColorTexture.texture = int(s.textures.size()) - 1;
     m.metallicFactor = 0.0f;
     m.roughnessFactor = roughness;
-    m.specularFactor = 0.3f; // a matte, mostly Lambertian surface: photogrammetry assumes one
+    m.specularFactor = specular; // 0.3: a matte, mostly Lambertian surface: photogrammetry assumes one
     if (unlit) { // the texture as emission, nothing reflected
         m.emissiveTexture = m.baseColorTexture;
         m.emissiveFactor = glm::vec3(1.0f);
@@ -234,14 +234,14 @@ Result<PhotoSet> makePhotoSet(const std::filesystem::path& dir, const PhotoSetSp
     set.objectSizeMm = pipeline::master::bounds(set.object).diagonal();
     set.surfaceTexture.push_back(richTexture(2048, 1024, int(9000 / (spec.textureFeatureScale * spec.textureFeatureScale)), float(1.5 * spec.textureFeatureScale),
                                                float(24.0 * spec.textureFeatureScale), rng, false));
-    addTextured(scene, std::move(object), set.surfaceTexture.back(), 0.8f, spec.unlit);
+    addTextured(scene, std::move(object), set.surfaceTexture.back(), float(spec.objectRoughness), spec.unlit, float(spec.specular));
     const bool markers = spec.markerSizeMm > 0;
     const int tableSide = markers ? 2048 : 1024;
     const float texelScale = markers ? 2.0f : 1.0f;
     ImageData tableTexture = richTexture(tableSide, tableSide, 6000, 1.0f * texelScale, 7.0f * texelScale, rng, true);
     if (markers) set.markers = printMarkers(tableTexture, spec, tableRadius, tableY);
     set.surfaceTexture.push_back(tableTexture);
-    addTextured(scene, std::move(table), std::move(tableTexture), 0.9f, spec.unlit);
+    addTextured(scene, std::move(table), std::move(tableTexture), 0.9f, spec.unlit, float(spec.specular));
 
     // Cameras on rings around the object, looking at a point a little below its centre.
     const glm::dvec3 target(0.0, -0.15 * R, 0.0);

@@ -51,6 +51,8 @@ struct PhotoSetSpec {
     // need a texture the photos resolve.
     bool unlit = false;
     double textureFeatureScale = 1.0;
+    double specular = 0.3;           // KHR_materials_specular factor of both materials (0: diffuse only)
+    double objectRoughness = 0.8;
     double gainJitter = 0;
     bool toneCurve = true;
 };

@@ -73,6 +73,7 @@ const Scene& scene() {
 
 tx::ProjectSettings heldOutSettings() {
     tx::ProjectSettings s;
+    s.removeShading = false; // the emissive scene has no shading
     for (int i : kHeldOut) s.exclude.push_back(scene().set.cameras[size_t(i)].name);
     return s;
 }
@@ -102,7 +103,7 @@ HeldOut compareHeldOut(const tx::ProjectedColour& proj, int i, int onlyLabel = -
             if (!h.hit || h.prim >= sc.objectFaces) continue;
             if (onlyLabel > -2 && proj.faceLabels()[h.prim] != onlyLabel) continue;
             ++object;
-            const auto c = proj.at(h.prim, h.u, h.v, C + double(h.t) * d);
+            const auto c = proj.radianceAt(h.prim, h.u, h.v, C + double(h.t) * d);
             if (!c) continue;
             ++coloured;
             const std::uint8_t* p = v.srgb.data() + (size_t(y) * size_t(v.width) + size_t(x)) * 3;
@@ -190,9 +191,11 @@ TEST(Projective, highlightsInSinglePhotosAreRejected) {
                 }
             }
     }
-    auto clean = tx::projectPhotos(sc.set.surface, sc.views);
-    auto robust = tx::projectPhotos(sc.set.surface, views);
-    tx::ProjectSettings off;
+    tx::ProjectSettings on;
+    on.removeShading = false; // the emissive scene has no shading
+    auto clean = tx::projectPhotos(sc.set.surface, sc.views, on);
+    auto robust = tx::projectPhotos(sc.set.surface, views, on);
+    tx::ProjectSettings off = on;
     off.outlierLog = 1e3;
     auto naive = tx::projectPhotos(sc.set.surface, views, off);
     ASSERT_TRUE(clean.ok() && robust.ok() && naive.ok());

@@ -66,6 +66,29 @@ struct ProjectSettings {
     double featherMm = 0;          // strip half-width along the seams; 0: 3 x the master's mean edge, at least 0.5 % of its diagonal
     double outlierLog = 0.35;      // rejection: |log colour - log median| above this in any channel (a factor of 1.42)
     int robustViews = 5;           // photos per point for the per-point median check
+    // Albedo, not a photo of the lighting (docs/texture.md, "Shading"): the capture's irradiance is
+    // estimated as an ambient term times the ambient occlusion plus one directional key light with its
+    // cast shadows, fitted to the projected colours of the master's vertices, and divided out. The scale:
+    // a surface facing the key light, unoccluded, keeps its colour (the colour chart's calibration is taken
+    // with the chart facing the light). False for scenes without shading (emissive test scenes).
+    bool removeShading = true;
+    int occlusionRays = 32;        // per vertex, cosine-weighted, over the whole master
+    double keyConeDeg = 40.0;      // the refinement searches a quarter of this cone around the sphere search's best direction
+    int keyDirections = 48;        // directions of the refinement (the sphere search takes four times as many)
+    double minIrradiance = 0.1;    // relative; below it (deep shadow) the division is capped
+    size_t fitVertices = 60000;    // master edges (an even subset) the lighting is fitted on
+};
+
+// The capture lighting found by the shading removal.
+struct LightingEstimate {
+    bool estimated = false;
+    glm::dvec3 keyDirection{0.0};  // unit, from the surface towards the key light (world frame)
+    double ambient = 0, key = 0;   // E = ambient * (1 - g + g * occlusion) + key * max(0, n.l) * shadow, ambient + key = 1
+    double occlusionShare = 1;     // g: how much of the ambient light the object's own occlusion blocks
+    double residual = 0;           // mean |difference of log luminance - difference of log E| along the fitted edges
+    double residualWithoutKey = 0; // the same with the ambient term alone (how much the key light explains)
+    double shadowedFraction = 0;   // fitted vertices the key light does not reach
+    size_t vertices = 0;           // vertices of the fitted edges
 };
 
 struct ProjectReport {
@@ -75,12 +98,19 @@ struct ProjectReport {
     size_t rejected = 0;           // (face, photo) pairs rejected by the photo-consistency check
     size_t seamEdges = 0;          // master edges between faces of different photos
     double seamLogBefore = 0, seamLogAfter = 0; // mean |log colour| difference across the seams, before and after levelling
-    double secondsVisibility = 0, secondsSelection = 0, secondsLevelling = 0, secondsTotal = 0;
+    double secondsVisibility = 0, secondsSelection = 0, secondsLevelling = 0, secondsShading = 0, secondsTotal = 0;
+    LightingEstimate lighting;
 };
 
 // The projection, ready to colour any point of the master: the bake's diffuse source (BakeSettings::colour).
+// at() returns the albedo (the shading divided out, when removeShading) in linear RGB.
 class ProjectedColour : public bake::SurfaceColour {
   public:
+    // The photos' colour at the point before the shading is divided out: what a photo from a new camera
+    // would show under the capture lighting (the held-out evidence compares it with such photos).
+    virtual std::optional<glm::vec3> radianceAt(std::uint32_t face, float u, float v, const glm::dvec3& p) const = 0;
+    // The estimated capture irradiance at the point, relative (1: facing the key light, unoccluded).
+    virtual float irradianceAt(std::uint32_t face, float u, float v) const = 0;
     virtual const ProjectReport& report() const = 0;
     // The photo colouring each master face (index into the views), -1 where none sees it.
     virtual const std::vector<std::int32_t>& faceLabels() const = 0;
