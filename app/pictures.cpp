@@ -1,23 +1,9 @@
 // Package pictures (pictures.h).
 #include "pictures.h"
 
-#include "vitrine/mesh_readers.h"
 #include "vitrine/renderer/scene_renderer.h"
 
-#include <algorithm>
-#include <cmath>
-
 namespace vitrine::app {
-
-PictureCamera pictureCameraFor(const asset::Bounds& bounds, int size) {
-    PictureCamera c;
-    c.size = size;
-    c.targetMm = bounds.center();
-    const render::CameraSpec orbit; // the orbit camera's default field of view
-    const float radius = std::max(0.5f * bounds.diagonal(), 1e-3f);
-    c.distanceMm = 1.05f * radius / std::sin(0.5f * glm::radians(orbit.yfovDeg));
-    return c;
-}
 
 render::RenderSettings pictureSettings(const PictureCamera& camera, PictureStyle style) {
     render::RenderSettings s;
@@ -36,23 +22,16 @@ render::RenderSettings pictureSettings(const PictureCamera& camera, PictureStyle
     return s;
 }
 
-Result<ImageData> renderPicture(const asset::Scene& scene, const std::string& name, const std::filesystem::path& out,
-                                const PictureCamera& camera, PictureStyle style) {
+float OffscreenPictures::orbitFovDeg() const { return render::CameraSpec{}.yfovDeg; }
+
+Result<ImageData> OffscreenPictures::render(const asset::Scene& scene, const std::string& name, const std::filesystem::path& out,
+                                            const PictureCamera& camera, PictureStyle style) {
     int messages = 0;
     auto image = render::renderOffscreen(scene, pictureSettings(camera, style), &messages);
     if (!image) return makeError(name + ": render failed: " + image.message());
     if (messages > 0) return makeError(name + ": the Vulkan validation layer reported " + std::to_string(messages) + " message(s)");
     if (auto w = writeImage(out, *image); !w) return w.error();
     return image;
-}
-
-Result<ImageData> renderPicture(const std::filesystem::path& model, const std::filesystem::path& out, const PictureCamera& camera,
-                                PictureStyle style, double unitToMm) {
-    MeshReadOptions read;
-    read.unitToMm = unitToMm;
-    auto scene = readScene(model, read);
-    if (!scene) return scene.error();
-    return renderPicture(*scene, model.string(), out, camera, style);
 }
 
 } // namespace vitrine::app

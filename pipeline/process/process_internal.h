@@ -1,0 +1,110 @@
+#pragma once
+// The pieces of `runProcess` (process.h), one file each: the scan chain (scan_chain.cpp), the evidence
+// (evidence.cpp), the master's deviation map (master_deviation.cpp), the photographs' preparation
+// (photo_prep.cpp), the turntable cut (turntable_cut.cpp) and the colour from the photos (photo_colour.cpp).
+#include "vitrine/pipeline/bake/bake.h"
+#include "vitrine/pipeline/process/process.h"
+#include "vitrine/pipeline/report/image_metrics.h"
+#include "vitrine/pipeline/report/report_html.h"
+
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace vitrine::pipeline::process::detail {
+
+// printf into a std::string (the figures' lines and small JSON values).
+template <typename... Args> std::string format(const char* fmt, Args... args) {
+    char b[2048];
+    std::snprintf(b, sizeof b, fmt, args...);
+    return b;
+}
+// A JSON string literal (quotes and escapes).
+std::string jsonString(const std::string& s);
+
+// Counts the steps and announces each (Callbacks::step).
+struct Steps {
+    int done = 0, total = 0;
+    const Callbacks* callbacks = nullptr;
+    void next(const std::string& what) {
+        ++done;
+        if (callbacks && callbacks->step) callbacks->step(done, total, what);
+    }
+};
+
+inline void warn(const Callbacks& c, const std::string& message) {
+    if (c.warn) c.warn(message);
+}
+
+// A check that failed: the package is still written, the CLI exits 1.
+inline void failCheck(ProcessResult& result, const std::string& why) {
+    result.checksPassed = false;
+    result.failedChecks.push_back(why);
+}
+
+// What the scan chain needs beyond the settings: where the scan is, and what the stages before it made.
+struct ScanChainInput {
+    std::filesystem::path scan;                 // the mesh the master reads
+    double scanUnitToMm = 1.0;                  // for its picture (PLY/OBJ/STL in the master's read unit)
+    std::vector<report::Picture> pictures;      // pictures of the stages before (the chart shot)
+    std::vector<std::pair<std::string, std::string>> sections; // report.json sections of the stages before (JSON)
+    // The diffuse maps' colour source, made once the master exists (the photos' projection); may be empty.
+    std::function<Result<std::shared_ptr<const bake::SurfaceColour>>(const master::MasterResult&)> colourFor;
+};
+
+// master -> derive -> pictures -> bake -> pictures -> evidence -> report.json, report.html, all into `stage`.
+Result<void> runScanChain(const std::filesystem::path& stage, const ScanChainInput& input, const master::MasterSettings& masterSettings,
+                          const Settings& settings, PictureRenderer* renderer, const Callbacks& callbacks, Steps& steps,
+                          ProcessResult& result, std::vector<report::Picture>& pictures);
+int scanChainSteps(const Settings& settings);
+
+// DIR/master_deviation.glb (the scan coloured by the master's signed distance from it) and its report
+// section; returns the colour range (mm).
+Result<double> writeMasterDeviation(const std::filesystem::path& dir, const master::MasterResult& m);
+
+// The evidence (issue 7): the lightest level rendered with and without its maps against the master.
+struct EvidenceFigures {
+    report::ImageComparison without, with;
+    bool closer = false, hurt = false;
+};
+// Compares, and decides: maps that make the model look worse than none at all by 1 dB mean a bad bake.
+Result<EvidenceFigures> compareEvidence(const ImageData& master, const ImageData& plain, const ImageData& maps);
+std::string evidenceJson(const std::string& lod, const PictureCamera& camera, const EvidenceFigures& e);
+
+// ---- photographs ----
+
+struct PreparedPhotos {
+    std::vector<std::filesystem::path> corrected; // staging/photos/NAME.tif: the reconstruction's input
+    std::vector<std::filesystem::path> sources;   // the photos they were made from (same order)
+    bool calibrated = false;
+    std::vector<std::pair<std::string, std::string>> sections; // "colour", "noise"
+    std::vector<report::Picture> pictures;        // the chart overlay
+    std::vector<std::string> lines;
+};
+
+// The ColorChecker shot (settings.chart, or found among the photos by chart detection), the calibration,
+// the noise measured and CBM3D where it calls for it, every photo corrected into stage/photos/ (8-bit
+// sRGB TIFF, its camera metadata kept). A photo in which the chart was found is the calibration's, not a
+// view of the artefact, and takes no part in the reconstruction, unless the chart is in most photos (a
+// chart that stands in the scene). Errors: a --chart image without a chart, an unreadable photo.
+// No chart: `calibrated` is false and the photos are copied uncorrected (the caller warns and fails a check).
+Result<PreparedPhotos> preparePhotos(const std::vector<std::filesystem::path>& photos, const std::filesystem::path& stage,
+                                     const PhotoSettings& settings, const Callbacks& callbacks);
+
+// The scan without its turntable: faces whose centroid is under `heightMm` above the marker plane (y = 0)
+// are removed, then the vertices no face uses. Writes `out` (binary PLY, mm, vertex colours kept). Returns
+// the faces kept and removed.
+struct CutFigures {
+    size_t kept = 0, removed = 0;
+    double heightMm = 0;
+};
+Result<CutFigures> cutTurntable(const std::filesystem::path& scan, const std::filesystem::path& out, double heightMm);
+
+// The colour source from the photos of the reconstruction workspace (texture/projective.h), for
+// PhotoSettings::projectColour; an error when the projection is not built into the library.
+Result<std::shared_ptr<const bake::SurfaceColour>> projectedColour(const std::filesystem::path& workspace, const master::MasterResult& master,
+                                                                   std::string* reportJson, const ProgressFn& progress);
+
+} // namespace vitrine::pipeline::process::detail
