@@ -1,0 +1,219 @@
+// `vitrine process PHOTOS... --out DIR` (issue 15 part 5): photographs to a package in one command. A small
+// rendered turntable set (tests/reconstruct/photo_set.h: the bumpy, textured object on a speckled turntable
+// with the default sheet's ArUco markers) and a rendered ColorChecker shot (tests/colour/synthetic_chart.h) in
+// one folder; the chain must find the chart, calibrate, correct, reconstruct in mm, cut the turntable away,
+// and build the package, whose master must have the true object's size.
+//
+// The end-to-end test is in the suite `Process`, which CI's ASan stage leaves out (scripts/test.sh: a
+// reconstruction under ASan would take most of its time budget); the bad-input tests are fast and run there.
+#include "photo_set.h"
+#include "synthetic_chart.h"
+#include "testsupport.h"
+
+#include "vitrine/mesh_readers.h"
+#include "vitrine/pipeline/colour/reference.h"
+#include "vitrine/pipeline/master/tri_mesh.h"
+#include "vitrine/pipeline/reconstruct/markers.h"
+
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+
+namespace vitrine {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+std::string q(const fs::path& p) {
+    std::string s(1, '\'');
+    return s.append(p.string()).append(1, '\'');
+}
+int vitrine(const std::string& args, std::string* out) { return test::runCommand(q(test::vitrineBinary()).append(" ").append(args), out); }
+json readJson(const fs::path& path) { return json::parse(test::readText(path)); }
+
+bool writePng(const fs::path& path, const ImageData& img) {
+    auto out = OIIO::ImageOutput::create("png");
+    if (!out) return false;
+    const OIIO::ImageSpec spec(img.width, img.height, img.channels, OIIO::TypeDesc::UINT8);
+    return out->open(path.string(), spec) && out->write_image(OIIO::TypeDesc::UINT8, img.bytes.data()) && out->close();
+}
+
+// A ColorChecker shot by a camera close to the photo set's (no channel mixing, no cast, no boost, the sRGB
+// curve), with the chart at about a tenth of the frame, slightly turned and tilted.
+ImageData chartShot(int w, int h) {
+    auto ref = pipeline::colour::loadReference(pipeline::colour::ReferenceSet::XRite2014, test::sharedDataDir() / "colorchecker_refs.csv");
+    EXPECT_TRUE(ref.ok()) << (ref ? "" : ref.message());
+    test::SyntheticCamera cam;
+    cam.mixing = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    cam.whiteBalanceError = {1.0, 1.0, 1.0};
+    cam.p3Boost = false;
+    cam.toneExponent = 1.0;
+    test::SyntheticScene scene;
+    scene.width = w, scene.height = h;
+    scene.background = {0.2, 0.2, 0.2};
+    const double pitch = std::sqrt(0.12 * w * h / 26.46); // the chart's frame is 26.5 pitch^2 (synthetic_chart.cpp)
+    scene.chartToImage = test::chartPlacement(0.5 * w, 0.5 * h, pitch, 8, 0.01, -0.01);
+    return test::renderChartPhoto(ref ? ref->labD50 : std::array<colour::Vec3, 24>{}, cam, scene);
+}
+
+// The true object's bounding box above the cut (world y >= the turntable's top + the cut height), in the
+// marker frame's axes: the test's markers are printed along world +X with +Y up (photo_set.h), so the axes
+// agree and only the origin differs; sizes do not depend on it.
+pipeline::master::Box trueBoxAbove(const test::PhotoSet& set, double cutMm) {
+    pipeline::master::Box b;
+    for (const auto& p : set.object.positions)
+        if (p.y >= set.tableHeightMm + cutMm) b.extend(p);
+    return b;
+}
+
+TEST(Process, photosToPackageInMillimetres) {
+    const auto dir = test::scratchDir("process_photos");
+    test::PhotoSetSpec spec;
+    spec.width = 480, spec.height = 360;
+    spec.photosPerRing = 8; // two rings: 16 photos
+    spec.markerSizeMm = pipeline::reconstruct::kDefaultMarkerSizeMm;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto set = test::makePhotoSet(dir / "photos", spec);
+    ASSERT_TRUE(set.ok()) << set.message();
+    ASSERT_TRUE(writePng(dir / "photos" / "chart.png", chartShot(spec.width, spec.height)));
+    const auto t1 = std::chrono::steady_clock::now();
+
+    std::string out;
+    const int rc = vitrine("process " + q(dir / "photos") + " --out " + q(dir / "pkg") +
+                               " --threads 2 --max-features 1500 --max-image-size 320 --sources 4 --lod low:2000 --size 256 --picture-size 128",
+                           &out);
+    const auto t2 = std::chrono::steady_clock::now();
+    std::printf("%s\n", out.c_str());
+    ASSERT_EQ(rc, 0) << out; // calibrated and in mm: every check passed
+    const fs::path pkg = dir / "pkg";
+    for (const char* f : {"reconstruction/scan.ply", "reconstruction/object.ply", "reconstruction/sparse/images.txt", "master.glb", "master.ply",
+                          "derived/low.glb", "textures/low_diffuse.png", "textures/low_normal.ktx2", "report.json", "report.html",
+                          "pictures/chart.png", "pictures/master.png", "photos/photo_000.tif", ".vitrine-package"})
+        EXPECT_TRUE(fs::is_regular_file(pkg / f)) << f;
+    EXPECT_FALSE(fs::exists(pkg / "photos" / "chart.tif")) << "the chart shot is not a view of the artefact";
+
+    const json r = readJson(pkg / "report.json");
+    // Colour: the chart found among the photos, and the calibration's figures.
+    ASSERT_TRUE(r.contains("colour")) << r.dump(1);
+    EXPECT_TRUE(r["colour"]["calibrated"].get<bool>());
+    EXPECT_EQ(fs::path(r["colour"]["chart_photo"].get<std::string>()).filename(), "chart.png");
+    EXPECT_EQ(r["colour"]["chart_from"], "detected");
+    EXPECT_EQ(r["colour"]["charts_found"], 1);
+    EXPECT_LT(r["colour"]["calibration"]["de00_mean"].get<double>(), 2.0);
+    // Noise: measured on every view, the decision recorded.
+    ASSERT_TRUE(r.contains("noise"));
+    EXPECT_EQ(r["noise"]["photos"].size(), 16u);
+    const double sigma = r["noise"]["sigma_median"].get<double>();
+    EXPECT_GT(sigma, 0.0);
+    EXPECT_EQ(r["noise"]["denoised"].get<bool>(), sigma > r["noise"]["threshold_sigma"].get<double>());
+    // Structure from motion: every view registered, in mm.
+    ASSERT_TRUE(r.contains("reconstruct"));
+    EXPECT_EQ(r["reconstruct"]["photos_given"], 16);
+    EXPECT_EQ(r["reconstruct"]["photos_registered"], 16);
+    EXPECT_EQ(r["reconstruct"]["units"], "mm");
+    ASSERT_TRUE(r["reconstruct"].contains("markers"));
+    // Geometry and texture.
+    for (const char* s : {"turntable_cut", "master", "derived", "bake", "evidence", "process"}) EXPECT_TRUE(r.contains(s)) << s;
+    EXPECT_EQ(r["process"]["input"], "photos");
+
+    // The master's size against the true object's above the cut.
+    auto masterScene = readPly(pkg / "master.ply");
+    ASSERT_TRUE(masterScene.ok()) << masterScene.message();
+    auto master = pipeline::master::meshFromScene(*masterScene);
+    ASSERT_TRUE(master.ok()) << master.message();
+    const auto got = pipeline::master::bounds(*master);
+    const auto truth = trueBoxAbove(*set, r["turntable_cut"]["height_mm"].get<double>());
+    const glm::dvec3 gs = got.size(), ts = truth.size();
+    const double heightErr = (got.max.y - truth.max.y + set->tableHeightMm) / (truth.max.y - set->tableHeightMm); // top above the marker plane
+    const double diagErr = got.diagonal() / truth.diagonal() - 1;
+    std::printf("master %.2f x %.2f x %.2f mm (diagonal %.2f), true object above the cut %.2f x %.2f x %.2f mm (diagonal %.2f): "
+                "size %+.2f %% (diagonal), top above the plane %+.2f %%, per axis %+.2f %+.2f %+.2f %%\n",
+                gs.x, gs.y, gs.z, got.diagonal(), ts.x, ts.y, ts.z, truth.diagonal(), 100 * diagErr, 100 * heightErr, 100 * (gs.x / ts.x - 1),
+                100 * (gs.y / ts.y - 1), 100 * (gs.z / ts.z - 1));
+    EXPECT_LT(std::abs(diagErr), 0.02);
+    EXPECT_LT(std::abs(heightErr), 0.02);
+    std::printf("render %.1f s, vitrine process %.1f s\n", std::chrono::duration<double>(t1 - t0).count(),
+                std::chrono::duration<double>(t2 - t1).count());
+}
+
+// ---- Bad input: one clear message, exit 2, nothing written (no reconstruction runs) ----
+
+bool writeTinyJpeg(const fs::path& path) {
+    ImageData img(96, 96, 3, PixelType::U8);
+    for (size_t i = 0; i < img.bytes.size(); ++i) img.bytes[i] = std::uint8_t(i * 37 % 251);
+    auto out = OIIO::ImageOutput::create("jpg");
+    if (!out) return false;
+    const OIIO::ImageSpec spec(img.width, img.height, 3, OIIO::TypeDesc::UINT8);
+    return out->open(path.string(), spec) && out->write_image(OIIO::TypeDesc::UINT8, img.bytes.data()) && out->close();
+}
+
+void expectRefused(const std::string& args, const fs::path& out, const std::string& named) {
+    std::string log;
+    EXPECT_EQ(vitrine("process " + args + " --out " + q(out), &log), 2) << args << "\n" << log;
+    EXPECT_NE(log.find(named), std::string::npos) << "the message must name " << named << ":\n" << log;
+    EXPECT_FALSE(fs::exists(out)) << out;
+    for (const auto& e : fs::directory_iterator(out.parent_path()))
+        EXPECT_EQ(e.path().filename().string().find("partial"), std::string::npos) << e.path();
+}
+
+TEST(ProcessPhotosBadInput, aFolderWithoutPhotos) {
+    const auto dir = test::scratchDir("process_photos_empty");
+    fs::create_directories(dir / "photos");
+    test::writeText(dir / "photos" / "notes.txt", "not a photo\n");
+    expectRefused(q(dir / "photos"), dir / "pkg", "a folder without photos");
+}
+
+TEST(ProcessPhotosBadInput, aMissingPhoto) {
+    const auto dir = test::scratchDir("process_photos_missing");
+    ASSERT_TRUE(writeTinyJpeg(dir / "a.jpg"));
+    expectRefused(q(dir / "a.jpg") + " " + q(dir / "b.jpg"), dir / "pkg", "b.jpg");
+}
+
+TEST(ProcessPhotosBadInput, aScanMixedWithPhotos) {
+    const auto dir = test::scratchDir("process_photos_mixed");
+    ASSERT_TRUE(writeTinyJpeg(dir / "a.jpg"));
+    test::writeText(dir / "scan.ply", "ply\nformat ascii 1.0\nelement vertex 0\nelement face 0\nproperty list uchar int vertex_indices\nend_header\n");
+    expectRefused(q(dir / "scan.ply") + " " + q(dir / "a.jpg"), dir / "pkg", "a scan given with photos");
+}
+
+TEST(ProcessPhotosBadInput, anUnreadablePhoto) {
+    const auto dir = test::scratchDir("process_photos_unreadable");
+    ASSERT_TRUE(writeTinyJpeg(dir / "a.jpg"));
+    test::writeText(dir / "b.jpg", "this is not a JPEG\n");
+    expectRefused(q(dir / "a.jpg") + " " + q(dir / "b.jpg"), dir / "pkg", "b.jpg");
+}
+
+TEST(ProcessPhotosBadInput, aChartImageWithoutAChart) {
+    const auto dir = test::scratchDir("process_photos_nochart");
+    ASSERT_TRUE(writeTinyJpeg(dir / "a.jpg"));
+    ASSERT_TRUE(writeTinyJpeg(dir / "c.jpg"));
+    ASSERT_TRUE(writeTinyJpeg(dir / "chart.jpg"));
+    expectRefused(q(dir / "a.jpg") + " " + q(dir / "c.jpg") + " --chart " + q(dir / "chart.jpg"), dir / "pkg", "chart.jpg");
+}
+
+TEST(ProcessPhotosBadInput, photoOptionsWithAScanAndScanOptionsWithPhotos) {
+    const auto dir = test::scratchDir("process_photos_options");
+    ASSERT_TRUE(writeTinyJpeg(dir / "a.jpg"));
+    test::writeText(dir / "scan.ply", "ply\nformat ascii 1.0\nelement vertex 0\nend_header\n");
+    expectRefused(q(dir / "scan.ply") + " --chart " + q(dir / "a.jpg"), dir / "pkg", "--chart applies to PHOTOS only");
+    expectRefused(q(dir / "a.jpg") + " --units m", dir / "pkg", "--units applies to a SCAN only");
+    expectRefused(q(dir / "a.jpg") + " --denoise maybe", dir / "pkg", "--denoise must be");
+}
+
+TEST(ProcessPhotosBadInput, anInputInsideTheOutputFolder) {
+    const auto dir = test::scratchDir("process_photos_inside");
+    fs::create_directories(dir / "pkg");
+    ASSERT_TRUE(writeTinyJpeg(dir / "pkg" / "a.jpg"));
+    std::string log;
+    EXPECT_EQ(vitrine("process " + q(dir / "pkg" / "a.jpg") + " --out " + q(dir / "pkg"), &log), 2) << log;
+    EXPECT_NE(log.find("pkg"), std::string::npos) << log;
+    EXPECT_TRUE(fs::is_regular_file(dir / "pkg" / "a.jpg")); // never deleted
+    EXPECT_FALSE(fs::exists(dir / "pkg" / ".vitrine-package"));
+}
+
+} // namespace
+} // namespace vitrine
