@@ -1,4 +1,4 @@
-// The photographs before the reconstruction (process_internal.h, preparePhotos): the ColorChecker shot,
+// The photographs before the reconstruction (process/photos.h, preparePhotos): the ColorChecker shot,
 // the calibration, the noise, CBM3D where it calls for it, and every photo corrected into stage/photos/.
 //
 // Order (docs/denoise.md): the stored values -> denoise -> colour correction. CBM3D works on the values as
@@ -20,7 +20,11 @@
 #include <cmath>
 #include <set>
 
-namespace vitrine::pipeline::process::detail {
+namespace vitrine::pipeline::process {
+
+using detail::format;
+using detail::jsonString;
+using detail::warn;
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -214,6 +218,9 @@ Result<PreparedPhotos> preparePhotos(const std::vector<fs::path>& photos, const 
     if (images.empty()) return makeError("every photo shows the chart: there is no view of the artefact to reconstruct");
     const double sigma = median(sigmas);
     const bool denoiseNow = settings.denoise == DenoiseMode::On || (settings.denoise == DenoiseMode::Auto && sigma > settings.denoiseAboveSigma);
+    out.sigmaMedian = sigma;
+    out.denoised = denoiseNow;
+    for (size_t i : chartPhotos) out.chartPhotos.push_back(photos[i]);
     std::string chartNoise = "null";
     if (shot) {
         auto stored = readImage(shot->path);
@@ -267,4 +274,4 @@ Result<PreparedPhotos> preparePhotos(const std::vector<fs::path>& photos, const 
     return out;
 }
 
-} // namespace vitrine::pipeline::process::detail
+} // namespace vitrine::pipeline::process

@@ -3,6 +3,7 @@
 // (evidence.cpp), the master's deviation map (master_deviation.cpp), the photographs' preparation
 // (photo_prep.cpp), the turntable cut (turntable_cut.cpp) and the colour from the photos (photo_colour.cpp).
 #include "vitrine/pipeline/bake/bake.h"
+#include "vitrine/pipeline/process/photos.h"
 #include "vitrine/pipeline/process/process.h"
 #include "vitrine/pipeline/report/image_metrics.h"
 #include "vitrine/pipeline/report/report_html.h"
@@ -15,11 +16,15 @@
 
 namespace vitrine::pipeline::process::detail {
 
-// printf into a std::string (the figures' lines and small JSON values).
+// printf into a std::string of whatever length it takes (the figures' lines, and JSON sections that embed
+// other stages' reports).
 template <typename... Args> std::string format(const char* fmt, Args... args) {
-    char b[2048];
-    std::snprintf(b, sizeof b, fmt, args...);
-    return b;
+    const int n = std::snprintf(nullptr, 0, fmt, args...);
+    if (n <= 0) return {};
+    std::string s(size_t(n) + 1, '\0');
+    std::snprintf(s.data(), s.size(), fmt, args...);
+    s.resize(size_t(n));
+    return s;
 }
 // A JSON string literal (quotes and escapes).
 std::string jsonString(const std::string& s);
@@ -72,26 +77,6 @@ struct EvidenceFigures {
 // Compares, and decides: maps that make the model look worse than none at all by 1 dB mean a bad bake.
 Result<EvidenceFigures> compareEvidence(const ImageData& master, const ImageData& plain, const ImageData& maps);
 std::string evidenceJson(const std::string& lod, const PictureCamera& camera, const EvidenceFigures& e);
-
-// ---- photographs ----
-
-struct PreparedPhotos {
-    std::vector<std::filesystem::path> corrected; // staging/photos/NAME.tif: the reconstruction's input
-    std::vector<std::filesystem::path> sources;   // the photos they were made from (same order)
-    bool calibrated = false;
-    std::vector<std::pair<std::string, std::string>> sections; // "colour", "noise"
-    std::vector<report::Picture> pictures;        // the chart overlay
-    std::vector<std::string> lines;
-};
-
-// The ColorChecker shot (settings.chart, or found among the photos by chart detection), the calibration,
-// the noise measured and CBM3D where it calls for it, every photo corrected into stage/photos/ (8-bit
-// sRGB TIFF, its camera metadata kept). A photo in which the chart was found is the calibration's, not a
-// view of the artefact, and takes no part in the reconstruction, unless the chart is in most photos (a
-// chart that stands in the scene). Errors: a --chart image without a chart, an unreadable photo.
-// No chart: `calibrated` is false and the photos are copied uncorrected (the caller warns and fails a check).
-Result<PreparedPhotos> preparePhotos(const std::vector<std::filesystem::path>& photos, const std::filesystem::path& stage,
-                                     const PhotoSettings& settings, const Callbacks& callbacks);
 
 // The scan without its turntable: faces whose centroid is under `heightMm` above the marker plane (y = 0)
 // are removed, then the vertices no face uses. Writes `out` (binary PLY, mm, vertex colours kept). Returns
