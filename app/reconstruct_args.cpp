@@ -11,9 +11,20 @@ std::vector<OptionSpec> reconstructOptions(const std::string& scaleOption) {
 }
 
 std::string_view reconstructOptionsHelp() {
-    return R"(EOF
-cat /tmp/shared_help.txt >> app/reconstruct_args.cpp
-cat >> app/reconstruct_args.cpp <<'EOF'
+    return R"(  --max-image-size N             side of the undistorted images and depth maps, px (default 1000: the depth
+                                 maps cost about 13 CPU-s per megapixel and source view, docs/mvs.md)
+  --sources N                    source views per depth map (default 6)
+  --max-features N               SIFT features per photo (default 4000; matching time grows with its square)
+  --threads N                    COLMAP's worker threads (default -1: all cores)
+  --matcher exhaustive|sequential  every pair of photos (default), or each with the next 10 in name
+                                 order (photos taken in order around a turntable; much faster for many)
+  --min-registered F             fail when fewer than this fraction of the photos register (default 0.75)
+  --colmap PATH                  the COLMAP executable (default: colmap on PATH)
+  --markers aruco:DICT[:SIZE_MM] the printed ArUco markers on the turntable: their dictionary (4X4_50,
+                                 5X5_100, 6X6_250, ARUCO_ORIGINAL, ...) and the side of a marker's black
+                                 square in mm (default aruco:4X4_50:40, the sheet in assets/markers/)
+  --scale A:B=MM                 the measured distance between the centres of markers A and B, in mm; it
+                                 sets the scale (the marker size, when given, is then only checked)
 )";
 }
 
