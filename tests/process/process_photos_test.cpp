@@ -2,7 +2,8 @@
 // rendered turntable set (tests/reconstruct/photo_set.h: the bumpy, textured object on a speckled turntable
 // with the default sheet's ArUco markers) and a rendered ColorChecker shot (tests/colour/synthetic_chart.h) in
 // one folder; the chain must find the chart, calibrate, correct, reconstruct in mm, cut the turntable away,
-// and build the package, whose master must have the true object's size.
+// and build the package, whose master must have the true object's size; then, without the chart shot, go on
+// uncalibrated, say so and exit 1.
 //
 // The end-to-end test is in the suite `Process`, which CI's ASan stage leaves out (scripts/test.sh: a
 // reconstruction under ASan would take most of its time budget); the bad-input tests are fast and run there.
@@ -146,6 +147,24 @@ TEST(Process, photosToPackageInMillimetres) {
     EXPECT_LT(diagErr, 0.02);
     std::printf("render %.1f s, vitrine process %.1f s\n", std::chrono::duration<double>(t1 - t0).count(),
                 std::chrono::duration<double>(t2 - t1).count());
+
+    // The same views without the chart shot: said on the way, recorded, and exit 1 (written, a check failed).
+    // Smaller settings: only the outcome matters here.
+    std::string views;
+    for (const auto& p : set->photos) views.append(q(p)).append(" ");
+    std::string out2;
+    const int rc2 = vitrine("process " + views + "--out " + q(dir / "pkg_uncalibrated") +
+                                " --threads 2 --max-features 1000 --max-image-size 256 --sources 2 --lod low:500 --size 64 --picture-size 0",
+                            &out2);
+    std::printf("%s\nuncalibrated run %.1f s\n", out2.c_str(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t2).count());
+    EXPECT_EQ(rc2, 1) << out2;
+    EXPECT_NE(out2.find("no ColorChecker found in the 16 photos and no --chart given"), std::string::npos) << out2;
+    const json r2 = readJson(dir / "pkg_uncalibrated" / "report.json");
+    EXPECT_FALSE(r2["colour"]["calibrated"].get<bool>());
+    EXPECT_FALSE(r2["process"]["checks_passed"].get<bool>());
+    ASSERT_EQ(r2["process"]["failed_checks"].size(), 1u);
+    EXPECT_NE(r2["process"]["failed_checks"][0].get<std::string>().find("not colour-calibrated"), std::string::npos);
+    EXPECT_TRUE(fs::is_regular_file(dir / "pkg_uncalibrated" / "derived" / "low.glb"));
 }
 
 // ---- Bad input: one clear message, exit 2, nothing written (no reconstruction runs) ----
@@ -221,6 +240,18 @@ TEST(ProcessPhotosBadInput, anInputInsideTheOutputFolder) {
     EXPECT_NE(log.find("pkg"), std::string::npos) << log;
     EXPECT_TRUE(fs::is_regular_file(dir / "pkg" / "a.jpg")); // never deleted
     EXPECT_FALSE(fs::exists(dir / "pkg" / ".vitrine-package"));
+}
+
+TEST(ProcessPhotosHelp, listsBothInputsAndTheSharedReconstructionOptions) {
+    std::string help;
+    ASSERT_EQ(vitrine("process --help", &help), 0);
+    for (const char* s : {"vitrine process PHOTOS... --out DIR", "--chart IMAGE", "--denoise auto|on|off", "--marker-scale A:B=MM",
+                          "--keep-turntable", "2.6 codes", "no ColorChecker"})
+        EXPECT_NE(help.find(s), std::string::npos) << s << "\n" << help;
+    ASSERT_EQ(vitrine("reconstruct --help", &help), 0);
+    for (const char* s : {"--max-image-size N", "--markers aruco:DICT[:SIZE_MM]", "--scale A:B=MM", "--sparse-only"})
+        EXPECT_NE(help.find(s), std::string::npos) << s << "\n" << help;
+    EXPECT_EQ(help.find("cat "), std::string::npos) << help;
 }
 
 } // namespace
