@@ -72,6 +72,10 @@ Result<void> runPhotoStages(const Inputs& inputs, const fs::path& stage, const S
     masterSettings.read.unitToMm = 1.0;
     masterSettings.unitsExplicit = true;
 
+    if (!ps.projectColour)
+        chain.sections.push_back(
+            {"texture", format(R"J({"source": "the master's vertex colours (from the reconstruction's colour-corrected photos, through fusion)", "projection": "%s"})J",
+                               projectionBuiltIn() ? "off (--diffuse vertices)" : "not built into this vitrine (VITRINE_PROCESS_PROJECTIVE)")});
     if (ps.projectColour) {
         chain.colourFor = [workspace, stage, progress = callbacks.progress](const master::MasterResult& m) -> Result<std::shared_ptr<const bake::SurfaceColour>> {
             std::string json;

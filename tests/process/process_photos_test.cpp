@@ -118,7 +118,7 @@ TEST(Process, photosToPackageInMillimetres) {
     EXPECT_EQ(r["reconstruct"]["units"], "mm");
     ASSERT_TRUE(r["reconstruct"].contains("markers"));
     // Geometry and texture.
-    for (const char* s : {"turntable_cut", "master", "derived", "bake", "evidence", "process"}) EXPECT_TRUE(r.contains(s)) << s;
+    for (const char* s : {"turntable_cut", "master", "derived", "bake", "texture", "evidence", "process"}) EXPECT_TRUE(r.contains(s)) << s;
     EXPECT_EQ(r["process"]["input"], "photos");
 
     // The master's size against the true object's above the cut.
