@@ -10,6 +10,8 @@ namespace vitrine::app {
 
 using PictureCamera = pipeline::process::PictureCamera;
 using PictureStyle = pipeline::process::PictureStyle;
+using ViewCamera = pipeline::process::ViewCamera;
+using CaptureLighting = pipeline::process::CaptureLighting;
 
 render::RenderSettings pictureSettings(const PictureCamera& camera, PictureStyle style);
 
@@ -20,6 +22,8 @@ class OffscreenPictures final : public pipeline::process::PictureRenderer {
     float orbitFovDeg() const override;
     Result<ImageData> render(const asset::Scene& scene, const std::string& name, const std::filesystem::path& out, const PictureCamera& camera,
                              PictureStyle style) override;
+    Result<ImageData> renderView(const asset::Scene& scene, const std::string& name, const std::filesystem::path& out, const ViewCamera& camera,
+                                 const CaptureLighting& lighting) override;
 };
 
 } // namespace vitrine::app

@@ -142,7 +142,10 @@ size_t weldExactDuplicates(TriMesh& mesh) {
     }
     for (auto& f : mesh.faces)
         for (auto& v : f) v = remap[v];
-    if (merged) compactVertices(mesh);
+    if (merged) {
+        std::erase_if(mesh.faces, [](const auto& f) { return f[0] == f[1] || f[1] == f[2] || f[0] == f[2]; });
+        compactVertices(mesh);
+    }
     return merged;
 }
 

@@ -77,9 +77,15 @@ Result<void> runPhotoStages(const Inputs& inputs, const fs::path& stage, const S
             {"texture", format(R"J({"source": "the master's vertex colours (from the reconstruction's colour-corrected photos, through fusion)", "projection": "%s"})J",
                                "off (--diffuse vertices)")});
     if (ps.projectColour) {
-        chain.colourFor = [workspace, projection = ps.projection, progress = callbacks.progress](master::MasterResult& m,
-                                                                                                   std::string* json) -> Result<std::shared_ptr<const bake::SurfaceColour>> {
-            return projectedColour(workspace, m, projection, json, progress);
+        auto state = std::make_shared<ProjectionState>();
+        chain.colourFor = [workspace, projection = ps.projection, every = ps.heldOutEvery, progress = callbacks.progress,
+                           state](master::MasterResult& m, std::string* json) -> Result<std::shared_ptr<const bake::SurfaceColour>> {
+            return projectedColour(workspace, m, projection, every, json, progress, state.get());
+        };
+        chain.heldOut = [workspace, state](const fs::path& stage, const fs::path& glb, PictureRenderer& renderer, std::vector<report::Picture>& pictures,
+                                           ProcessResult& r) -> Result<std::string> {
+            if (!state->projection || state->heldOut.empty()) return std::string();
+            return heldOutEvidence(workspace, stage, glb, *state, renderer, pictures, r);
         };
     }
     return {};

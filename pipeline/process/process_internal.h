@@ -58,6 +58,11 @@ struct ScanChainInput {
     // The diffuse maps' colour source, made once the master exists and before it is written (the photos'
     // projection, which recolours the master's vertices too); may be empty. `json`: its report section.
     std::function<Result<std::shared_ptr<const bake::SurfaceColour>>(master::MasterResult&, std::string* json)> colourFor;
+    // The held-out photos' evidence (issue 15 part 4), once the levels are baked: the lightest level's glb
+    // rendered from each held-out photo's camera; returns report.json's "held_out" section (empty: none).
+    std::function<Result<std::string>(const std::filesystem::path& stage, const std::filesystem::path& lodGlb, PictureRenderer& renderer,
+                                      std::vector<report::Picture>& pictures, ProcessResult& result)>
+        heldOut;
 };
 
 // master -> derive -> pictures -> bake -> pictures -> evidence -> report.json, report.html, all into `stage`.
@@ -89,10 +94,24 @@ struct CutFigures {
 };
 Result<CutFigures> cutTurntable(const std::filesystem::path& scan, const std::filesystem::path& out, double heightMm);
 
+// What the projection leaves for the held-out evidence.
+struct ProjectionState {
+    std::shared_ptr<const texture::ProjectedColour> projection;
+    std::vector<std::string> heldOut; // photo names the projection left out
+    master::Similarity toMaster;
+    master::TriMesh master;
+};
 // The colour source from the photos of the reconstruction workspace (texture/projective.h), for
-// PhotoSettings::projectColour; recolours master.master's vertices from the same projection.
+// PhotoSettings::projectColour; recolours master.master's vertices from the same projection. Every
+// heldOutEvery-th photo (by name; 0: none) takes no part, for the held-out evidence; `state` gets them.
 Result<std::shared_ptr<const bake::SurfaceColour>> projectedColour(const std::filesystem::path& workspace, master::MasterResult& master,
-                                                                   const texture::ProjectSettings& settings, std::string* reportJson,
-                                                                   const ProgressFn& progress);
+                                                                   const texture::ProjectSettings& settings, int heldOutEvery,
+                                                                   std::string* reportJson, const ProgressFn& progress, ProjectionState* state);
+// held_out.cpp: the held-out photos against the lightest level rendered from their cameras under the
+// estimated capture lighting (PSNR, CIEDE2000 over the pixels where the master is seen, 2 px in from its
+// silhouette); the "held_out" section's JSON.
+Result<std::string> heldOutEvidence(const std::filesystem::path& workspace, const std::filesystem::path& stage, const std::filesystem::path& lodGlb,
+                                    const ProjectionState& state, PictureRenderer& renderer, std::vector<report::Picture>& pictures,
+                                    ProcessResult& result);
 
 } // namespace vitrine::pipeline::process::detail

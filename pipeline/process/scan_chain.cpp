@@ -191,6 +191,12 @@ Result<void> runScanChain(const fs::path& stage, const ScanChainInput& input, co
                                       : e->closer ? ""
                                                   : "  (no gain: the low-poly model already matches)"));
         evidence = *e;
+        if (input.heldOut) {
+            auto section = input.heldOut(stage, stage / "derived" / (evidenceLod + ".glb"), *renderer, pictureList, result);
+            if (!section) return section.error();
+            if (!section->empty())
+                if (auto w = package::mergeReportSection(stage, "held_out", *section); !w) return w.error();
+        }
     }
 
     result.lines.push_back(format("master: %zu -> %zu faces, scan -> master max %.4f mm, master -> scan max %.4f mm", master->readFaces,

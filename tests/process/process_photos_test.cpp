@@ -122,11 +122,16 @@ TEST(Process, photosToPackageInMillimetres) {
     EXPECT_EQ(r["process"]["input"], "photos");
     // The diffuse maps and the master's vertex colours from the photos, the shading divided out.
     EXPECT_EQ(r["texture"]["source"], "photos");
-    EXPECT_EQ(r["texture"]["views"], 16);
+    EXPECT_EQ(r["texture"]["views_given"], 16);
+    EXPECT_EQ(r["texture"]["views"], 14); // two held out (PhotoSettings::heldOutEvery 8)
     EXPECT_GT(r["texture"]["faces_seen"].get<double>(), 0.8 * r["texture"]["faces"].get<double>());
     EXPECT_LT(r["texture"]["seam_log_after"].get<double>(), r["texture"]["seam_log_before"].get<double>());
     EXPECT_TRUE(r["texture"]["lighting"]["removed"].get<bool>());
     std::printf("texture: %s\n", r["texture"].dump().c_str());
+    EXPECT_EQ(r["texture"]["held_out"], 2);
+    ASSERT_TRUE(r.contains("held_out"));
+    std::printf("held out: %s\n", r["held_out"].dump().c_str());
+    EXPECT_EQ(r["held_out"]["photos"].size(), 2u);
 
     // The master's size against the true object's above the cut.
     auto masterScene = readPly(pkg / "master.ply");
@@ -155,23 +160,9 @@ TEST(Process, photosToPackageInMillimetres) {
     std::printf("render %.1f s, vitrine process %.1f s\n", std::chrono::duration<double>(t1 - t0).count(),
                 std::chrono::duration<double>(t2 - t1).count());
 
-    // The same views without the chart shot: said on the way, recorded, and exit 1 (written, a check failed).
-    // Smaller settings: only the outcome matters here.
-    std::string views;
-    for (const auto& p : set->photos) views.append(q(p)).append(" ");
-    std::string out2;
-    const int rc2 = vitrine("process " + views + "--out " + q(dir / "pkg_uncalibrated") +
-                                " --threads 2 --max-features 1000 --max-image-size 256 --sources 2 --lod low:500 --size 64 --picture-size 0",
-                            &out2);
-    std::printf("%s\nuncalibrated run %.1f s\n", out2.c_str(), std::chrono::duration<double>(std::chrono::steady_clock::now() - t2).count());
-    EXPECT_EQ(rc2, 1) << out2;
-    EXPECT_NE(out2.find("no ColorChecker found in the 16 photos and no --chart given"), std::string::npos) << out2;
-    const json r2 = readJson(dir / "pkg_uncalibrated" / "report.json");
-    EXPECT_FALSE(r2["colour"]["calibrated"].get<bool>());
-    EXPECT_FALSE(r2["process"]["checks_passed"].get<bool>());
-    ASSERT_EQ(r2["process"]["failed_checks"].size(), 1u);
-    EXPECT_NE(r2["process"]["failed_checks"][0].get<std::string>().find("not colour-calibrated"), std::string::npos);
-    EXPECT_TRUE(fs::is_regular_file(dir / "pkg_uncalibrated" / "derived" / "low.glb"));
+    // Without the chart shot the chain goes on uncalibrated, says so and exits 1: the decision is tested fast
+    // on synthetic shots (ProcessPhotosPrep.withoutAChartTheViewsGoOnUncorrectedAndItIsSaid); a second
+    // reconstruction here would cost CI 90 s for the exit code alone.
 }
 
 // ---- Bad input: one clear message, exit 2, nothing written (no reconstruction runs) ----

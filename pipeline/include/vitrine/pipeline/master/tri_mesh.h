@@ -61,7 +61,9 @@ double surfaceArea(const TriMesh& mesh);      // mm^2
 double signedVolume(const TriMesh& mesh);     // mm^3 (divergence theorem; meaningful when closed)
 
 // Merges vertices at bit-identical positions (the copies a glb carries along normal creases and UV seams),
-// keeping the first one's colour; returns how many were merged. Faces are renumbered, not removed.
+// keeping the first one's colour; returns how many were merged. Faces are renumbered; a face that then
+// repeats a vertex is removed: its corners were distinct vertices at one position, so it has no area (a
+// master written in double and read back from its glb in float can hold such slivers).
 size_t weldExactDuplicates(TriMesh& mesh);
 
 // Removes vertices no face uses, renumbering faces (colours follow).

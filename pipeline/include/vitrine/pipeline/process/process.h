@@ -47,8 +47,27 @@ enum class PictureStyle {
     Colours, // vertex colours as they are (deviation maps): uniform white environment, no key light
 };
 
+// A photo's pinhole camera in COLMAP's conventions (x_cam = R x_world + t, +z forward, y down, pixel (0,0)
+// the top-left corner of the top-left pixel; fx = fy), for renders compared with the photo pixel by pixel.
+struct ViewCamera {
+    int width = 0, height = 0;
+    double fx = 0, fy = 0, cx = 0, cy = 0;
+    glm::dmat3 R{1.0};
+    glm::dvec3 t{0.0};
+};
+// The capture's lighting as the renderer takes it (texture::LightingEstimate in radiance units): a uniform
+// environment of radiance `ambient` and one directional light of `keyLux` travelling along `keyTravel`.
+struct CaptureLighting {
+    float ambient = 1.0f, keyLux = 0.0f;
+    glm::vec3 keyTravel{0.0f, -1.0f, 0.0f};
+};
+
 class PictureRenderer {
   public:
+    // Renders `scene` from a photo's camera under the capture's lighting (no tone curve: calibrated sRGB)
+    // at the photo's size, and writes `out`. Errors as render().
+    virtual Result<ImageData> renderView(const asset::Scene& scene, const std::string& name, const std::filesystem::path& out,
+                                         const ViewCamera& camera, const CaptureLighting& lighting) = 0;
     virtual ~PictureRenderer() = default;
     // The vertical field of view of the renderer's orbit camera (degrees), for the framing.
     virtual float orbitFovDeg() const = 0;
@@ -108,6 +127,10 @@ struct PhotoSettings {
     // capture's shading divided out, instead of the scan's vertex colours (`--diffuse vertices`).
     bool projectColour = true;
     texture::ProjectSettings projection;
+    // Every heldOutEvery-th photo (by name) is left out of the projection and compared with the textured
+    // lightest level rendered from its camera (report.json "held_out"); 0: none. With fewer than 2 x this
+    // many photos none is held out.
+    int heldOutEvery = 8;
 };
 
 struct Settings {

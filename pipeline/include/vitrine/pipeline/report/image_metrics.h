@@ -9,6 +9,9 @@
 #include "vitrine/image.h"
 #include "vitrine/result.h"
 
+#include <cstdint>
+#include <vector>
+
 namespace vitrine::pipeline::report {
 
 struct ImageComparison {
@@ -20,5 +23,10 @@ struct ImageComparison {
 
 // Error when the sizes differ, an image is not 3/4-channel U8/U16, or no pixel differs from the background.
 Result<ImageComparison> compareForeground(const ImageData& reference, const ImageData& test, float backgroundTolerance = 2.0f / 255.0f);
+
+// The same figures over the pixels where mask (width * height, row-major) is nonzero: a photo, whose
+// background is not uniform, against a render of the model from its camera. Errors: sizes differ, an image
+// is not 3/4-channel U8/U16, the mask is empty.
+Result<ImageComparison> compareMasked(const ImageData& reference, const ImageData& test, const std::vector<std::uint8_t>& mask);
 
 } // namespace vitrine::pipeline::report
