@@ -33,7 +33,9 @@ From PHOTOS, first:
      grey), the photos are denoised with CBM3D before the correction;
   b. reconstruct, as `vitrine reconstruct` does (COLMAP structure from motion, the ArUco markers' scale
      and frame, our multi-view stereo, fusion, Poisson) into DIR/reconstruction/ (scan.ply in mm); the
-     turntable is cut away (DIR/reconstruction/object.ply) and the rest goes on as for a scan.
+     turntable is cut away (DIR/reconstruction/object.ply) and the rest goes on as for a scan, with the
+     diffuse maps and the master's vertex colours projected from the corrected photos, the capture's
+     shading divided out (every 8th photo held out, for the evidence).
 Then, from the scan:
   1. master: repair, scale/align, classify, isotropic remesh within a distance bound of the scan;
   2. derive: mid- and low-poly models by quadric decimation and a quad-dominant one (Instant
@@ -41,9 +43,10 @@ Then, from the scan:
   3. bake: per LoD a UV atlas, hardened normals and baked diffuse, normal, height, gloss and occlusion
      maps with their mip chains (PNG + KTX2), exported as a textured glb;
   4. pictures of every stage from one camera, and the evidence: the low-poly model with maps is
-     compared with the master (PSNR, CIEDE2000) against the low-poly model without maps;
+     compared with the master (PSNR, CIEDE2000) against the low-poly model without maps; from photos
+     also the held-out photos against the textured model rendered from their cameras;
   5. report.json (every figure, mm; from photos also "colour", "noise", "reconstruct" and
-     "turntable_cut") and report.html (figures and pictures).
+     "turntable_cut", "texture", "held_out") and report.html (figures and pictures).
 Writes DIR/master.{glb,ply}, DIR/derived/*.glb, DIR/textures/*, DIR/pictures/*.png, DIR/report.{json,html}.
 
   --out DIR               the package folder: a new or empty folder, or an earlier package, which is
@@ -62,7 +65,7 @@ options for PHOTOS (the master's --scale and --units do not apply to them):
   --keep-turntable        keep the turntable in the master (default: cut away what is less than
                           max(2 mm, 3 x the markers' plane rms) above the marker plane)
   --diffuse photos|vertices  the diffuse maps from the photos projected onto the master, or from the
-                          master's vertex colours (default: photos where this build has the projection)
+                          master's vertex colours (default: photos)
   --marker-scale A:B=MM   the measured distance between the centres of markers A and B (reconstruct's --scale)
   --max-image-size N, --sources N, --max-features N, --threads N, --matcher exhaustive|sequential,
   --min-registered F, --colmap PATH, --markers aruco:DICT[:SIZE_MM]

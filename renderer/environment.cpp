@@ -1,4 +1,5 @@
 #include "vitrine/renderer/environment.h"
+#include "vitrine/low_discrepancy.h"
 
 #include "../shaders/shared_types.h"
 
@@ -21,15 +22,6 @@ std::array<float, 9> shBasis(const glm::vec3& n) {
             0.315392f * (3.0f * n.z * n.z - 1.0f),
             1.092548f * n.x * n.z,
             0.546274f * (n.x * n.x - n.y * n.y)};
-}
-
-float radicalInverse(uint32_t bits) {
-    bits = (bits << 16u) | (bits >> 16u);
-    bits = ((bits & 0x55555555u) << 1u) | ((bits & 0xAAAAAAAAu) >> 1u);
-    bits = ((bits & 0x33333333u) << 2u) | ((bits & 0xCCCCCCCCu) >> 2u);
-    bits = ((bits & 0x0F0F0F0Fu) << 4u) | ((bits & 0xF0F0F0F0u) >> 4u);
-    bits = ((bits & 0x00FF00FFu) << 8u) | ((bits & 0xFF00FF00u) >> 8u);
-    return float(bits) * 2.3283064365386963e-10f;
 }
 
 } // namespace
@@ -85,7 +77,7 @@ glm::vec3 ggxRadiance(const std::vector<ImageData>& pyramid, const glm::vec3& N,
     glm::vec3 sum(0.0f);
     float weight = 0.0f;
     for (int i = 0; i < kSamples; ++i) {
-        const float u1 = (i + 0.5f) / kSamples, u2 = radicalInverse(uint32_t(i));
+        const float u1 = (i + 0.5f) / kSamples, u2 = vitrine::radicalInverse2(uint32_t(i));
         const float cosT = std::sqrt((1.0f - u1) / (1.0f + (a2 - 1.0f) * u1)), sinT = std::sqrt(1.0f - cosT * cosT);
         const float ph = 2.0f * kPi * u2;
         const glm::vec3 H = T * (sinT * std::cos(ph)) + B * (sinT * std::sin(ph)) + N * cosT;
@@ -227,7 +219,7 @@ std::vector<glm::vec2> dfgTable(int size, int samples) {
             double A = 0, B = 0;
             for (int s = 0; s < samples; ++s) {
                 // GGX importance sampling of H (Karis 2013, "ImportanceSampleGGX").
-                const float u1 = (s + 0.5f) / samples, u2 = radicalInverse(uint32_t(s));
+                const float u1 = (s + 0.5f) / samples, u2 = vitrine::radicalInverse2(uint32_t(s));
                 const float phi = 2.0f * kPi * u2;
                 const float cosT = std::sqrt((1.0f - u1) / (1.0f + (a2 - 1.0f) * u1));
                 const float sinT = std::sqrt(1.0f - cosT * cosT);

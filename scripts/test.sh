@@ -31,7 +31,7 @@ if stage asan || stage asan-full; then
   if stage asan-full; then
     ctest --preset asan -j "$(nproc)" --timeout 2700 "$@"
   else
-    ctest --preset asan -j "$(nproc)" --timeout 2700 -E '^(ReconstructSfm|ReconstructDense|Process)\.' "$@"
+    ctest --preset asan -j "$(nproc)" --timeout 2700 -E '^(ReconstructSfm|ReconstructDense|Process|Shading|BakeScanTextureCli)\.' "$@"
   fi
   took "asan suite" "$t"
 fi

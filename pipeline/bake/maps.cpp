@@ -5,6 +5,7 @@
 // length of their mean feeds Toksvig's variance, docs/bake.md, "Gloss").
 #include "bake_internal.h"
 #include "vitrine/pipeline/bake/mips.h"
+#include "vitrine/low_discrepancy.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -24,16 +25,6 @@ std::vector<glm::dvec3> masterCornerNormals(const master::TriMesh& m, double cre
     std::vector<glm::dvec3> n(p.indices.size());
     for (size_t i = 0; i < p.indices.size(); ++i) n[i] = glm::dvec3(p.normals[p.indices[i]]);
     return n;
-}
-
-// Van der Corput radical inverse in base 2 (Hammersley point sets; Pharr, Jakob & Humphreys, PBRT 3 §7.4.1).
-float radicalInverse2(std::uint32_t i) {
-    i = (i << 16u) | (i >> 16u);
-    i = ((i & 0x55555555u) << 1u) | ((i & 0xAAAAAAAAu) >> 1u);
-    i = ((i & 0x33333333u) << 2u) | ((i & 0xCCCCCCCCu) >> 2u);
-    i = ((i & 0x0F0F0F0Fu) << 4u) | ((i & 0xF0F0F0F0u) >> 4u);
-    i = ((i & 0x00FF00FFu) << 8u) | ((i & 0xFF00FF00u) >> 8u);
-    return float(i) * 2.3283064365386963e-10f;
 }
 
 float hashToUnit(std::uint32_t x) { // a per-texel Cranley-Patterson rotation (integer hash, "lowbias32")

@@ -10,6 +10,7 @@
 // albedo's variation is what the fit leaves as residual: it averages out over many vertices because it
 // does not depend on the normal.
 #include "texture_internal.h"
+#include "vitrine/low_discrepancy.h"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -20,15 +21,6 @@
 
 namespace vitrine::pipeline::texture::detail {
 namespace {
-
-float radicalInverse2(std::uint32_t i) { // PBRT 3 §7.4.1
-    i = (i << 16u) | (i >> 16u);
-    i = ((i & 0x55555555u) << 1u) | ((i & 0xAAAAAAAAu) >> 1u);
-    i = ((i & 0x33333333u) << 2u) | ((i & 0xCCCCCCCCu) >> 2u);
-    i = ((i & 0x0F0F0F0Fu) << 4u) | ((i & 0xF0F0F0F0u) >> 4u);
-    i = ((i & 0x00FF00FFu) << 8u) | ((i & 0xFF00FF00u) >> 8u);
-    return float(i) * 2.3283064365386963e-10f;
-}
 
 // Unit directions in a cone of half-angle `cone` around `axis`, Fibonacci-spaced, the axis first.
 std::vector<glm::dvec3> coneDirections(const glm::dvec3& axis, double cone, int n) {
