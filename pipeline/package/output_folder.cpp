@@ -72,7 +72,9 @@ std::vector<std::string> filesBelow(const fs::path& dir) {
     for (auto it = fs::recursive_directory_iterator(dir, fs::directory_options::skip_permission_denied, ec);
          !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
         if (it->is_directory(ec) && !it->is_symlink(ec)) continue;
-        const fs::path rel = fs::relative(it->path(), dir, ec);
+        // Lexically: fs::relative resolves symbolic links, which named a link (the reconstruction's links to
+        // the photos) by its target's path, so the manifest missed the link and refused the next run.
+        const fs::path rel = it->path().lexically_relative(dir);
         if (rel == kManifestName || isOurTemporary(rel)) continue;
         files.push_back(rel.generic_string());
     }

@@ -116,8 +116,15 @@ Result<ReconstructResult> reconstructSparse(const std::vector<fs::path>& photoPa
     fs::create_directories(links, ec);
     fs::create_directories(models, ec);
     if (ec) return makeError(workdir.string() + ": cannot create the workspace: " + ec.message());
+    // A photo under the workspace's parent folder (vitrine process's corrected photos/ beside
+    // reconstruction/ in its staging package; a sibling of `vitrine reconstruct`'s output) is linked
+    // relatively, so that the link still holds once the staging folder is renamed into place; any other
+    // photo absolutely.
+    const fs::path home = fs::absolute(workdir).lexically_normal().parent_path();
     for (const auto& p : photos) {
-        fs::create_symlink(fs::absolute(p.path), links / p.name, ec);
+        const fs::path target = fs::absolute(p.path).lexically_normal(), inside = target.lexically_relative(home);
+        const bool relative = !inside.empty() && *inside.begin() != "..";
+        fs::create_symlink(relative ? target.lexically_relative(fs::absolute(links).lexically_normal()) : target, links / p.name, ec);
         if (ec) return makeError((links / p.name).string() + ": cannot link the photo: " + ec.message());
     }
 

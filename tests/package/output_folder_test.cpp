@@ -49,6 +49,27 @@ TEST(OutputFolder, newPackageCarriesItsManifestAndIsOurs) {
     EXPECT_EQ(siblings(root), std::vector<std::string>{"pkg"});
 }
 
+// A link inside the package (the reconstruction's links to the corrected photos) is listed under its own
+// path, so the package stays ours and the next run may replace it.
+TEST(OutputFolder, aLinkInsideThePackageIsListedAsItselfAndTheNextRunReplacesIt) {
+    const fs::path root = test::scratchDir("of_link");
+    {
+        auto f = replace(root / "pkg");
+        ASSERT_TRUE(f) << f.message();
+        fs::create_directories(f->dir() / "photos");
+        fs::create_directories(f->dir() / "reconstruction" / "links");
+        test::writeText(f->dir() / "photos" / "a.tif", "photo");
+        fs::create_symlink(fs::path("..") / ".." / "photos" / "a.tif", f->dir() / "reconstruction" / "links" / "a.tif");
+        ASSERT_TRUE(f->publish());
+    }
+    const std::string manifest = test::readText(root / "pkg" / ".vitrine-package");
+    EXPECT_NE(manifest.find("\nreconstruction/links/a.tif\n"), std::string::npos) << manifest;
+    EXPECT_EQ(test::readText(root / "pkg" / "reconstruction" / "links" / "a.tif"), "photo") << "the relative link survives the rename";
+    EXPECT_EQ(inspectFolder(root / "pkg").state, FolderState::Ours);
+    publishPackage(root / "pkg", "two");
+    EXPECT_EQ(test::readText(root / "pkg" / "report.json"), "two");
+}
+
 TEST(OutputFolder, replacesAnEarlierPackageWhole) {
     const fs::path root = test::scratchDir("of_replace");
     publishPackage(root / "pkg", "one");
