@@ -60,7 +60,8 @@ options for PHOTOS (the master's --scale and --units do not apply to them):
   --denoise auto|on|off   CBM3D before the correction: auto (default) when the median noise estimate
                           is above 2.6 codes (8-bit), on, or off
   --keep-turntable        keep the turntable in the master (default: cut away what is less than
-                          max(2 mm, 3 x the markers' plane rms) above the marker plane)
+                          max(2 mm, 3 x the markers' plane rms) above the marker plane, and the
+                          islands left whose top stays under 3 x that height: turntable scraps)
   --diffuse photos|vertices  the diffuse maps from the photos projected onto the master, or from the
                           master's vertex colours (default: photos where this build has the projection)
   --marker-scale A:B=MM   the measured distance between the centres of markers A and B (reconstruct's --scale)

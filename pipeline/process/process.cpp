@@ -27,6 +27,15 @@ namespace fs = std::filesystem;
 using namespace detail;
 using Clock = std::chrono::steady_clock;
 
+// The photos as report.json's `source` names them: their folder when they share one, else how many.
+std::string photosSource(const std::vector<fs::path>& photos) {
+    if (photos.empty()) return "no photos";
+    const fs::path dir = photos.front().parent_path();
+    for (const auto& p : photos)
+        if (p.parent_path() != dir) return std::to_string(photos.size()) + " photos";
+    return std::to_string(photos.size()) + " photos in " + (dir.empty() ? std::string(".") : dir.string());
+}
+
 // The photographs' stages: calibration, noise and correction, the reconstruction, the turntable cut. Fills
 // `chain` with the scan they made and their report sections and pictures.
 Result<void> runPhotoStages(const Inputs& inputs, const fs::path& stage, const Settings& settings, const Callbacks& callbacks, Steps& steps,
@@ -54,16 +63,19 @@ Result<void> runPhotoStages(const Inputs& inputs, const fs::path& stage, const S
     chain.sections.push_back({"reconstruct", report["reconstruct"].dump()});
 
     chain.scan = rec->scanPly;
+    chain.source = photosSource(inputs.photos) + ", reconstructed: reconstruction/scan.ply";
     if (ps.cutTurntable && rec->markers) {
         const double height = std::max(ps.cutMinMm, ps.cutPlaneRmsFactor * rec->markers->planeRmsMm);
-        auto cut = cutTurntable(rec->scanPly, workspace / "object.ply", height);
+        auto cut = cutTurntable(rec->scanPly, workspace / "object.ply", height, ps.cutScrapFactor);
         if (!cut) return cut.error();
         chain.scan = workspace / "object.ply";
+        chain.source = photosSource(inputs.photos) + ", reconstructed, the turntable cut away: reconstruction/object.ply";
         chain.sections.push_back(
             {"turntable_cut",
-             format(R"({"file": "reconstruction/object.ply", "height_mm": %.4f, "faces_kept": %zu, "faces_removed": %zu, "rule": "faces whose centroid is under max(%.3g mm, %.3g x the markers' plane rms) above the marker plane"})",
-                    cut->heightMm, cut->kept, cut->removed, ps.cutMinMm, ps.cutPlaneRmsFactor)});
-        result.lines.push_back(format("turntable cut at %.2f mm above the marker plane: %zu faces kept, %zu removed", cut->heightMm, cut->kept, cut->removed));
+             format(R"({"file": "reconstruction/object.ply", "height_mm": %.4f, "faces_kept": %zu, "faces_removed": %zu, "scraps_removed": %zu, "scrap_faces_removed": %zu, "rule": "faces whose centroid is under max(%.3g mm, %.3g x the markers' plane rms) above the marker plane, then the islands whose top is under %.3g x that height"})",
+                    cut->heightMm, cut->kept, cut->removed, cut->scraps, cut->scrapFaces, ps.cutMinMm, ps.cutPlaneRmsFactor, ps.cutScrapFactor)});
+        result.lines.push_back(format("turntable cut at %.2f mm above the marker plane: %zu faces kept, %zu removed (%zu of them in %zu scraps of the turntable)",
+                                      cut->heightMm, cut->kept, cut->removed, cut->scrapFaces, cut->scraps));
     } else if (ps.cutTurntable) {
         result.lines.push_back("turntable not cut: without the markers' frame the turntable's plane is not known");
     }

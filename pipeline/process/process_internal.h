@@ -52,6 +52,9 @@ inline void failCheck(ProcessResult& result, const std::string& why) {
 // What the scan chain needs beyond the settings: where the scan is, and what the stages before it made.
 struct ScanChainInput {
     std::filesystem::path scan;                 // the mesh the master reads
+    // What report.json's `source` (report.html's title) names instead of `scan`, when not empty: from photos,
+    // the photos, since `scan` lies in the staging folder, whose name is gone once the package is published.
+    std::string source;
     double scanUnitToMm = 1.0;                  // for its picture (PLY/OBJ/STL in the master's read unit)
     std::vector<report::Picture> pictures;      // pictures of the stages before (the chart shot)
     std::vector<std::pair<std::string, std::string>> sections; // report.json sections of the stages before (JSON)
@@ -81,13 +84,15 @@ Result<EvidenceFigures> compareEvidence(const ImageData& master, const ImageData
 std::string evidenceJson(const std::string& lod, const PictureCamera& camera, const EvidenceFigures& e, const std::string& reference);
 
 // The scan without its turntable: faces whose centroid is under `heightMm` above the marker plane (y = 0)
-// are removed, then the vertices no face uses. Writes `out` (binary PLY, mm, vertex colours kept). Returns
-// the faces kept and removed.
+// are removed, then the islands left that never rise above scrapFactor x heightMm (turntable scraps; none
+// when scrapFactor is 0; the highest island always stays), then the vertices no face uses. Writes `out`
+// (binary PLY, mm, vertex colours kept). Returns the faces kept and removed (scraps included).
 struct CutFigures {
     size_t kept = 0, removed = 0;
+    size_t scraps = 0, scrapFaces = 0; // islands removed as turntable scraps, and their faces
     double heightMm = 0;
 };
-Result<CutFigures> cutTurntable(const std::filesystem::path& scan, const std::filesystem::path& out, double heightMm);
+Result<CutFigures> cutTurntable(const std::filesystem::path& scan, const std::filesystem::path& out, double heightMm, double scrapFactor);
 
 // The colour source from the photos of the reconstruction workspace (texture/projective.h), for
 // PhotoSettings::projectColour; recolours master.master's vertices from the same projection.

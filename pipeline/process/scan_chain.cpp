@@ -72,6 +72,8 @@ Result<void> runScanChain(const fs::path& stage, const ScanChainInput& input, co
     // writeMasterPackage writes report.json whole: the earlier stages' sections go in after it.
     for (const auto& [name, json] : input.sections)
         if (auto w = package::mergeReportSection(stage, name, json); !w) return w.error();
+    if (!input.source.empty())
+        if (auto w = package::mergeReportSection(stage, "source", jsonString(input.source)); !w) return w.error();
     if (!textureSection.empty())
         if (auto w = package::mergeReportSection(stage, "texture", textureSection); !w) return w.error();
     if (master->remeshed && !master->remesh.boundMet)

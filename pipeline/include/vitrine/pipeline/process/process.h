@@ -102,8 +102,10 @@ struct PhotoSettings {
     // below max(cutMinMm, cutPlaneRmsFactor x the markers' plane RMS) are cut away, so the master is the
     // artefact, not the artefact on its turntable (the same height that tells the object from the turntable
     // when the markers place the origin, docs/reconstruct.md "Markers" step 4). Only with a marker frame.
+    // Islands left by the cut whose top stays under cutScrapFactor x that height are scraps of the turntable
+    // that the stereo put a little above its plane (turntable_cut.cpp), and go too.
     bool cutTurntable = true;
-    double cutMinMm = 2.0, cutPlaneRmsFactor = 3.0;
+    double cutMinMm = 2.0, cutPlaneRmsFactor = 3.0, cutScrapFactor = 3.0;
     // The diffuse maps and the master's vertex colours from the photos (pipeline/texture/projective.h), the
     // capture's shading divided out, instead of the scan's vertex colours (`--diffuse vertices`).
     bool projectColour = true;
