@@ -7,8 +7,8 @@
 //
 // The end-to-end test is in the suite `Process`, which CI's ASan stage leaves out (scripts/test.sh: a
 // reconstruction under ASan would take most of its time budget); the bad-input tests are fast and run there.
+#include "chart_shot.h"
 #include "photo_set.h"
-#include "synthetic_chart.h"
 #include "testsupport.h"
 
 #include "vitrine/mesh_readers.h"
@@ -43,22 +43,11 @@ bool writePng(const fs::path& path, const ImageData& img) {
     return out->open(path.string(), spec) && out->write_image(OIIO::TypeDesc::UINT8, img.bytes.data()) && out->close();
 }
 
-// A ColorChecker shot by a camera close to the photo set's (no channel mixing, no cast, no boost, the sRGB
-// curve), with the chart at about a tenth of the frame, slightly turned and tilted.
+// The ColorChecker shot that goes with the set (chart_shot.h; the bundled sample's is made the same way).
 ImageData chartShot(int w, int h) {
     auto ref = pipeline::colour::loadReference(pipeline::colour::ReferenceSet::XRite2014, test::sharedDataDir() / "colorchecker_refs.csv");
     EXPECT_TRUE(ref.ok()) << (ref ? "" : ref.message());
-    test::SyntheticCamera cam;
-    cam.mixing = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-    cam.whiteBalanceError = {1.0, 1.0, 1.0};
-    cam.p3Boost = false;
-    cam.toneExponent = 1.0;
-    test::SyntheticScene scene;
-    scene.width = w, scene.height = h;
-    scene.background = {0.2, 0.2, 0.2};
-    const double pitch = std::sqrt(0.12 * w * h / 26.46); // the chart's frame is 26.5 pitch^2 (synthetic_chart.cpp)
-    scene.chartToImage = test::chartPlacement(0.5 * w, 0.5 * h, pitch, 8, 0.01, -0.01);
-    return test::renderChartPhoto(ref ? ref->labD50 : std::array<colour::Vec3, 24>{}, cam, scene);
+    return test::chartShot(ref ? ref->labD50 : std::array<colour::Vec3, 24>{}, w, h);
 }
 
 // The true object's bounding box above the cut (world y >= the turntable's top + the cut height), in the
@@ -120,6 +109,11 @@ TEST(Process, photosToPackageInMillimetres) {
     // Geometry and texture.
     for (const char* s : {"turntable_cut", "master", "derived", "bake", "texture", "evidence", "process"}) EXPECT_TRUE(r.contains(s)) << s;
     EXPECT_EQ(r["process"]["input"], "photos");
+    // The source names the photos, not the staging folder's reconstruction (gone once the package is published).
+    EXPECT_EQ(r["source"].get<std::string>().find(".partial"), std::string::npos) << r["source"];
+    EXPECT_NE(r["source"].get<std::string>().find("17 photos in "), std::string::npos) << r["source"];
+    // The cut's scraps of the turntable are counted (turntable_cut.cpp).
+    EXPECT_TRUE(r["turntable_cut"].contains("scraps_removed")) << r["turntable_cut"].dump();
     // The diffuse maps and the master's vertex colours from the photos, the shading divided out.
     EXPECT_EQ(r["texture"]["source"], "photos");
     EXPECT_EQ(r["texture"]["views"], 16);
