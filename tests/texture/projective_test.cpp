@@ -3,6 +3,7 @@
 // photo (+-15 %): held-out photos are compared with the projection seen from their cameras; levelling
 // and the robust check are each compared with the same run without them.
 #include "photo_set.h"
+#include "meshes.h"
 #include "testsupport.h"
 
 #include "vitrine/colour.h"
@@ -128,7 +129,7 @@ HeldOut compareHeldOut(const tx::ProjectedColour& proj, int i, int onlyLabel = -
 
 } // namespace
 
-TEST(Projective, heldOutPhotosMatchTheProjection) {
+void heldOutPhotosMatchTheProjection() {
     const Scene& sc = scene();
     ASSERT_FALSE(sc.views.empty());
     auto proj = tx::projectPhotos(sc.set.surface, sc.views, heldOutSettings());
@@ -166,7 +167,9 @@ double deltaE(const glm::vec3& a, const glm::vec3& b) {
 // A highlight in every photo, each at another place on the object (as a lamp's reflection moves with the
 // camera): the per-face consistency check and the per-point median keep it out of the projection; without
 // them (outlierLog out of reach) it shows.
-TEST(Projective, highlightsInSinglePhotosAreRejected) {
+// (A function the held-out test calls, not a test of its own: ctest runs every test in its own process,
+// and each would render the set again, 40 s in Release.)
+void highlightsInSinglePhotosAreRejected() {
     const Scene& sc = scene();
     ASSERT_FALSE(sc.views.empty());
     auto views = sc.views;
@@ -227,26 +230,49 @@ TEST(Projective, highlightsInSinglePhotosAreRejected) {
     EXPECT_GT(sumNaive / double(n), 5.0 * sumRobust / double(n));
 }
 
+// On a small synthetic scene (no render): a sphere of 50 mm and two 64x48 views of it.
 TEST(Projective, badInputIsRefused) {
-    const Scene& sc = scene();
-    ASSERT_FALSE(sc.views.empty());
+    const pipeline::master::TriMesh sphere = test::icosphereMesh(50.0, 3);
+    auto view = [](const std::string& name, double x) {
+        tx::PhotoView v;
+        v.name = name, v.width = 64, v.height = 48, v.fx = v.fy = 60, v.cx = 32, v.cy = 24;
+        // At (x, 0, 400), looking along -Z with y down: rows are the camera's x, y, z axes in the world.
+        v.R = glm::transpose(glm::dmat3(glm::dvec3(1, 0, 0), glm::dvec3(0, -1, 0), glm::dvec3(0, 0, -1)));
+        v.t = -(v.R * glm::dvec3(x, 0, 400));
+        v.srgb.assign(64 * 48 * 3, 128);
+        return v;
+    };
+    const std::vector<tx::PhotoView> good = {view("a.jpg", 0), view("b.jpg", 60)};
     auto message = [&](const pipeline::master::TriMesh& m, std::vector<tx::PhotoView> v, tx::ProjectSettings s = {}) {
         auto r = tx::projectPhotos(m, std::move(v), s);
         return r.ok() ? std::string("(accepted)") : r.message();
     };
-    EXPECT_TRUE(test::contains(message(sc.set.surface, {}), "no photos to project")) << message(sc.set.surface, {});
-    EXPECT_TRUE(test::contains(message({}, sc.views), "no faces"));
-    auto v = std::vector<tx::PhotoView>(sc.views.begin(), sc.views.begin() + 2);
+    EXPECT_EQ(message(sphere, good), "(accepted)"); // the baseline is good
+    EXPECT_TRUE(test::contains(message(sphere, {}), "no photos to project")) << message(sphere, {});
+    EXPECT_TRUE(test::contains(message({}, good), "no faces"));
+    auto v = good;
     v[1].srgb.resize(10);
-    EXPECT_TRUE(test::contains(message(sc.set.surface, v), v[1].name + ": the image's size")) << message(sc.set.surface, v);
-    v = std::vector<tx::PhotoView>(sc.views.begin(), sc.views.begin() + 2);
+    EXPECT_TRUE(test::contains(message(sphere, v), "b.jpg: the image's size")) << message(sphere, v);
+    v = good;
     v[0].fx = std::nan("");
-    EXPECT_TRUE(test::contains(message(sc.set.surface, v), "focal length")) << message(sc.set.surface, v);
-    // Cameras that do not look at the model (turned round): nothing to colour, said so.
-    v = std::vector<tx::PhotoView>(sc.views.begin(), sc.views.begin() + 2);
-    for (auto& x : v) x.R = -x.R, x.t = -x.t;
-    EXPECT_TRUE(test::contains(message(sc.set.surface, v), "do not look at it")) << message(sc.set.surface, v);
+    EXPECT_TRUE(test::contains(message(sphere, v), "focal length")) << message(sphere, v);
+    // Cameras that look away from the model (turned half round about y): nothing to colour, said so.
+    v = good;
+    for (auto& x : v) {
+        const glm::dvec3 C = x.centre();
+        x.R = glm::transpose(glm::dmat3(glm::dvec3(-1, 0, 0), glm::dvec3(0, -1, 0), glm::dvec3(0, 0, 1)));
+        x.t = -(x.R * C);
+    }
+    EXPECT_TRUE(test::contains(message(sphere, v), "do not look at it")) << message(sphere, v);
     tx::ProjectSettings all;
-    for (const auto& x : sc.views) all.exclude.push_back(x.name);
-    EXPECT_TRUE(test::contains(message(sc.set.surface, sc.views, all), "all held out"));
+    all.exclude = {"a.jpg", "b.jpg"};
+    EXPECT_TRUE(test::contains(message(sphere, good, all), "all held out"));
+    tx::ProjectSettings bad;
+    bad.robustViews = 9;
+    EXPECT_TRUE(test::contains(message(sphere, good, bad), "out of range"));
+}
+
+TEST(Projective, heldOutPhotosMatchTheProjectionAndHighlightsAreRejected) {
+    heldOutPhotosMatchTheProjection();
+    highlightsInSinglePhotosAreRejected();
 }
