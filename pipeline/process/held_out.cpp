@@ -42,10 +42,8 @@ std::vector<std::uint8_t> masterMask(const texture::PhotoView& v, const bake::Ma
 
 } // namespace
 
-Result<std::string> heldOutEvidence(const fs::path& workspace, const fs::path& stage, const fs::path& lodGlb, const ProjectionState& state,
+Result<std::string> heldOutEvidence(const fs::path& stage, const fs::path& lodGlb, const ProjectionState& state,
                                     PictureRenderer& renderer, std::vector<report::Picture>& pictures, ProcessResult& result) {
-    auto views = texture::loadWorkspaceViews(workspace, state.toMaster);
-    if (!views) return views.error();
     auto scene = readScene(lodGlb);
     if (!scene) return scene.error();
     // As in the evidence: the renderer computes no ambient occlusion, and the capture lighting's fit has its
@@ -61,8 +59,7 @@ Result<std::string> heldOutEvidence(const fs::path& workspace, const fs::path& s
     std::string entries;
     double sumPsnr = 0, sumDe = 0;
     size_t n = 0;
-    for (const auto& v : *views) {
-        if (std::find(state.heldOut.begin(), state.heldOut.end(), v.name) == state.heldOut.end()) continue;
+    for (const auto& v : state.heldOut) {
         ViewCamera cam{v.width, v.height, v.fx, v.fy, v.cx, v.cy, v.R, v.t};
         const std::string file = "heldout_" + fs::path(v.name).stem().string() + ".png";
         auto image = renderer.renderView(*scene, lodGlb.string() + " from " + v.name, stage / "pictures" / file, cam, lighting);

@@ -25,12 +25,13 @@ Result<std::shared_ptr<const bake::SurfaceColour>> projectedColour(const std::fi
     if (heldOutEvery > 0 && names.size() >= 2 * size_t(heldOutEvery))
         for (size_t i = size_t(heldOutEvery) / 2; i < names.size(); i += size_t(heldOutEvery)) heldOut.push_back(names[i]);
     settings.exclude.insert(settings.exclude.end(), heldOut.begin(), heldOut.end());
+    if (state) // kept as read: the evidence needs them once the levels are baked
+        for (const auto& v : *views)
+            if (std::find(heldOut.begin(), heldOut.end(), v.name) != heldOut.end()) state->heldOut.push_back(v);
     auto projected = texture::projectPhotos(master.master, std::move(*views), settings, progress);
     if (!projected) return projected.error();
     if (state) {
         state->projection = *projected;
-        state->heldOut = heldOut;
-        state->toMaster = master.scale.total;
         state->master = master.master;
     }
     master.master.colors = (*projected)->vertexColours(master.master.colors);

@@ -94,10 +94,10 @@ Result<void> runPhotoStages(const Inputs& inputs, const fs::path& stage, const S
                            state](master::MasterResult& m, std::string* json) -> Result<std::shared_ptr<const bake::SurfaceColour>> {
             return projectedColour(workspace, m, projection, every, json, progress, state.get());
         };
-        chain.heldOut = [workspace, state](const fs::path& stage, const fs::path& glb, PictureRenderer& renderer, std::vector<report::Picture>& pictures,
+        chain.heldOut = [state](const fs::path& stage, const fs::path& glb, PictureRenderer& renderer, std::vector<report::Picture>& pictures,
                                            ProcessResult& r) -> Result<std::string> {
             if (!state->projection || state->heldOut.empty()) return std::string();
-            return heldOutEvidence(workspace, stage, glb, *state, renderer, pictures, r);
+            return heldOutEvidence(stage, glb, *state, renderer, pictures, r);
         };
     }
     return {};

@@ -102,8 +102,7 @@ Result<CutFigures> cutTurntable(const std::filesystem::path& scan, const std::fi
 // What the projection leaves for the held-out evidence.
 struct ProjectionState {
     std::shared_ptr<const texture::ProjectedColour> projection;
-    std::vector<std::string> heldOut; // photo names the projection left out
-    master::Similarity toMaster;
+    std::vector<texture::PhotoView> heldOut; // the photos the projection left out, as read for it
     master::TriMesh master;
 };
 // The colour source from the photos of the reconstruction workspace (texture/projective.h), for
@@ -115,7 +114,7 @@ Result<std::shared_ptr<const bake::SurfaceColour>> projectedColour(const std::fi
 // held_out.cpp: the held-out photos against the lightest level rendered from their cameras under the
 // estimated capture lighting (PSNR, CIEDE2000 over the pixels where the master is seen, 2 px in from its
 // silhouette); the "held_out" section's JSON.
-Result<std::string> heldOutEvidence(const std::filesystem::path& workspace, const std::filesystem::path& stage, const std::filesystem::path& lodGlb,
+Result<std::string> heldOutEvidence(const std::filesystem::path& stage, const std::filesystem::path& lodGlb,
                                     const ProjectionState& state, PictureRenderer& renderer, std::vector<report::Picture>& pictures,
                                     ProcessResult& result);
 

@@ -194,7 +194,8 @@ Result<std::shared_ptr<const ProjectedColour>> projectPhotos(const master::TriMe
         return makeError("texture: none of the " + std::to_string(views.size()) +
                          " photos sees the model: the cameras do not look at it (check that the photos and cameras belong to this scan, "
                          "in the same frame)");
-    P->label = selectViews(cands, buildFaceGraph(master), s);
+    const FaceGraph graph = buildFaceGraph(master);
+    P->label = selectViews(cands, graph, s);
     P->best.assign(master.faces.size(), {-1, -1, -1, -1, -1, -1, -1, -1});
     for (size_t f = 0; f < cands.size(); ++f)
         for (size_t i = 0; i < cands[f].size() && i < 8; ++i) P->best[f][i] = cands[f][i].view;
@@ -239,7 +240,6 @@ Result<std::shared_ptr<const ProjectedColour>> projectPhotos(const master::TriMe
     for (auto l : P->label)
         if (l >= 0) used[size_t(l)] = 1;
     for (auto u : used) r.labelsUsed += u;
-    const auto graph = buildFaceGraph(master);
     for (size_t f = 0; f < graph.neighbours.size(); ++f)
         for (auto g : graph.neighbours[f])
             if (g > std::int32_t(f) && P->label[f] != P->label[size_t(g)]) ++r.seamEdges;
