@@ -49,19 +49,9 @@ int main(int argc, char** argv) {
     auto set = test::makePhotoSet(dir, spec);
     if (!set) return std::fprintf(stderr, "%s\n", set.message().c_str()), 1;
     std::printf("rendered %zu photos of %dx%d (%.2f MP) in %.1f s\n", set->photos.size(), width, height, width * height / 1e6, since(t));
-    std::vector<tx::PhotoView> views;
-    for (size_t i = 0; i < set->cameras.size() && int(i) < photos; ++i) {
-        const auto& c = set->cameras[i];
-        auto img = readImage(set->photos[i]);
-        if (!img) return std::fprintf(stderr, "%s\n", img.message().c_str()), 1;
-        tx::PhotoView v;
-        v.name = c.name, v.width = c.width, v.height = c.height, v.fx = c.fx, v.fy = c.fy, v.cx = c.cx, v.cy = c.cy, v.R = c.R, v.t = c.t;
-        v.srgb.resize(size_t(c.width) * size_t(c.height) * 3);
-        for (int y = 0; y < c.height; ++y)
-            for (int x = 0; x < c.width; ++x)
-                for (int ch = 0; ch < 3; ++ch) v.srgb[(size_t(y) * size_t(c.width) + size_t(x)) * 3 + size_t(ch)] = std::uint8_t(std::lround(255.0f * img->get(x, y, ch)));
-        views.push_back(std::move(v));
-    }
+    auto loaded = test::photoViews(*set);
+    if (!loaded) return std::fprintf(stderr, "%s\n", loaded.message().c_str()), 1;
+    std::vector<tx::PhotoView> views(loaded->begin(), loaded->begin() + std::min<std::ptrdiff_t>(photos, std::ptrdiff_t(loaded->size())));
     const auto& master = set->surface;
     t = Clock::now();
     auto proj = tx::projectPhotos(master, views);

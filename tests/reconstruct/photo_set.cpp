@@ -319,6 +319,27 @@ Result<PhotoSet> makePhotoSet(const std::filesystem::path& dir, const PhotoSetSp
     return set;
 }
 
+Result<std::vector<pipeline::texture::PhotoView>> photoViews(const PhotoSet& set, double linearScale) {
+    std::vector<pipeline::texture::PhotoView> views;
+    for (size_t i = 0; i < set.cameras.size(); ++i) {
+        const auto& c = set.cameras[i];
+        auto img = readImage(set.photos[i]);
+        if (!img) return img.error();
+        pipeline::texture::PhotoView v;
+        v.name = c.name, v.width = c.width, v.height = c.height, v.fx = c.fx, v.fy = c.fy, v.cx = c.cx, v.cy = c.cy, v.R = c.R, v.t = c.t;
+        v.srgb.resize(size_t(c.width) * size_t(c.height) * 3);
+        for (int y = 0; y < c.height; ++y)
+            for (int x = 0; x < c.width; ++x)
+                for (int ch = 0; ch < 3; ++ch) {
+                    double e = img->get(x, y, ch);
+                    if (linearScale != 1.0) e = colour::srgbEncode(std::min(1.0, colour::srgbDecode(e) * linearScale));
+                    v.srgb[(size_t(y) * size_t(c.width) + size_t(x)) * 3 + size_t(ch)] = std::uint8_t(std::lround(255.0 * e));
+                }
+        views.push_back(std::move(v));
+    }
+    return views;
+}
+
 glm::vec3 trueAlbedo(const PhotoSet& set, std::uint32_t face, float u, float v) {
     const auto& F = set.surface.faces[face];
     const size_t t = F[0] >= set.textureStart.back() ? set.textureStart.size() - 1 : 0;

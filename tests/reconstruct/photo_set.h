@@ -10,6 +10,7 @@
 // +Y up, the object centred at the origin.
 #include "vitrine/pipeline/master/tri_mesh.h"
 #include "vitrine/pipeline/reconstruct/workspace.h"
+#include "vitrine/pipeline/texture/projective.h"
 #include "vitrine/result.h"
 
 #include <array>
@@ -102,6 +103,10 @@ struct PhotoSet {
     std::vector<std::uint32_t> textureStart;
     std::vector<double> gains;                 // each photo's exposure gain (1 without gainJitter)
 };
+
+// The set's photos with their true cameras, for the texturing (texture::PhotoView), each linear value
+// multiplied by linearScale (1: the pixels as written). Errors: a photo that cannot be read.
+Result<std::vector<pipeline::texture::PhotoView>> photoViews(const PhotoSet& set, double linearScale = 1.0);
 
 // The true linear albedo at barycentrics (u, v) of face `face` of set.surface (bilinear, wrapping in x).
 glm::vec3 trueAlbedo(const PhotoSet& set, std::uint32_t face, float u, float v);

@@ -46,23 +46,12 @@ const Scene& scene() {
             return sc;
         }
         sc.set = std::move(*set);
-        for (size_t i = 0; i < sc.set.cameras.size(); ++i) {
-            const auto& c = sc.set.cameras[i];
-            tx::PhotoView v;
-            v.name = c.name, v.width = c.width, v.height = c.height;
-            v.fx = c.fx, v.fy = c.fy, v.cx = c.cx, v.cy = c.cy, v.R = c.R, v.t = c.t;
-            auto img = readImage(sc.set.photos[i]);
-            if (!img) {
-                ADD_FAILURE() << img.message();
-                return sc;
-            }
-            v.srgb.resize(size_t(v.width) * size_t(v.height) * 3);
-            for (int y = 0; y < v.height; ++y)
-                for (int x = 0; x < v.width; ++x)
-                    for (int ch = 0; ch < 3; ++ch)
-                        v.srgb[(size_t(y) * size_t(v.width) + size_t(x)) * 3 + size_t(ch)] = std::uint8_t(std::lround(255.0f * img->get(x, y, ch)));
-            sc.views.push_back(std::move(v));
+        auto views = test::photoViews(sc.set);
+        if (!views) {
+            ADD_FAILURE() << views.message();
+            return sc;
         }
+        sc.views = std::move(*views);
         auto rays = pipeline::bake::MasterRays::build(sc.set.surface);
         if (!rays) ADD_FAILURE() << rays.message();
         else sc.rays = std::move(*rays);

@@ -42,22 +42,9 @@ TEST(Shading, theCaptureLightingIsDividedOut) {
     // 0.42 + 1.6 / pi; the colour calibration on a chart facing the light divides that out, so the test
     // scales the photos by its inverse.
     const double calibration = 1.0 / (0.42 + 1.6 / std::numbers::pi);
-    std::vector<tx::PhotoView> views;
-    for (size_t i = 0; i < set->cameras.size(); ++i) {
-        const auto& c = set->cameras[i];
-        auto img = readImage(set->photos[i]);
-        ASSERT_TRUE(img.ok()) << img.message();
-        tx::PhotoView v;
-        v.name = c.name, v.width = c.width, v.height = c.height, v.fx = c.fx, v.fy = c.fy, v.cx = c.cx, v.cy = c.cy, v.R = c.R, v.t = c.t;
-        v.srgb.resize(size_t(c.width) * size_t(c.height) * 3);
-        for (int y = 0; y < c.height; ++y)
-            for (int x = 0; x < c.width; ++x)
-                for (int ch = 0; ch < 3; ++ch) {
-                    const double lin = std::min(1.0, colour::srgbDecode(img->get(x, y, ch)) * calibration);
-                    v.srgb[(size_t(y) * size_t(c.width) + size_t(x)) * 3 + size_t(ch)] = std::uint8_t(std::lround(255.0 * colour::srgbEncode(lin)));
-                }
-        views.push_back(std::move(v));
-    }
+    auto loaded = test::photoViews(*set, calibration);
+    ASSERT_TRUE(loaded.ok()) << loaded.message();
+    const std::vector<tx::PhotoView>& views = *loaded;
     auto albedo = tx::projectPhotos(set->surface, views);
     tx::ProjectSettings keep;
     keep.removeShading = false;
