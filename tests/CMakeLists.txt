@@ -18,6 +18,24 @@ function(vitrine_add_test_binary name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# vitrine_heavy_tests(TEST...): end-to-end tests of this folder that take minutes and keep both cores busy
+# (COLMAP, the MVS, a whole `vitrine process`). They share one RESOURCE_LOCK, so that `ctest -j` never runs
+# two of them at once: on CI two together ran 4x slower each, and one was killed at the 900 s limit, while
+# either alone takes about two minutes. A time limit of their own (a per-test TIMEOUT wins over ctest's
+# --timeout) gives a loaded machine room. The properties are set from a ctest include file that runs
+# after the file gtest_discover_tests writes, since the test names exist only once the binary is listed.
+function(vitrine_heavy_tests)
+  # A name that matches no test is passed over by ctest without a word: keep them in step with the TEST()s.
+  string(MD5 tag "${ARGN}")
+  set(file "${CMAKE_CURRENT_BINARY_DIR}/heavy_tests_${tag}.cmake")
+  set(body "")
+  foreach(t ${ARGN})
+    string(APPEND body "set_tests_properties([==[${t}]==] PROPERTIES RESOURCE_LOCK vitrine_heavy TIMEOUT 1800)\n")
+  endforeach()
+  file(WRITE "${file}" "${body}")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${file}")
+endfunction()
+
 add_subdirectory(support)
 file(GLOB VITRINE_TEST_DIRS LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
 foreach(cml ${VITRINE_TEST_DIRS})

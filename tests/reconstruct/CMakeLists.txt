@@ -11,3 +11,4 @@ vitrine_warnings(vitrine_photoset)
 
 file(GLOB SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 vitrine_add_test_binary(reconstruct_tests SOURCES ${SOURCES} LIBS vitrine_photoset vitrine_pipeline Eigen3::Eigen OpenImageIO::OpenImageIO)
+vitrine_heavy_tests(ReconstructSfm.TurntableSetRegistersAndRecoversTheTrueCameras ReconstructDense.patchMatchMapsFuseIntoTheTrueSurface)

@@ -50,6 +50,9 @@ TEST(ReconstructDense, patchMatchMapsFuseIntoTheTrueSurface) {
     auto dense = rc::estimateDense(dir / "ws", ds);
     ASSERT_TRUE(dense.ok()) << dense.message();
     const double mvsSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // Each stage's time as it ends, so that a run killed at its time limit still says where the time went.
+    std::printf("dense: the MVS took %.1f s\n", mvsSeconds);
+    std::fflush(stdout);
     ASSERT_EQ(dense->views.size(), set->cameras.size());
     double meanCoverage = 0;
     for (const auto& v : dense->views) {
@@ -60,8 +63,11 @@ TEST(ReconstructDense, patchMatchMapsFuseIntoTheTrueSurface) {
     rc::FuseSettings fs_;
     fs_.colmap.threads = 2;
     fs_.poissonDepth = 9;
+    const auto t1 = std::chrono::steady_clock::now();
     auto fused = rc::fuseAndMesh(dir / "ws", fs_);
     ASSERT_TRUE(fused.ok()) << fused.message();
+    std::printf("dense: fusion and Poisson meshing took %.1f s\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count());
+    std::fflush(stdout);
     auto points = rc::readFusedPly(fused->fusedPly);
     ASSERT_TRUE(points.ok()) << points.message();
 
