@@ -8,9 +8,17 @@
 namespace vitrine::app {
 namespace {
 
+// "A:B=MM", the shape `vitrine reconstruct --scale` takes for two ArUco ids, with A and B points or vertex
+// ids; "A;B;MM", the form this option had first, is still read.
 Result<pipeline::master::MarkerPair> parseMarker(const std::string& text, double unitToMm) {
-    const auto parts = split(text, ';');
-    if (parts.size() != 3) return makeError("--scale '" + text + "': expected A;B;MM");
+    std::vector<std::string> parts;
+    if (const size_t eq = text.rfind('='); eq != std::string::npos) {
+        parts = split(text.substr(0, eq), ':');
+        parts.push_back(text.substr(eq + 1));
+    } else {
+        parts = split(text, ';');
+    }
+    if (parts.size() != 3) return makeError("--scale '" + text + "': expected A:B=MM, A and B points x,y,z or vertex ids vN");
     pipeline::master::MarkerPair m;
     for (int k = 0; k < 2; ++k) {
         const std::string& p = parts[k];
@@ -48,9 +56,9 @@ std::string_view masterOptionsHelp() {
     return R"(  --units mm|cm|m|in      unit of a PLY/OBJ/STL scan (default mm; glTF is always metres). Without
                           it, a scan under 1 mm or over 20 m across is refused with the likely unit;
                           with it, that is only a warning
-  --scale A;B;MM          a marker pair and its known distance in mm (repeatable). A and B are
-                          points "x,y,z" (in the scan's units) or vertex ids "v123"; e.g.
-                          --scale "0,0,0;100,0,0;99.5" or --scale "v12;v4077;210"
+  --scale A:B=MM          a marker pair and its known distance in mm (repeatable). A and B are
+                          points x,y,z (in the scan's units) or vertex ids vN; e.g.
+                          --scale 0,0,0:100,0,0=99.5 or --scale v12:v4077=210 ("A;B;MM" is read too)
   --targets FILE          coded targets' reference positions, "id x y z" per line, mm
   --target-points FILE    the same ids measured on the scan, "id x y z" (scan units)
                           (the pair is solved as a similarity, Umeyama 1991; residual per target)

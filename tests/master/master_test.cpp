@@ -231,6 +231,29 @@ TEST(MasterCli, writesThePackageAndReportsTheBound) {
     EXPECT_EQ(entries, 4u); // master.glb, master.ply, report.json, the .vitrine-package manifest and nothing else
 }
 
+// --scale takes reconstruct's shape, A:B=MM, with A and B points in the scan's units (or vertex ids), and
+// still reads the first form, A;B;MM. The cube is 4 cm across in cm; 2 cm measured against a known 30 mm
+// scales it by 1.5, to 60 mm.
+TEST(MasterCli, scaleTakesTheShapeReconstructUses) {
+    const auto dir = test::scratchDir("master_cli_scale");
+    ASSERT_TRUE(writePly(dir / "cube.ply", test::gridCube(2.0f, 4)));
+    for (const char* scale : {"0,0,0:2,0,0=30", "0,0,0;2,0,0;30"}) {
+        const auto pkg = dir / (scale[5] == ':' ? "pkg_new" : "pkg_old");
+        std::string out;
+        const int rc = test::runCommand(vitrineCmd() + " master '" + (dir / "cube.ply").string() + "' --units cm --no-remesh --scale '" + scale + "' --out '" +
+                                            pkg.string() + "'",
+                                        &out);
+        ASSERT_EQ(rc, 0) << scale << ": " << out;
+        const auto j = readJson(pkg / "report.json");
+        EXPECT_NEAR(j["classification"]["bbox_size_mm"][0].get<double>(), 60.0, 1e-3) << scale;
+        EXPECT_NEAR(j["scale"]["marker_scale"].get<double>(), 1.5, 1e-9) << scale;
+    }
+    std::string log;
+    EXPECT_EQ(test::runCommand(vitrineCmd() + " master '" + (dir / "cube.ply").string() + "' --scale 0,0,0:2,0,0 --out '" + (dir / "bad").string() + "'", &log), 2);
+    EXPECT_NE(log.find("expected A:B=MM"), std::string::npos) << log;
+    EXPECT_FALSE(std::filesystem::exists(dir / "bad"));
+}
+
 TEST(MasterCli, badInputsExitTwoWithAMessageAndLeaveNoOutput) {
     const auto dir = test::scratchDir("master_bad");
     test::writeText(dir / "empty.ply", "");
