@@ -4,9 +4,15 @@
 //   sum over seam vertices and label pairs (f_a + g_a - f_b - g_b)^2
 //   + levelSmoothness * sum over edges inside a region (g_v1 - g_v2)^2 + eps * sum g^2
 // is smallest: the two sides of every seam meet, and the correction varies slowly inside a region.
-// f is the photo's log colour at the vertex after the photo's overall gain (candidates.cpp). Log colour
-// makes the offsets exposure gains, which is what differs between photos (the flash, the auto exposure).
-// Solved per channel by conjugate gradients on the normal equations (Eigen).
+// f is the photo's log luminance at the vertex after the photo's overall gain (candidates.cpp). Log makes
+// the offsets exposure gains, which is what differs locally between photos (the flash, the auto exposure,
+// vignetting); a photo's white balance is its overall gain's, per channel, from medians over every face
+// it sees. Levelling each channel on its own let a dark channel's noise, large in log (cyan's red is
+// about 0, a chart's frame 0.007), set a region's gain for that channel alone: a ColorChecker on the
+// turntable came out 7 % low in red and high in green (tests/texture/shading_test.cpp). So the gain is
+// one for all three channels, and each seam term is weighted by 1 / (1 + (s / Y)^2), Y the darker side's
+// luminance and s = kSeamNoise, the inverse of the log difference's variance under read noise.
+// Solved by conjugate gradients on the normal equations (Eigen).
 #include "texture_internal.h"
 
 #include <Eigen/IterativeLinearSolvers>
@@ -16,6 +22,12 @@
 #include <cmath>
 
 namespace vitrine::pipeline::texture::detail {
+
+namespace {
+// Linear luminance at which a seam's log difference is as uncertain as it is worth: about ten times the
+// read noise of a phone's JPEG (sigma about 0.002 in linear light at base ISO).
+constexpr double kSeamNoise = 0.02;
+} // namespace
 
 VertexLabels vertexLabels(const master::TriMesh& mesh, const std::vector<std::int32_t>& faceLabel) {
     const size_t nv = mesh.positions.size();
@@ -48,8 +60,9 @@ VertexLabels vertexLabels(const master::TriMesh& mesh, const std::vector<std::in
 LevellingStats levelColours(const master::TriMesh& mesh, const std::vector<PhotoView>& views, const std::vector<ViewMaps>& maps,
                             const std::vector<glm::vec3>& viewGain, const ProjectSettings& s, VertexLabels& L) {
     const size_t nv = mesh.positions.size(), n = L.label.size();
-    // Observations: each (vertex, photo) pair's log colour, where the photo sees the vertex.
-    std::vector<glm::vec3> f(n, glm::vec3(0.0f));
+    // Observations: each (vertex, photo) pair's luminance (after the photo's gain) and its log, where the
+    // photo sees the vertex.
+    std::vector<double> f(n, 0.0), y(n, 0.0);
     std::vector<std::uint8_t> seen(n, 0);
     for (size_t v = 0; v < nv; ++v)
         for (auto i = L.offset[v]; i < L.offset[v + 1]; ++i) {
@@ -60,24 +73,26 @@ LevellingStats levelColours(const master::TriMesh& mesh, const std::vector<Photo
                 continue;
             // The low-pass photo, so that neither noise nor the finest texture sets a region's gain.
             const glm::vec3 c = sampleLow(maps[size_t(L.label[i])], px);
-            f[i] = logColour(c) - viewGain[size_t(L.label[i])];
+            y[i] = luminance(glm::max(c, glm::vec3(0.0f)) * glm::exp(-viewGain[size_t(L.label[i])]));
+            f[i] = std::log(y[i] + double(kLogFloor));
             seen[i] = 1;
         }
     LevellingStats stats;
     using Triplet = Eigen::Triplet<double>;
     std::vector<Triplet> t;
-    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(Eigen::Index(n), 3);
-    auto pair = [&](size_t a, size_t b, double w, const glm::vec3& r) { // w (g_a - g_b - r)^2
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(Eigen::Index(n));
+    auto pair = [&](size_t a, size_t b, double w, double r) { // w (g_a - g_b - r)^2
         t.emplace_back(Eigen::Index(a), Eigen::Index(a), w), t.emplace_back(Eigen::Index(b), Eigen::Index(b), w);
         t.emplace_back(Eigen::Index(a), Eigen::Index(b), -w), t.emplace_back(Eigen::Index(b), Eigen::Index(a), -w);
-        for (int c = 0; c < 3; ++c) rhs(Eigen::Index(a), c) += w * r[c], rhs(Eigen::Index(b), c) -= w * r[c];
+        rhs(Eigen::Index(a)) += w * r, rhs(Eigen::Index(b)) -= w * r;
     };
     std::vector<std::pair<std::uint32_t, std::uint32_t>> seams;
     for (size_t v = 0; v < nv; ++v)
         for (auto a = L.offset[v]; a < L.offset[v + 1]; ++a)
             for (auto b = a + 1; b < L.offset[v + 1]; ++b)
                 if (seen[a] && seen[b]) {
-                    pair(a, b, 1.0, f[b] - f[a]);
+                    const double dark = kSeamNoise / std::max(std::min(y[a], y[b]), 1e-6);
+                    pair(a, b, 1.0 / (1.0 + dark * dark), f[b] - f[a]);
                     seams.emplace_back(a, b);
                 }
     std::vector<std::uint64_t> edges;
@@ -91,7 +106,7 @@ LevellingStats levelColours(const master::TriMesh& mesh, const std::vector<Photo
     for (const auto e : edges) {
         const auto a = std::uint32_t(e >> 32), b = std::uint32_t(e & 0xffffffffu);
         for (auto i = L.offset[a]; i < L.offset[a + 1]; ++i)
-            if (const int j = L.find(b, L.label[i]); j >= 0) pair(i, size_t(j), s.levelSmoothness, glm::vec3(0.0f));
+            if (const int j = L.find(b, L.label[i]); j >= 0) pair(i, size_t(j), s.levelSmoothness, 0.0);
     }
     for (size_t i = 0; i < n; ++i) t.emplace_back(Eigen::Index(i), Eigen::Index(i), 1e-3);
     stats.seamPairs = seams.size();
@@ -102,14 +117,12 @@ LevellingStats levelColours(const master::TriMesh& mesh, const std::vector<Photo
         cg.setMaxIterations(1000);
         cg.setTolerance(1e-6);
         cg.compute(N);
-        const Eigen::MatrixXd g = cg.solve(rhs);
+        const Eigen::VectorXd g = cg.solve(rhs);
         for (size_t i = 0; i < n; ++i)
-            for (int c = 0; c < 3; ++c)
-                if (std::isfinite(g(Eigen::Index(i), c))) L.gain[i][c] = float(g(Eigen::Index(i), c));
+            if (std::isfinite(g(Eigen::Index(i)))) L.gain[i] = glm::vec3(float(g(Eigen::Index(i))));
     }
     for (const auto& [a, b] : seams) {
-        const glm::vec3 d0 = glm::abs(f[a] - f[b]), d1 = glm::abs(f[a] + L.gain[a] - f[b] - L.gain[b]);
-        stats.before += (d0.r + d0.g + d0.b) / 3.0, stats.after += (d1.r + d1.g + d1.b) / 3.0;
+        stats.before += std::abs(f[a] - f[b]), stats.after += std::abs(f[a] + double(L.gain[a].r) - f[b] - double(L.gain[b].r));
     }
     if (!seams.empty()) stats.before /= double(seams.size()), stats.after /= double(seams.size());
     return stats;

@@ -7,6 +7,8 @@
 #include <OpenImageIO/imageio.h>
 #include <opencv2/aruco.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -160,6 +162,39 @@ std::vector<TrueMarker> printMarkers(ImageData& tex, const PhotoSetSpec& spec, d
     return out;
 }
 
+// Prints the spec's ColorChecker into the turntable's texture (the disc's planar UVs, as printMarkers),
+// each texel the patch, gap or frame colour at its centre. Returns the patches as printed.
+std::vector<TrueChartPatch> printChart(ImageData& tex, const PhotoSetSpec& spec, double radius, double y) {
+    std::vector<TrueChartPatch> out;
+    const double s = spec.chartPatchMm, gap = 0.2 * s, pitch = s + gap;
+    const double halfW = 0.5 * (6 * pitch + gap), halfH = 0.5 * (4 * pitch + gap); // the frame: a gap's border around the patches
+    const glm::dvec2 c = spec.chartCentreXZ;
+    std::array<std::array<double, 3>, 24> encoded{};
+    for (int k = 0; k < 24; ++k) {
+        const colour::Vec3 rgb = colour::labD50ToLinearSrgb({spec.chartLabD50[size_t(k)].x, spec.chartLabD50[size_t(k)].y, spec.chartLabD50[size_t(k)].z});
+        TrueChartPatch p;
+        p.centre = glm::dvec3(c.x - halfW + gap + (k % 6) * pitch + 0.5 * s, y, c.y - halfH + gap + (k / 6) * pitch + 0.5 * s);
+        for (int ch = 0; ch < 3; ++ch) {
+            const double q = std::round(colour::srgbEncode(std::clamp(rgb[size_t(ch)], 0.0, 1.0)) * 255.0) / 255.0;
+            encoded[size_t(k)][size_t(ch)] = q;
+            p.albedo[ch] = colour::srgbDecode(q);
+        }
+        out.push_back(p);
+    }
+    auto texel = [&](double x) { return (x / radius * 0.5 + 0.5) * tex.width; };
+    const int x0 = std::max(0, int(texel(c.x - halfW)) - 1), x1 = std::min(tex.width - 1, int(texel(c.x + halfW)) + 1);
+    const int z0 = std::max(0, int(texel(c.y - halfH)) - 1), z1 = std::min(tex.height - 1, int(texel(c.y + halfH)) + 1);
+    for (int j = z0; j <= z1; ++j)
+        for (int i = x0; i <= x1; ++i) {
+            const double wx = (2 * (i + 0.5) / tex.width - 1) * radius - (c.x - halfW), wz = (2 * (j + 0.5) / tex.height - 1) * radius - (c.y - halfH);
+            if (wx < 0 || wz < 0 || wx >= 2 * halfW || wz >= 2 * halfH) continue;
+            const int col = int((wx - gap) / pitch), row = int((wz - gap) / pitch);
+            const bool inPatch = wx >= gap && wz >= gap && col < 6 && row < 4 && wx - gap - col * pitch < s && wz - gap - row * pitch < s;
+            for (int ch = 0; ch < 3; ++ch) tex.set(i, j, ch, inPatch ? float(encoded[size_t(row * 6 + col)][size_t(ch)]) : 0.08f);
+        }
+    return out;
+}
+
 void addTextured(asset::Scene& s, asset::Primitive prim, ImageData texture, float roughness, bool unlit, float specular) {
     s.images.push_back(std::move(texture));
     asset::Texture t;
@@ -240,6 +275,8 @@ Result<PhotoSet> makePhotoSet(const std::filesystem::path& dir, const PhotoSetSp
     const float texelScale = markers ? 2.0f : 1.0f;
     ImageData tableTexture = richTexture(tableSide, tableSide, 6000, 1.0f * texelScale, 7.0f * texelScale, rng, true);
     if (markers) set.markers = printMarkers(tableTexture, spec, tableRadius, tableY);
+    if (!spec.chartLabD50.empty() && spec.chartLabD50.size() != 24) return makeError("photo set: a chart has 24 patches, not " + std::to_string(spec.chartLabD50.size()));
+    if (spec.chartLabD50.size() == 24) set.chart = printChart(tableTexture, spec, tableRadius, tableY);
     set.surfaceTexture.push_back(tableTexture);
     addTextured(scene, std::move(table), std::move(tableTexture), 0.9f, spec.unlit, float(spec.specular));
 

@@ -56,6 +56,22 @@ struct PhotoSetSpec {
     double objectRoughness = 0.8;
     double gainJitter = 0;
     bool toneCurve = true;
+    // A ColorChecker Classic printed flat on the turntable when chartLabD50 holds its 24 patches (CIELAB
+    // under D50, X-Rite's order, row-major from dark skin): 6 x 4 square patches of chartPatchMm with
+    // gaps of a fifth of that on a black frame, centred at chartCentreXZ (world x, z in mm) with its rows
+    // along +X. Each patch's albedo is its reference colour in linear sRGB (Bradford D50 -> D65), clipped
+    // to [0, 1], stored as 8-bit sRGB like the rest of the texture. Its place must be clear of the object
+    // and the markers.
+    std::vector<glm::dvec3> chartLabD50;
+    double chartPatchMm = 9.0;
+    glm::dvec2 chartCentreXZ{-110.0, 60.0};
+};
+
+// A patch of the printed chart: its centre on the turntable (world mm) and its albedo (linear sRGB) as
+// printed, after the 8-bit encoding.
+struct TrueChartPatch {
+    glm::dvec3 centre{0.0};
+    glm::dvec3 albedo{0.0};
 };
 
 // A marker on the turntable: its four corners in world mm, in ArUco's order (top-left, top-right,
@@ -95,6 +111,7 @@ struct PhotoSet {
     double objectSizeMm = 0;                   // the object's bounding-box diagonal
     double tableHeightMm = 0;                  // world y of the turntable's top (the marker plane)
     std::vector<TrueMarker> markers;           // empty unless the spec asked for markers
+    std::vector<TrueChartPatch> chart;         // empty unless the spec asked for a chart
     std::shared_ptr<const TruthSurface> rays;  // over `surface`
     // The true albedo (sRGB-encoded RGBA8 textures) and uv0 per vertex of `surface` (the object's vertices
     // first, then the disc's): surfaceTexture[i] is the texture of the vertices from textureStart[i] on.

@@ -214,7 +214,7 @@ void highlightsInSinglePhotosAreRejected() {
                 sumRobust / double(n), sumNaive / double(n), (*robust)->report().rejected);
     // With the checks the points under a highlight take their colour from other photos than in the clean
     // run, whose cross-photo difference on this scene is about 2 dE00 (the held-out test); without them the
-    // highlight shows (measured: 1.9 against 26.1).
+    // highlight shows (measured: 1.7 against 26.1).
     EXPECT_LE(sumRobust / double(n), 2.5);
     EXPECT_GT(sumNaive / double(n), 5.0 * sumRobust / double(n));
 }

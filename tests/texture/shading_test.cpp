@@ -7,13 +7,17 @@
 #include "testsupport.h"
 
 #include "vitrine/colour.h"
+#include "vitrine/pipeline/colour/reference.h"
 #include "vitrine/pipeline/texture/projective.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <optional>
 
 using namespace vitrine;
 namespace tx = vitrine::pipeline::texture;
@@ -35,6 +39,10 @@ TEST(Shading, theCaptureLightingIsDividedOut) {
     spec.toneCurve = false, spec.vignetting = 0, spec.noiseSigma = 0.003, spec.jpegQuality = 95;
     spec.specular = 0, spec.objectRoughness = 0.5; // diffuse only, Burley's retro-reflection small (F90 from 0.5 to 1.5)
     spec.textureFeatureScale = 4; // many patches of 1.4-22 mm: an albedo that does not follow the normal
+    // A ColorChecker on the turntable, on the lit side (issue 15 part 4: the chart's patches on the model).
+    auto reference = pipeline::colour::loadReference(pipeline::colour::ReferenceSet::XRite2014, test::sharedDataDir() / "colorchecker_refs.csv");
+    ASSERT_TRUE(reference.ok()) << reference.message();
+    for (const auto& lab : reference->labD50) spec.chartLabD50.push_back({lab[0], lab[1], lab[2]});
     auto set = test::makePhotoSet(test::scratchDir("texture_shading"), spec);
     ASSERT_TRUE(set.ok()) << set.message();
     // The photo set's studio (photo_set.cpp): a uniform environment of radiance 0.42 and a key light of
@@ -94,9 +102,58 @@ TEST(Shading, theCaptureLightingIsDividedOut) {
     const double withStep = sumAlbedo / double(faces), without = sumRadiance / double(faces);
     std::printf("against the true albedo over %zu faces: mean dE00 %.3f with the shading divided out, %.3f without, %.3f divided by the true "
                 "lighting\n", faces, withStep, without, sumOracle / double(faces));
-    // Measured: 4.32 with the step, 11.49 without, 3.41 with the true lighting divided out. The issue's 2.0
-    // is not reached on this scene: even the true Lambertian irradiance leaves 3.4, what the renderer's
+    // Measured: 4.65 with the step, 11.48 without, 3.34 with the true lighting divided out. The issue's 2.0
+    // is not reached on this scene: even the true Lambertian irradiance leaves 3.3, what the renderer's
     // Burley diffuse, its shadow maps and the photos' resolution add (docs/texture.md, "Shading").
     EXPECT_LT(withStep, 0.5 * without);
     EXPECT_LT(withStep, 1.5 * sumOracle / double(faces));
+
+    // The ColorChecker on the model (issue 15 part 4, the seed's Table 6 measured on the 3D model): each
+    // patch's albedo, the mean over a 5 x 5 grid across its middle half, against the colour printed (the
+    // reference in linear sRGB, clipped to the gamut: cyan's red is -0.04), in CIELAB under D50. The albedo
+    // is what the calibrated renderer shows of a Lambertian patch facing a white light of unit irradiance
+    // (docs/texture.md, "Shading"), so this is the chart rendered under the reference light.
+    ASSERT_EQ(set->chart.size(), 24u);
+    const std::uint32_t firstDiscVertex = set->textureStart.back();
+    auto discPoint = [&](double x, double z) -> std::optional<std::array<double, 3>> { // face, u, v at (x, z) on the disc
+        for (size_t f = 0; f < set->surface.faces.size(); ++f) {
+            const auto& F = set->surface.faces[f];
+            if (F[0] < firstDiscVertex) continue;
+            const glm::dvec3 &a = set->surface.positions[F[0]], &b = set->surface.positions[F[1]], &c = set->surface.positions[F[2]];
+            const double d = (b.x - a.x) * (c.z - a.z) - (c.x - a.x) * (b.z - a.z);
+            const double u = ((x - a.x) * (c.z - a.z) - (c.x - a.x) * (z - a.z)) / d, v = ((b.x - a.x) * (z - a.z) - (x - a.x) * (b.z - a.z)) / d;
+            if (u >= 0 && v >= 0 && u + v <= 1) return std::array<double, 3>{double(f), u, v};
+        }
+        return std::nullopt;
+    };
+    double chartMean = 0, chartMax = 0, chartWithout = 0;
+    size_t worst = 0;
+    for (size_t k = 0; k < set->chart.size(); ++k) {
+        const test::TrueChartPatch& patch = set->chart[k];
+        glm::dvec3 a(0.0), r(0.0);
+        int n = 0;
+        for (int j = 0; j < 5; ++j)
+            for (int i = 0; i < 5; ++i) {
+                const double x = patch.centre.x + (i - 2) * 0.25 * 0.5 * spec.chartPatchMm, z = patch.centre.z + (j - 2) * 0.25 * 0.5 * spec.chartPatchMm;
+                const auto at = discPoint(x, z);
+                ASSERT_TRUE(at) << "patch " << k;
+                const glm::dvec3 p(x, patch.centre.y, z);
+                const auto ca = (*albedo)->at(std::uint32_t((*at)[0]), float((*at)[1]), float((*at)[2]), p);
+                const auto cr = (*radiance)->at(std::uint32_t((*at)[0]), float((*at)[1]), float((*at)[2]), p);
+                ASSERT_TRUE(ca && cr) << "no photo colours patch " << k << " of the chart";
+                a += glm::dvec3(*ca), r += glm::dvec3(*cr), ++n;
+            }
+        auto labOf = [](const glm::dvec3& c) { return colour::linearSrgbToLabD50({c.x, c.y, c.z}); };
+        const double e = colour::deltaE2000(labOf(a / double(n)), labOf(patch.albedo));
+        chartMean += e / 24.0, chartMax = std::max(chartMax, e);
+        chartWithout += colour::deltaE2000(labOf(r / double(n)), labOf(patch.albedo)) / 24.0;
+        if (e > chartMax - 1e-12) worst = k;
+    }
+    std::printf("the ColorChecker on the model: mean dE00 %.3f, max %.3f (patch %zu); without the shading step: mean %.3f\n", chartMean, chartMax, worst,
+                chartWithout);
+    // Measured: mean 0.86, max 1.49 (patch 11, orange yellow); 0.58 without the step, the chart lying
+    // almost square to the key light (n.l = 0.89), so that the division moves it by 5 % only. Before the
+    // levelling shared one gain across the channels: mean 2.22, max 5.17 (white), red 7 % low.
+    EXPECT_LE(chartMean, 1.5); // the issue's figure
+    EXPECT_LT(chartMax, 3.0);
 }
