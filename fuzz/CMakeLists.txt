@@ -20,8 +20,10 @@ target_include_directories(vitrine_fuzz_colour PUBLIC ${PROJECT_SOURCE_DIR}/pipe
 target_link_libraries(vitrine_fuzz_colour PUBLIC vitrine_importer
   PRIVATE Eigen3::Eigen TBB::tbb OpenImageIO::OpenImageIO ${OpenCV_LIBS} nlohmann_json::nlohmann_json
           PkgConfig::VITRINE_FUZZ_LIBRAW PkgConfig::VITRINE_FUZZ_LCMS2)
-target_compile_definitions(vitrine_fuzz_colour PRIVATE
-                           VITRINE_COLOUR_DEFAULT_REFERENCE_CSV="${PROJECT_SOURCE_DIR}/../shared/data/colorchecker_refs.csv")
+include(EmbedText) # reference.cpp's built-in ColorChecker data, as in pipeline/colour/deps.cmake
+vitrine_embed_text(${CMAKE_CURRENT_BINARY_DIR}/colorchecker_refs_csv.cpp
+                   ${PROJECT_SOURCE_DIR}/data/colour/colorchecker_refs.csv colorcheckerRefsCsv)
+target_sources(vitrine_fuzz_colour PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/colorchecker_refs_csv.cpp)
 
 add_library(vitrine_fuzz_support STATIC fuzz_support.cpp)
 target_link_libraries(vitrine_fuzz_support PUBLIC vitrine_importer)

@@ -2,7 +2,7 @@
 //   1. Leave-one-out mean/max ΔE00 of every fit method on synthetic cameras (1024x768 frames).
 //   2. applyModel at 24 MP (6000x4000): seconds per megapixel, against cv::transform with the same
 //      3x3 (the linear model) in the same process; the ratio is printed.
-// Usage: colour_bench [SHARED_DATA_DIR]   (default: $VITRINE_SHARED_DATA or ../shared/data)
+// Usage: colour_bench [DATA_DIR]   (a folder with colorchecker_refs.csv; default: the built-in data/colour copy)
 #include "synthetic_chart.h"
 
 #include "vitrine/pipeline/colour/calibrate.h"
@@ -46,7 +46,7 @@ ChartCorners truth(const test::Mat3& h) {
 } // namespace
 
 int main(int argc, char** argv) {
-    std::filesystem::path csv = argc > 1 ? std::filesystem::path(argv[1]) / "colorchecker_refs.csv" : defaultReferenceCsv();
+    std::filesystem::path csv = argc > 1 ? std::filesystem::path(argv[1]) / "colorchecker_refs.csv" : std::filesystem::path();
     auto ref = loadReference(ReferenceSet::XRite2014, csv);
     if (!ref) {
         std::fprintf(stderr, "colour_bench: %s\n", ref.message().c_str());

@@ -7,7 +7,9 @@ pkg_check_modules(VITRINE_COLOUR_LCMS2 REQUIRED IMPORTED_TARGET lcms2)
 target_link_libraries(vitrine_pipeline PRIVATE ${OpenCV_LIBS} nlohmann_json::nlohmann_json
                       PkgConfig::VITRINE_COLOUR_LIBRAW PkgConfig::VITRINE_COLOUR_LCMS2)
 target_include_directories(vitrine_pipeline PRIVATE ${OpenCV_INCLUDE_DIRS})
-# The default reference data (../shared/data/colorchecker_refs.csv); the CLI and the library accept
-# another path, and VITRINE_SHARED_DATA overrides this at run time.
-target_compile_definitions(vitrine_pipeline PRIVATE
-                           VITRINE_COLOUR_DEFAULT_REFERENCE_CSV="${PROJECT_SOURCE_DIR}/../shared/data/colorchecker_refs.csv")
+# The default reference data (data/colour/colorchecker_refs.csv) is compiled in, so that the program
+# needs no data file wherever it runs; the CLI and the library accept another file.
+include(EmbedText)
+vitrine_embed_text(${CMAKE_CURRENT_BINARY_DIR}/colorchecker_refs_csv.cpp
+                   ${PROJECT_SOURCE_DIR}/data/colour/colorchecker_refs.csv colorcheckerRefsCsv)
+target_sources(vitrine_pipeline PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/colorchecker_refs_csv.cpp)

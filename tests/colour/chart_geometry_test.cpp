@@ -148,3 +148,19 @@ TEST(ColourReference, loadsEachSetAndRejectsUnknownNamesAndMissingFiles) {
     ASSERT_FALSE(bad.ok());
     EXPECT_NE(bad.message().find("not a finite number"), std::string::npos) << bad.message();
 }
+
+// The program carries data/colour/colorchecker_refs.csv compiled in (pipeline/colour/deps.cmake), so an
+// installed or copied `vitrine` needs no data file: the built-in copy must be that file, byte for byte,
+// and an empty path (every Settings' default) must read it.
+TEST(ColourReference, theBuiltInCopyIsTheRepositoryFileAndTheDefault) {
+    const auto csv = test::sharedDataDir() / "colorchecker_refs.csv";
+    EXPECT_EQ(std::string(builtInReferenceCsv()), test::readText(csv));
+    for (auto set : {ReferenceSet::XRite2014, ReferenceSet::XRite2005, ReferenceSet::BabelColor}) {
+        auto builtIn = loadReference(set), file = loadReference(set, csv);
+        ASSERT_TRUE(builtIn.ok() && file.ok()) << (builtIn ? "" : builtIn.message());
+        EXPECT_EQ(builtIn->labD50, file->labD50);
+        EXPECT_EQ(builtIn->patchNames, file->patchNames);
+        EXPECT_EQ(builtIn->source, file->source);
+    }
+    EXPECT_TRUE(CalibrateSettings{}.referenceCsv.empty());
+}

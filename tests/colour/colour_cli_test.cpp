@@ -150,6 +150,30 @@ TEST(ColourCli, failsLoudlyWithExitCode2OnBadInput) {
     EXPECT_FALSE(std::filesystem::exists(dir / "p.json")) << "a failed calibration must not leave a profile";
 }
 
+// `vitrine` copied into an unrelated folder and run from another one (no source tree, no data file beside
+// it, no environment variable) still finds its ColorChecker reference; --reference-file reads another file
+// of the same form, and a missing one is an error naming it.
+TEST(ColourCli, aCopiedProgramRunFromElsewhereFindsItsReferenceData) {
+    const auto dir = test::scratchDir("colour-cli-copied");
+    const auto bin = dir / "bin" / "vitrine", work = dir / "work";
+    std::filesystem::create_directories(bin.parent_path());
+    std::filesystem::create_directories(work);
+    std::filesystem::copy_file(test::vitrineBinary(), bin);
+    const Photo chart = writeChartPhoto(dir, "chart.png", 4);
+    const std::string calibrate = "cd " + quoted(work) + " && env -u VITRINE_SHARED_DATA " + quoted(bin) + " color calibrate " +
+                                  quoted(chart.path) + " --corners " + test::cornersArgument(chart.placement);
+    std::string out;
+    ASSERT_EQ(test::runCommand(calibrate + " --out p.json", &out), 0) << out;
+    EXPECT_NE(out.find("dark skin"), std::string::npos) << out;
+    EXPECT_TRUE(std::filesystem::is_regular_file(work / "p.json"));
+
+    test::writeText(dir / "refs.csv", test::readText(test::sharedDataDir() / "colorchecker_refs.csv"));
+    EXPECT_EQ(test::runCommand(calibrate + " --out p2.json --reference-file " + quoted(dir / "refs.csv"), &out), 0) << out;
+    EXPECT_EQ(test::runCommand(calibrate + " --out p3.json --reference-file " + quoted(dir / "none.csv"), &out), 2) << out;
+    EXPECT_NE(out.find("none.csv: cannot open the ColorChecker reference file"), std::string::npos) << out;
+    EXPECT_FALSE(std::filesystem::exists(work / "p3.json"));
+}
+
 TEST(ColourCli, maxDe00TurnsAPoorFitIntoExitCode1) {
     const auto dir = test::scratchDir("colour-cli-check");
     const Photo chart = writeChartPhoto(dir, "chart.png", 3);

@@ -1,5 +1,5 @@
 #pragma once
-// Shared by the colour tests: the reference set from ../shared/data, decoding a synthetic photo,
+// Shared by the colour tests: the reference set from data/colour, decoding a synthetic photo,
 // and the true corner patch centres of a synthetic placement.
 #include "synthetic_chart.h"
 

@@ -31,7 +31,7 @@ double psnrDb(const ImageData& a, const ImageData& b);
 namespace vitrine::test::denoise {
 
 // A synthetic ColorChecker Classic: 6 x 4 flat patches of `patch` px on a `pitch` grid over a dark
-// grey surround, the 24 BabelColor references (../shared/data) as sRGB-encoded values, optionally a
+// grey surround, the 24 BabelColor references (data/colour) as sRGB-encoded values, optionally a
 // slow horizontal illumination gradient (fraction of the value across the image) and an exposure
 // gain on the encoded values. F32, [0,1]. Corner patch centres: centre(0), centre(5), centre(23), centre(18).
 struct SyntheticChart {

@@ -55,7 +55,7 @@ Vec3 linearSrgbToLabD50Here(const Vec3& rgb) {
 TEST(ColorChecker, calibratedRenderReproducesXRite2014ReferenceWithinHalfDeltaE00) {
     const auto csvPath = test::sharedDataDir() / "colorchecker_refs.csv";
     ASSERT_TRUE(std::filesystem::is_regular_file(csvPath)) << "missing reference data " << csvPath
-                                                           << " (the shared data folder; VITRINE_SHARED_DATA overrides it)";
+                                                           << " (the repository's data/colour folder)";
     const auto csv = test::readCsv(csvPath);
     std::vector<Vec3> refs;
     std::vector<std::string> names;

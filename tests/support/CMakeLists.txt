@@ -4,7 +4,7 @@ target_include_directories(vitrine_testsupport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_link_libraries(vitrine_testsupport PUBLIC vitrine_importer GTest::gtest PRIVATE PkgConfig::VITRINE_TEST_TIFF)
 target_compile_definitions(vitrine_testsupport PRIVATE
   VITRINE_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  VITRINE_TEST_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+  VITRINE_TEST_COLOUR_DATA="${PROJECT_SOURCE_DIR}/data/colour"
   VITRINE_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test-output"
   VITRINE_TEST_BIN="$<TARGET_FILE:vitrine>")
 vitrine_warnings(vitrine_testsupport)

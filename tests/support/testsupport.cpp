@@ -17,7 +17,7 @@ static fs::path envPath(const char* name, const char* compiled) {
 }
 
 fs::path sourceDir() { return envPath("VITRINE_SOURCE_DIR", VITRINE_TEST_SOURCE_DIR); }
-fs::path sharedDataDir() { return envPath("VITRINE_SHARED_DATA", VITRINE_TEST_SHARED_DATA); }
+fs::path sharedDataDir() { return VITRINE_TEST_COLOUR_DATA; }
 fs::path outputDir() {
     fs::path p = envPath("VITRINE_TEST_OUTPUT", VITRINE_TEST_OUTPUT_DIR);
     fs::create_directories(p);
@@ -69,9 +69,9 @@ static std::vector<std::string> splitCsvLine(const std::string& line) {
 Csv readCsv(const fs::path& path) {
     std::ifstream f(path);
     if (!f) {
-        const bool shared = path.string().rfind(sharedDataDir().string(), 0) == 0;
+        const bool colour = path.string().rfind(sharedDataDir().string(), 0) == 0;
         throw std::runtime_error("missing test data: cannot open " + path.string() +
-                                 (shared ? " (the shared reference data folder; VITRINE_SHARED_DATA overrides it)" : ""));
+                                 (colour ? " (the repository's reference colour data, data/colour/)" : ""));
     }
     Csv csv;
     std::string line;

@@ -1,6 +1,6 @@
 #pragma once
 // Paths and small helpers every test binary shares. The paths come from the environment that
-// tests/CMakeLists.txt sets for ctest (VITRINE_SOURCE_DIR, VITRINE_SHARED_DATA, VITRINE_TEST_OUTPUT).
+// tests/CMakeLists.txt sets for ctest (VITRINE_SOURCE_DIR, VITRINE_TEST_OUTPUT) or are compiled in.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -12,7 +12,7 @@
 namespace vitrine::test {
 
 std::filesystem::path sourceDir();      // the repository root
-std::filesystem::path sharedDataDir();  // ../shared/data (reference colour data)
+std::filesystem::path sharedDataDir();  // data/colour: the reference colour data (data/colour/README.md)
 std::filesystem::path outputDir();      // build/test-output: renders and diffs of failed tests
 std::filesystem::path vitrineBinary();  // the built `vitrine` executable
 // A file a test reads from an installed package (Debian's assimp-testmodels or python3-skimage, the npm

@@ -14,7 +14,7 @@ namespace vitrine::pipeline::colour {
 
 struct CalibrateSettings {
     ReferenceSet reference = ReferenceSet::XRite2014;
-    std::filesystem::path referenceCsv = defaultReferenceCsv();
+    std::filesystem::path referenceCsv; // empty: the built-in reference data (reference.h)
     std::optional<ChartCorners> corners; // nullopt: detect the chart (chart_detect.h)
     InputSettings input;
     SamplingSettings sampling;

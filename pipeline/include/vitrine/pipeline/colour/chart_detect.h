@@ -16,7 +16,7 @@ struct DetectSettings {
     int maxCharts = 4;          // boxes asked from mcc (the best scoring one wins)
     double maxFitDe00 = 12.0;   // a labelling whose linear-fit mean ΔE00 exceeds this is "no chart"
     bool refine = true;         // local corner refinement after the labelling
-    std::filesystem::path referenceCsv = defaultReferenceCsv(); // colours that decide the labelling
+    std::filesystem::path referenceCsv; // colours that decide the labelling; empty: the built-in data
 };
 
 struct Detection {

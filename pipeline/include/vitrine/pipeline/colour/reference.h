@@ -1,13 +1,15 @@
 #pragma once
-// ColorChecker Classic reference colours (24 patches, CIELAB under D50), read from the shared CSV
-// (../shared/data/colorchecker_refs.csv). Patch order is X-Rite's: row-major from dark skin (index 0)
-// to black (index 23); patches 19-22 (B4-E4 in the seed's notation) are neutral 8, 6.5, 5 and 3.5.
+// ColorChecker Classic reference colours (24 patches, CIELAB under D50), read from the CSV in
+// data/colour/colorchecker_refs.csv (compiled into the program) or another file of that form. Patch order is
+// X-Rite's: row-major from dark skin (index 0) to black (index 23); patches 19-22 (B4-E4, column and
+// row) are neutral 8, 6.5, 5 and 3.5.
 #include "vitrine/colour.h"
 #include "vitrine/result.h"
 
 #include <array>
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 namespace vitrine::pipeline::colour {
 
@@ -35,12 +37,14 @@ struct ChartReference {
 Result<ReferenceSet> parseReferenceSet(const std::string& name);
 std::string referenceSetName(ReferenceSet set);
 
-// The CSV that ships with the project: $VITRINE_SHARED_DATA/colorchecker_refs.csv when that variable
-// is set, otherwise the path compiled in (the repository's ../shared/data).
-std::filesystem::path defaultReferenceCsv();
+// The repository's data/colour/colorchecker_refs.csv, compiled into the program (pipeline/colour/deps.cmake)
+// so that an installed or copied `vitrine` finds it wherever it runs, with no file or variable to set.
+std::string_view builtInReferenceCsv();
+inline constexpr const char* kBuiltInReferenceName = "colorchecker_refs.csv (built in)"; // its name in messages
 
-// Reads one set from the CSV (header name,L,a,b,source). Errors name the file and the problem:
-// missing file, a malformed or non-finite number, a set with other than 24 patches.
-Result<ChartReference> loadReference(ReferenceSet set, const std::filesystem::path& csv = defaultReferenceCsv());
+// Reads one set from the CSV (header name,L,a,b,source); an empty path reads the built-in copy. Errors
+// name the file and the problem: missing file, a malformed or non-finite number, a set with other than
+// 24 patches.
+Result<ChartReference> loadReference(ReferenceSet set, const std::filesystem::path& csv = {});
 
 } // namespace vitrine::pipeline::colour
