@@ -1,6 +1,7 @@
 // `vitrine`: one executable, one subcommand per pipeline stage or viewer mode.
 #include "args.h"
 #include "command.h"
+#include "version.h"
 
 #include "vitrine/image.h"
 
@@ -54,10 +55,38 @@ static vitrine::Result<void> takeMaxMegapixels(std::vector<std::string>& args) {
 
 static void printHelp() {
     std::printf("vitrine: museum artefacts from scans and photographs to measured, light 3D models\n\n"
-                "usage: vitrine COMMAND [ARGS]   (vitrine COMMAND --help for details)\n\ncommands:\n");
+                "usage: vitrine COMMAND [ARGS]   (vitrine help COMMAND, or vitrine COMMAND --help, for details)\n"
+                "       vitrine --version\n\ncommands:\n");
     auto cmds = vitrine::app::commands();
     std::sort(cmds.begin(), cmds.end(), [](auto& a, auto& b) { return a.name < b.name; });
     for (const auto& c : cmds) std::printf("  %-10.*s %.*s\n", int(c.name.size()), c.name.data(), int(c.summary.size()), c.summary.data());
+}
+
+static const vitrine::app::Command* findCommand(std::string_view name) {
+    for (const auto& c : vitrine::app::commands())
+        if (c.name == name) return &c;
+    return nullptr;
+}
+
+static int printUsage(const vitrine::app::Command& c) {
+    std::printf("%.*s%s", int(c.usage.size()), c.usage.data(), kMaxMegapixelsHelp);
+    return vitrine::app::kExitOk;
+}
+
+// `vitrine help [COMMAND]`: the command list, or one command's usage (as `vitrine COMMAND --help`).
+static int help(int argc, char** argv) {
+    using namespace vitrine::app;
+    if (argc == 2) {
+        printHelp();
+        return kExitOk;
+    }
+    if (argc > 3) {
+        std::fprintf(stderr, "vitrine help: expected at most one COMMAND, got %d arguments\n", argc - 2);
+        return kExitUsage;
+    }
+    if (const Command* c = findCommand(argv[2])) return printUsage(*c);
+    std::fprintf(stderr, "vitrine help: unknown command '%s' (see vitrine --help)\n", argv[2]);
+    return kExitUsage;
 }
 
 int main(int argc, char** argv) {
@@ -66,14 +95,16 @@ int main(int argc, char** argv) {
         printHelp();
         return argc < 2 ? kExitUsage : kExitOk;
     }
+    if (std::string_view(argv[1]) == "--version") {
+        std::printf("vitrine %.*s\n", int(versionString().size()), versionString().data());
+        return kExitOk;
+    }
+    if (std::string_view(argv[1]) == "help") return help(argc, argv);
     const std::string_view name = argv[1];
-    for (const auto& c : commands()) {
-        if (c.name != name) continue;
+    if (const Command* found = findCommand(name)) {
+        const Command& c = *found;
         std::vector<std::string> args(argv + 2, argv + argc);
-        if (std::find(args.begin(), args.end(), "--help") != args.end()) {
-            std::printf("%.*s%s", int(c.usage.size()), c.usage.data(), kMaxMegapixelsHelp);
-            return kExitOk;
-        }
+        if (std::find(args.begin(), args.end(), "--help") != args.end()) return printUsage(c);
         if (auto r = takeMaxMegapixels(args); !r) {
             std::fprintf(stderr, "vitrine %s: %s\n", argv[1], r.message().c_str());
             return kExitUsage;
