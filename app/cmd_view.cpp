@@ -17,7 +17,8 @@ Shows MODEL (.glb .gltf .ply .obj .stl, or a package folder with master.glb and 
 through the same render path as `vitrine render`: for the same camera and settings a frame on screen
 holds the bytes of `vitrine render --format png8`.
 
-  --lod master|mid|low    level to open (package folder, or master.glb with derived/ beside it)
+  --lod master|mid|low|quad   level to open (package folder, or master.glb with derived/ beside it;
+                          quad: derived/quad.glb, the quad-dominant model, triangulated)
   --deviation             open that level's deviation colour map (derived/<lod>_deviation.glb; for
                           the master, master_deviation.glb: the scan coloured by the master's
                           deviation from it); the panel shows its scale in mm
@@ -40,7 +41,7 @@ holds the bytes of `vitrine render --format png8`.
                           see viewer.h
   --kiosk-idle S[,H]      kiosk: turntable after S s idle (default 20), home after H s (default 4.5 S)
   --units mm|cm|m|in      units of a PLY/OBJ/STL model (default mm)
-  --size WxH              window size (default 1280x960)
+  --size WxH              window size (default 1280x720, made smaller to fit the screen's work area)
   --camera orbit:AZ,EL    the home view (default orbit:0,15, as `vitrine render`); the distance is framed
   --light --env --env-intensity --env-rotation --tonemap --exposure --camera-exposure --msaa
   --subsurface --parallax --anisotropy
@@ -48,7 +49,7 @@ holds the bytes of `vitrine render --format png8`.
 
 Mouse: left drag orbits, right or middle drag pans, the wheel zooms about the cursor, a double click
 frames the point under it. Touch (XInput 2.2): one finger orbits, two pan/pinch, a twist turns the light,
-a double tap frames, a three-finger tap goes home. Keys: Tab panel, O overlay, R home, 1/2/3 level,
+a double tap frames, a three-finger tap goes home. Keys: Tab panel, O overlay, R home, 1/2/3/4 level,
 F11 fullscreen, Esc quit.
 
 Exit codes: 0 closed normally, 1 the Vulkan validation layer reported a message (when enabled), 2 bad
@@ -75,13 +76,18 @@ int run(std::span<const std::string> args) {
     auto settings = parseRenderSettings(a);
     if (!settings) return fail(settings.message());
     o.settings = *settings;
+    if (!a.get("--size")) { // render's default (1280x960) does not fit a 1280x800 laptop screen
+        o.settings.width = 1280;
+        o.settings.height = 720;
+        o.fitScreen = true;
+    }
     if (o.settings.camera.kind == render::CameraSpec::Kind::Gltf)
         return fail("--camera gltf:N is not available in the viewer, which orbits; use --camera orbit:AZ,EL");
     if (o.settings.camera.distanceMm)
         std::fprintf(stderr, "vitrine view: warning: --camera orbit DIST is ignored; the viewer frames the model\n");
     if (auto l = a.get("--lod")) {
         auto lod = render::parseLod(*l);
-        if (!lod) return fail("--lod: expected master, mid or low, got '" + *l + "'");
+        if (!lod) return fail("--lod: expected master, mid, low or quad, got '" + *l + "'");
         o.lod = *lod;
     }
     o.deviation = a.has("--deviation");

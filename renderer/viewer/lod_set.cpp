@@ -9,6 +9,7 @@ const char* lodName(Lod lod) {
     switch (lod) {
     case Lod::Mid: return "mid";
     case Lod::Low: return "low";
+    case Lod::Quad: return "quad";
     default: return "master";
     }
 }
@@ -17,11 +18,12 @@ std::optional<Lod> parseLod(const std::string& name) {
     if (name == "master") return Lod::Master;
     if (name == "mid") return Lod::Mid;
     if (name == "low") return Lod::Low;
+    if (name == "quad") return Lod::Quad;
     return std::nullopt;
 }
 
 std::optional<Lod> LodSet::lighter(Lod l) const {
-    for (int i = int(l) + 1; i < kLodCount; ++i)
+    for (int i = int(l) + 1; i <= int(Lod::Low); ++i)
         if (has(Lod(i))) return Lod(i);
     return std::nullopt;
 }
@@ -44,7 +46,7 @@ Result<LodSet> findLods(const std::filesystem::path& model) {
     if (!folder.empty()) {
         // The master's map is the scan coloured by the master's deviation from it (vitrine process).
         if (const fs::path d = folder / "master_deviation.glb"; fs::is_regular_file(d, ec)) set.deviation[size_t(Lod::Master)] = d;
-        for (Lod l : {Lod::Mid, Lod::Low}) {
+        for (Lod l : {Lod::Mid, Lod::Low, Lod::Quad}) {
             const fs::path f = folder / "derived" / (std::string(lodName(l)) + ".glb");
             if (fs::is_regular_file(f, ec)) set.files[size_t(l)] = f;
             const fs::path d = folder / "derived" / (std::string(lodName(l)) + "_deviation.glb");

@@ -122,6 +122,7 @@ Result<void> Viewer::init() {
     ws.width = m_o.settings.width;
     ws.height = m_o.settings.height;
     ws.fullscreen = m_o.fullscreen || m_o.kiosk;
+    ws.fitWorkArea = m_o.fitScreen;
     ws.title = "vitrine - " + m_o.model.filename().string();
     auto window = Window::create(ws);
     if (!window) return window.error();
@@ -356,7 +357,7 @@ void Viewer::handleKeys(bool& quit) {
         }
         case ViewerAction::ResetView: m_orbit->resetToHome(true); break;
         default:
-            if (k.key >= GLFW_KEY_1 && k.key <= GLFW_KEY_3 && m_lods.has(Lod(k.key - GLFW_KEY_1))) {
+            if (k.key >= GLFW_KEY_1 && k.key < GLFW_KEY_1 + kLodCount && m_lods.has(Lod(k.key - GLFW_KEY_1))) {
                 m_panel.lod = k.key - GLFW_KEY_1;
             } else if (k.key == GLFW_KEY_O && m_ui) {
                 m_panel.overlayVisible = !m_panel.overlayVisible;

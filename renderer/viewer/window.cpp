@@ -6,6 +6,7 @@
 #define GLFW_EXPOSE_NATIVE_X11
 #include <GLFW/glfw3native.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <utility>
 
@@ -15,7 +16,30 @@ std::string g_glfwError;
 void onGlfwError(int code, const char* message) {
     g_glfwError = std::string(message ? message : "") + " (GLFW error " + std::to_string(code) + ")";
 }
+
+// The title bar and frame a window manager adds around the client area (GLFW sizes the client area).
+constexpr int kDecorationPx = 48;
+
+void fitToWorkArea(int& width, int& height) {
+    GLFWmonitor* monitor = glfwGetPrimaryMonitor();
+    if (!monitor) return;
+    int x = 0, y = 0, w = 0, h = 0;
+    glfwGetMonitorWorkarea(monitor, &x, &y, &w, &h);
+    // GLFW_SCALE_TO_MONITOR multiplies the size by the content scale: fit the scaled window.
+    float sx = 1, sy = 1;
+    glfwGetMonitorContentScale(monitor, &sx, &sy);
+    if (w <= 0 || h <= 0 || sx <= 0 || sy <= 0) return;
+    const auto fit = fitInside({width, height}, {int(float(w) / sx), int(float(h - kDecorationPx) / sy)});
+    width = fit.first;
+    height = fit.second;
+}
 } // namespace
+
+std::pair<int, int> fitInside(std::pair<int, int> size, std::pair<int, int> area) {
+    if (area.first < 1 || area.second < 1 || (size.first <= area.first && size.second <= area.second)) return size;
+    const double s = std::min(double(area.first) / size.first, double(area.second) / size.second);
+    return {std::max(1, int(size.first * s)), std::max(1, int(size.second * s))};
+}
 
 Result<std::unique_ptr<Window>> Window::create(const WindowSettings& settings) {
     glfwSetErrorCallback(&onGlfwError);
@@ -41,6 +65,8 @@ Result<std::unique_ptr<Window>> Window::create(const WindowSettings& settings) {
             width = mode->width;
             height = mode->height;
         }
+    } else if (settings.fitWorkArea) {
+        fitToWorkArea(width, height);
     }
     w->m_window = glfwCreateWindow(width, height, settings.title.c_str(), monitor, nullptr);
     if (!w->m_window) {

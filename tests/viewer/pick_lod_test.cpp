@@ -3,6 +3,7 @@
 
 #include "vitrine/renderer/lod_set.h"
 #include "vitrine/renderer/pick.h"
+#include "vitrine/renderer/window.h"
 
 #include <glm/gtc/matrix_transform.hpp>
 #include <gtest/gtest.h>
@@ -76,4 +77,29 @@ TEST(ViewerLods, findsThePackageLevelsAndDeviationMaps) {
     EXPECT_NE(noMaster.message().find("master.glb"), std::string::npos);
     EXPECT_EQ(render::parseLod("mid"), render::Lod::Mid);
     EXPECT_FALSE(render::parseLod("medium"));
+}
+
+// The quad-dominant level (derived/quad.glb, as vitrine process writes it) is listed with its map, and
+// opened by name; the automatic switch to a lighter level never picks it (it is another kind of surface).
+TEST(ViewerLods, findsTheQuadLevelButNeverSwitchesToIt) {
+    const fs::path dir = test::scratchDir("viewer_lods_quad");
+    fs::create_directories(dir / "derived");
+    for (const char* f : {"master.glb", "derived/quad.glb", "derived/quad_deviation.glb"}) std::ofstream(dir / f) << "x";
+    auto set = render::findLods(dir);
+    ASSERT_TRUE(set) << set.message();
+    EXPECT_EQ(set->files[size_t(render::Lod::Quad)], dir / "derived/quad.glb");
+    EXPECT_EQ(set->deviation[size_t(render::Lod::Quad)], dir / "derived/quad_deviation.glb");
+    EXPECT_FALSE(set->lighter(render::Lod::Master)) << "no mid or low: quad is not a lighter master";
+    EXPECT_EQ(render::parseLod("quad"), render::Lod::Quad);
+    EXPECT_STREQ(render::lodName(render::Lod::Quad), "quad");
+}
+
+// The viewer's default window is shrunk to the monitor's work area, keeping its shape.
+TEST(ViewerWindowSize, fitInsideKeepsTheShapeAndNeverGrows) {
+    using P = std::pair<int, int>;
+    EXPECT_EQ(render::fitInside({1280, 720}, {1280, 752}), (P{1280, 720})); // a 1280x800 laptop, less its panel
+    EXPECT_EQ(render::fitInside({1280, 720}, {1024, 720}), (P{1024, 576}));
+    EXPECT_EQ(render::fitInside({1280, 720}, {1280, 360}), (P{640, 360}));
+    EXPECT_EQ(render::fitInside({640, 480}, {1920, 1080}), (P{640, 480}));
+    EXPECT_EQ(render::fitInside({640, 480}, {0, 0}), (P{640, 480})) << "no work area: as given";
 }

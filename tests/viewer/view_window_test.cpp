@@ -272,6 +272,29 @@ TEST(ViewerWindow, deviationOpensTheLevelsMapAndStatesItsScale) {
     EXPECT_NE(noMap.output.find("has no deviation map (expected derived/mid_deviation.glb)"), std::string::npos) << noMap.output;
 }
 
+// `vitrine process` writes the quad-dominant level as derived/quad.glb (triangulated; its quads are in
+// quad.obj): --lod quad opens it, and a package without it is an error naming the file.
+TEST(ViewerWindow, lodQuadOpensThePackagesQuadDominantLevel) {
+    REQUIRE_X();
+    const fs::path pkg = boxPackage("viewer_quad");
+    const CliRun none = view(q(pkg) + " --lod quad --size 160x120 --frames 1");
+    EXPECT_EQ(none.code, 2) << none.output;
+    EXPECT_NE(none.output.find("has no 'quad' level (expected derived/quad.glb"), std::string::npos) << none.output;
+    fs::copy_file(box(), pkg / "derived/quad.glb");
+    const CliRun v = view(q(pkg) + " --lod quad --size 160x120 --frames 2");
+    ASSERT_EQ(v.code, 0) << v.output;
+    EXPECT_NE(v.output.find("level quad"), std::string::npos) << v.output;
+}
+
+// Without --size the window is 1280x720, shrunk to the screen's work area: on the 1024x768 Xvfb screen
+// (no window manager: the work area is the screen, less the title bar the viewer allows for) 1024x576.
+TEST(ViewerWindow, theDefaultWindowFitsTheScreen) {
+    REQUIRE_X();
+    const CliRun v = view(q(box()) + " --no-ui --frames 1");
+    ASSERT_EQ(v.code, 0) << v.output;
+    EXPECT_NE(v.output.find("(1024x576,"), std::string::npos) << v.output;
+}
+
 TEST(ViewerWindow, badInputIsAClearErrorWithExitCode2) {
     const fs::path dir = test::scratchDir("viewer_bad");
     // These fail before a window opens, so they need no X server.

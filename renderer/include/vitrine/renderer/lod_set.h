@@ -1,6 +1,7 @@
 #pragma once
 // The models a `vitrine view MODEL` can switch between (docs/architecture.md, "Package layout"):
-//   MODEL a package folder      -> OUT/master.glb, OUT/derived/mid.glb, OUT/derived/low.glb
+//   MODEL a package folder      -> OUT/master.glb, OUT/derived/mid.glb, OUT/derived/low.glb and
+//                                  OUT/derived/quad.glb (the quad-dominant level, triangulated)
 //   MODEL .../master.glb        -> the same, when derived/ lies beside it
 //   any other model file        -> that file alone, as "master"
 // and, for each level, its deviation-coloured twin (derived/<lod>_deviation.glb; for the master,
@@ -16,17 +17,19 @@
 
 namespace vitrine::render {
 
-enum class Lod { Master = 0, Mid = 1, Low = 2 };
-inline constexpr int kLodCount = 3;
+// Quad is last: it is another kind of surface (quad-dominant remesh, for modellers), not the next lighter
+// decimation, so the automatic switch to a lighter level never goes to it.
+enum class Lod { Master = 0, Mid = 1, Low = 2, Quad = 3 };
+inline constexpr int kLodCount = 4;
 const char* lodName(Lod lod);
-// "master", "mid", "low"; nullopt otherwise.
+// "master", "mid", "low", "quad"; nullopt otherwise.
 std::optional<Lod> parseLod(const std::string& name);
 
 struct LodSet {
     std::array<std::filesystem::path, kLodCount> files;     // empty where the level is missing
     std::array<std::filesystem::path, kLodCount> deviation; // empty where there is no deviation map
     bool has(Lod l) const { return !files[size_t(l)].empty(); }
-    // The next lighter level that exists after `l`, if any.
+    // The next lighter decimated level (mid, low) that exists after `l`, if any; never quad.
     std::optional<Lod> lighter(Lod l) const;
 };
 

@@ -8,7 +8,7 @@
 // frames the point under it) and XInput 2.2 touch (touch_x11.h; the mouse alone where the server has
 // no touch device) through GestureRecognizer and OrbitController. A double tap frames the surface
 // point under the finger (CPU ray cast, pick.h); a three-finger tap goes home; a two-finger twist
-// turns the key light about +Y. Keys: Tab panel, F11 fullscreen, R home, 1/2/3 master/mid/low,
+// turns the key light about +Y. Keys: Tab panel, F11 fullscreen, R home, 1-4 master/mid/low/quad,
 // O overlay, Esc quit. Kiosk: fullscreen, no panel, turntable after 20 s idle, home after 90 s, no
 // quit by touch or Esc; Ctrl+Alt+Q (keyboard only) quits.
 // Frames in flight: 2. Present mode: FIFO (vsync) unless vsync is off (MAILBOX, else IMMEDIATE).
@@ -41,6 +41,7 @@ struct ViewerOptions {
     int channel = 0;                  // ChannelView (scene_renderer.h) to start with
     bool kiosk = false;
     bool fullscreen = false;
+    bool fitScreen = false;           // shrink the window to the monitor's work area (the default --size)
     bool vsync = true;
     bool ui = true;                   // the ImGui panel and overlay (never in kiosk mode)
     int frames = 0;                   // > 0: render this many frames, then exit

@@ -15,6 +15,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 struct GLFWwindow;
@@ -25,8 +26,15 @@ struct WindowSettings {
     int width = 1280;   // window size in screen coordinates (framebuffer pixels on a 1x screen)
     int height = 960;
     bool fullscreen = false; // on the primary monitor, at its current video mode
+    // Shrink width x height (keeping its shape) to fit the primary monitor's work area, title bar
+    // included: the default size must fit a laptop's 1280x800 screen. No monitor: as given.
+    bool fitWorkArea = false;
     std::string title = "vitrine";
 };
+
+// `size` scaled down, keeping its shape, to fit inside `area` (both width, height); unchanged when it
+// fits or the area is empty.
+std::pair<int, int> fitInside(std::pair<int, int> size, std::pair<int, int> area);
 
 struct KeyStroke {
     int key = 0;  // GLFW_KEY_*
