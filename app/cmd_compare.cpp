@@ -14,8 +14,8 @@ namespace {
 
 constexpr std::string_view kUsage = R"(usage: vitrine compare REFERENCE TEST [options]
 
-Measures how far the TEST surface deviates from the REFERENCE (the seed's Table 12, like
-CloudCompare's cloud-to-mesh distance, in both directions): signed distances of every vertex and of
+Measures how far the TEST surface deviates from the REFERENCE (a cloud-to-mesh distance like
+CloudCompare's, measured in both directions; docs/derive.md): signed distances of every vertex and of
 random area-uniform samples (fixed seed) on each surface to the other, the sign from the closest
 triangle's normal (positive: TEST lies outside REFERENCE). Prints mean, standard deviation, RMS,
 symmetric Hausdorff and the % of samples within mean +- 1 sigma, in mm and in % of the reference's

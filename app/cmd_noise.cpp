@@ -17,9 +17,10 @@ Measures the noise of IMAGE's stored values, in 8-bit units (0..255 scale whatev
 
   --corners ...       pixel centres of the ColorChecker's dark skin, bluish green, black and white
                       patches (in that order). With them: RMS noise of the six grey patches after a
-                      fitted plane is removed, normalised to white - black (noise_percent, the seed's
-                      Eq. 3), the SNR of each grey patch for R, G, B and Y (snr_db), and
-                      SNR_BW = 20 log10((S_white - S_black) / N_mid) (snr_bw_db, Eq. 6)
+                      fitted plane is removed, as a percentage of the white - black contrast
+                      (noise_percent = 100 N / (S_white - S_black)), the SNR of each grey patch for
+                      R, G, B and Y (snr_db), and the contrast-to-noise ratio
+                      SNR_BW = 20 log10((S_white - S_black) / N_mid) (snr_bw_db); docs/denoise.md
   --report FILE.json  write the figures as JSON (atomically)
 
 Always: sigma_estimate, Immerkaer's chart-free estimate (median variant), and the denoise profile
