@@ -81,10 +81,9 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "make_sample_photos: %s\n", set.message().c_str());
         return 1;
     }
-    const auto csv = pipeline::colour::defaultReferenceCsv();
-    auto ref = pipeline::colour::loadReference(pipeline::colour::ReferenceSet::XRite2014, csv);
+    auto ref = pipeline::colour::loadReference(pipeline::colour::ReferenceSet::XRite2014); // the built-in data/colour copy
     if (!ref) {
-        std::fprintf(stderr, "make_sample_photos: %s: %s\n", csv.string().c_str(), ref.message().c_str());
+        std::fprintf(stderr, "make_sample_photos: %s\n", ref.message().c_str());
         return 1;
     }
     const fs::path chart = dir / "chart.jpg";
