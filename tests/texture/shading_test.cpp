@@ -58,6 +58,17 @@ TEST(Shading, theCaptureLightingIsDividedOut) {
     keep.removeShading = false;
     auto radiance = tx::projectPhotos(set->surface, views, keep);
     ASSERT_TRUE(albedo.ok() && radiance.ok()) << albedo.message();
+    // The same scene with materials that emit their albedo (no lighting), projected without the step: the
+    // true albedo as photos of this resolution show it. Against it, what is measured is the shading
+    // removal alone; against the true albedo, also the photos' resolution and JPEG (below).
+    test::PhotoSetSpec unlitSpec = spec;
+    unlitSpec.unlit = true;
+    auto unlitSet = test::makePhotoSet(test::scratchDir("texture_shading_unlit"), unlitSpec);
+    ASSERT_TRUE(unlitSet.ok()) << unlitSet.message();
+    auto unlitViews = test::photoViews(*unlitSet);
+    ASSERT_TRUE(unlitViews.ok()) << unlitViews.message();
+    auto resolved = tx::projectPhotos(unlitSet->surface, *unlitViews, keep);
+    ASSERT_TRUE(resolved.ok()) << resolved.message();
     const auto& L = (*albedo)->report().lighting;
     ASSERT_TRUE(L.estimated);
     const glm::dvec3 trueKey = glm::normalize(glm::dvec3(-0.3, 1.0, 0.4));
@@ -78,35 +89,45 @@ TEST(Shading, theCaptureLightingIsDividedOut) {
         const bool lit = c > 0 && set->rays->cast(p + ng * 0.01, trueKey, &hitN) < 0;
         return 0.42 * calibration + (lit ? 1.6 / std::numbers::pi * calibration * c : 0.0);
     };
-    double sumAlbedo = 0, sumRadiance = 0, sumOracle = 0;
+    double sumAlbedo = 0, sumRadiance = 0, sumOracle = 0, sumResolved = 0, sumResolvedOracle = 0, sumResolvedFloor = 0;
     size_t faces = 0;
     for (size_t f = 0; f < set->object.faces.size(); ++f) {
         const auto& F = set->surface.faces[f];
-        glm::vec3 a(0.0f), r(0.0f), t(0.0f), o(0.0f);
+        glm::vec3 a(0.0f), r(0.0f), t(0.0f), o(0.0f), u(0.0f);
         const glm::dvec3 ng = glm::normalize(glm::cross(set->surface.positions[F[1]] - set->surface.positions[F[0]], set->surface.positions[F[2]] - set->surface.positions[F[0]]));
         bool ok = true;
         for (const auto& b : w) {
             const glm::dvec3 p = (1 - b[0] - b[1]) * set->surface.positions[F[0]] + b[0] * set->surface.positions[F[1]] + b[1] * set->surface.positions[F[2]];
             const auto ca = (*albedo)->at(std::uint32_t(f), float(b[0]), float(b[1]), p), cr = (*radiance)->at(std::uint32_t(f), float(b[0]), float(b[1]), p);
-            if (!ca || !cr) {
+            const auto cu = (*resolved)->at(std::uint32_t(f), float(b[0]), float(b[1]), p);
+            if (!ca || !cr || !cu) {
                 ok = false;
                 break;
             }
             a += *ca, r += *cr, t += test::trueAlbedo(*set, std::uint32_t(f), float(b[0]), float(b[1]));
-            o += *cr / float(trueIrradiance(p, ng));
+            o += *cr / float(trueIrradiance(p, ng)), u += *cu;
         }
         if (!ok) continue;
         sumAlbedo += deltaE(a / 6.0f, t / 6.0f), sumRadiance += deltaE(r / 6.0f, t / 6.0f), sumOracle += deltaE(o / 6.0f, t / 6.0f), ++faces;
+        sumResolved += deltaE(a / 6.0f, u / 6.0f), sumResolvedOracle += deltaE(o / 6.0f, u / 6.0f), sumResolvedFloor += deltaE(u / 6.0f, t / 6.0f);
     }
     ASSERT_GT(faces, set->object.faces.size() / 2);
     const double withStep = sumAlbedo / double(faces), without = sumRadiance / double(faces);
     std::printf("against the true albedo over %zu faces: mean dE00 %.3f with the shading divided out, %.3f without, %.3f divided by the true "
                 "lighting\n", faces, withStep, without, sumOracle / double(faces));
+    const double resolvedStep = sumResolved / double(faces);
+    std::printf("against the albedo as the photos resolve it (the unlit scene's projection, itself %.3f from the true albedo): mean dE00 %.3f with "
+                "the shading divided out, %.3f divided by the true lighting\n",
+                sumResolvedFloor / double(faces), resolvedStep, sumResolvedOracle / double(faces));
     // Measured: 4.65 with the step, 11.48 without, 3.34 with the true lighting divided out. The issue's 2.0
-    // is not reached on this scene: even the true Lambertian irradiance leaves 3.3, what the renderer's
-    // Burley diffuse, its shadow maps and the photos' resolution add (docs/texture.md, "Shading").
+    // is not reached against the true albedo: the unlit scene's projection is itself 3.2 from it, what the
+    // photos' resolution and JPEG leave of a texture of 1.4-22 mm features. Against that projection, the
+    // shading removal alone: 2.45 with the step, 0.81 with the true lighting; the fitted key share, 0.46
+    // against 0.55, is most of the difference (a median-based spread fits 0.44, the edges that cross the
+    // fitted shadow's boundary 0.32: its penumbra lowers their steps). docs/texture.md, "Shading".
     EXPECT_LT(withStep, 0.5 * without);
     EXPECT_LT(withStep, 1.5 * sumOracle / double(faces));
+    EXPECT_LT(resolvedStep, 3.0);
 
     // The ColorChecker on the model (issue 15 part 4, the seed's Table 6 measured on the 3D model): each
     // patch's albedo, the mean over a 5 x 5 grid across its middle half, against the colour printed (the
