@@ -6,6 +6,7 @@
 // referenced relative to the package folder, so the folder can be copied or zipped as it is.
 #include "vitrine/result.h"
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -18,10 +19,20 @@ struct Picture {
     std::string section; // heading it is shown under, e.g. "Master", "Derived", "Maps"
 };
 
-// The page for a report.json text. Error when the text is not a JSON object.
-Result<std::string> reportHtml(const std::string& reportJson, const std::vector<Picture>& pictures);
+// A file of the package and its size, for the page's list of files and its links.
+struct ReportFile {
+    std::string path; // relative to the package folder, '/'-separated
+    std::uintmax_t bytes = 0;
+};
 
-// Reads DIR/report.json and writes DIR/report.html atomically. Pictures that do not exist are an error
+// The page for a report.json text: at the top a plain verdict (what was made, whether every check
+// passed, what to publish, the files with their sizes), then the summary with figures rounded to what
+// they mean and each term explained on hover, the pictures, every field, and a list of terms. It reads
+// at a phone's width (390 px: tables scroll inside their box, pictures shrink) and prints.
+// Error when the text is not a JSON object.
+Result<std::string> reportHtml(const std::string& reportJson, const std::vector<Picture>& pictures, const std::vector<ReportFile>& files = {});
+
+// Reads DIR/report.json and writes DIR/report.html atomically, listing the files under DIR. Pictures that do not exist are an error
 // (a report must not show broken images).
 Result<std::filesystem::path> writeReportHtml(const std::filesystem::path& dir, const std::vector<Picture>& pictures);
 
