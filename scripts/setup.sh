@@ -19,6 +19,8 @@ packages=(
   colmap
   # tests: GoogleTest, a display server for the viewer, sample glTF models, test images
   libgtest-dev xvfb xauth assimp-testmodels python3-skimage
+  # tests: a real browser for report.html (headless, at desktop and phone widths)
+  chromium
 )
 
 missing=()

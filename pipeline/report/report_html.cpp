@@ -299,7 +299,7 @@ Result<std::string> reportHtml(const std::string& reportJson, const std::vector<
     std::string out = R"(<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><meta name="viewport" content="width=device-width, initial-scale=1"><title>Vitrine report</title>
 <style>
-body{font-family:system-ui,sans-serif;margin:1em auto;padding:0 1em;max-width:1200px;color:#222;overflow-wrap:anywhere}
+body{font-family:system-ui,sans-serif;margin:1em auto;padding:0 1em;max-width:1200px;color:#222;overflow-wrap:break-word}
 table{border-collapse:collapse;margin:.5em 0}th,td{border:1px solid #ccc;padding:.2em .5em;text-align:left;vertical-align:top}
 table.kv th{background:#f4f4f4;font-weight:normal}table.grid th{background:#eee}
 .scroll{overflow-x:auto;max-width:100%}
@@ -311,7 +311,10 @@ dl.terms dt{font-weight:bold}dl.terms dd{margin:0 0 .4em 1.5em}
 @media print{body{max-width:none;margin:0}details{display:block}details>summary{list-style:none}a{color:inherit;text-decoration:none}.scroll{overflow:visible}figure{break-inside:avoid}}
 </style></head><body>
 )";
-    out += "<h1>Vitrine report: " + get(r, {"source"}) + "</h1>";
+    // The artefact's file name as the title; its whole path is in the summary.
+    std::string title = get(r, {"source"});
+    if (const size_t slash = title.find_last_of('/'); slash != std::string::npos && slash + 1 < title.size()) title = title.substr(slash + 1);
+    out += "<h1>Vitrine report: " + title + "</h1>";
     out += "<p>Every length is in millimetres (percentages are of the bounding-box diagonal); colour differences are CIEDE2000. "
            "Underlined terms explain themselves when pointed at, and in the list of terms at the end.</p>";
     verdict(out, r, files);
@@ -332,9 +335,9 @@ dl.terms dt{font-weight:bold}dl.terms dd{margin:0 0 .4em 1.5em}
     }
     out += "<h2>All figures (report.json)</h2>";
     for (auto it = r.begin(); it != r.end(); ++it) {
-        out += "<details" + std::string(it.value().is_object() ? "" : " open") + "><summary>" + escape(it.key()) + "</summary>";
+        out += "<details" + std::string(it.value().is_object() ? "" : " open") + "><summary>" + escape(it.key()) + "</summary><div class=\"scroll\">";
         table(out, it.value(), 0);
-        out += "</details>";
+        out += "</div></details>";
     }
     glossary(out);
     out += "</body></html>\n";

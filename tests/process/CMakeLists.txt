@@ -4,7 +4,7 @@
 # tests/colour (synthetic_chart.cpp, through chart_shot.cpp).
 find_package(nlohmann_json REQUIRED)
 file(GLOB SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-vitrine_add_test_binary(process_tests SOURCES ${SOURCES} chart_shot.cpp ${PROJECT_SOURCE_DIR}/tests/colour/synthetic_chart.cpp
+vitrine_add_test_binary(process_tests SOURCES ${SOURCES} chart_shot.cpp browser_check.cpp ${PROJECT_SOURCE_DIR}/tests/colour/synthetic_chart.cpp
   LIBS vitrine_photoset vitrine_pipeline vitrine_importer nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO)
 target_include_directories(process_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/colour)
 vitrine_heavy_tests(Process.photosToPackageInMillimetres Process.coloredBumpySphereEndToEnd)
