@@ -85,6 +85,12 @@ void writesTheWholePackage(const ProcessRun& run) {
 void reportsAtlasBakeAndEvidence(const ProcessRun& run) {
     ASSERT_EQ(run.exitCode, 0) << run.log;
     const json r = readJson(run.dir / "pkg/report.json");
+    // The top level describes the whole run (issue 17), and no figure names the staging folder.
+    EXPECT_EQ(r["stage"], "process");
+    EXPECT_GE(r["seconds"].get<double>(), r["master"]["seconds"].get<double>());
+    EXPECT_NEAR(r["seconds"].get<double>(), r["process"]["seconds"].get<double>(), 1e-3);
+    EXPECT_EQ(r["derived"]["master"]["path"], "master.glb");
+    EXPECT_EQ(r.dump().find(".partial-"), std::string::npos) << r.dump(1);
     ASSERT_TRUE(r.contains("bake") && r["bake"]["lods"].size() == 3) << r.dump(1);
     for (const json& l : r["bake"]["lods"]) {
         const int size = l["atlas"]["texture_size"];
