@@ -34,7 +34,8 @@ a "derived" section in DIR/report.json (kept otherwise as it was) or, without on
   --curvature-weight W  quad only: extra pull of the orientation field towards principal curvature,
                         0 to 2 (default 0: the extrinsic smoothing alone follows curvature; docs/quad.md)
   --samples N           deviation samples per surface (default 200000)
-  --range MM            deviation colour map range (default 2 sigma of each level)
+  --range MM            deviation colour map range, common to every level (default 2 sigma of the level
+                        with the largest sigma, so that the levels' maps compare by eye)
   --units mm|cm|m|in    unit of a PLY/OBJ/STL master (default mm)
 
 Exit codes: 0 written, 1 written but a budget could not be reached, 2 bad arguments or input.

@@ -104,11 +104,17 @@ Result<DeriveResult> deriveModels(const std::filesystem::path& masterPath, const
         if (!dev) return makeError(masterPath.string() + ": " + dev.message());
         lod.deviation = std::move(*dev);
         lod.colourRangeMm = deviationColourRange(lod.deviation, s.colourRangeMm, s.sigmaClamp);
+        r.lods.push_back(std::move(lod));
+    }
+    // The colour maps once every level is measured, so that they can share one range.
+    double common = 0;
+    for (const LodResult& l : r.lods) common = std::max(common, l.colourRangeMm);
+    for (LodResult& lod : r.lods) {
+        if (s.commonColourRange) lod.colourRangeMm = common;
         auto map = deviationColourMap(masterTree, lod.mesh, lod.colourRangeMm);
         if (!map) return makeError(masterPath.string() + ": " + map.message());
         lod.deviationMap = std::move(*map);
         if (progress) progress("derive " + lod.spec.name, 1.0);
-        r.lods.push_back(std::move(lod));
     }
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return r;
@@ -119,7 +125,8 @@ std::string derivedReportJson(const DeriveResult& r, const DeriveSettings& s) {
     j["method"] = s.method == Method::Decimate ? "decimate" : "quad";
     j["master"] = {{"path", r.masterPath}, {"vertices", r.masterVertices}, {"triangles", r.masterTriangles}};
     j["deviation_colour"] = {{"file_suffix", "_deviation.glb"}, {"attribute", "COLOR_0"}, {"scale", "blue (-range) / white (0) / red (+range)"},
-                             {"range", s.colourRangeMm > 0 ? "fixed" : "sigma_clamp"}, {"sigma_clamp", s.sigmaClamp},
+                             {"range", s.colourRangeMm > 0 ? "fixed" : s.commonColourRange ? "sigma_clamp of the level with the largest sigma, common to every level" : "sigma_clamp of each level"},
+                             {"sigma_clamp", s.sigmaClamp}, {"common_to_every_level", s.commonColourRange},
                              {"mesh", "the level subdivided 1-to-4 at edge midpoints to about the master's triangle count; each vertex's own signed distance"}};
     j["settings"] = {{"boundary_weight", s.decimate.boundaryWeight}, {"feature_weight", s.decimate.featureWeight},
                      {"feature_angle_deg", s.decimate.featureAngleDeg}, {"seam_weight", s.decimate.seamWeight},

@@ -131,6 +131,7 @@ Result<void> runScanChain(const fs::path& stage, const ScanChainInput& input, co
                                                *masterDeviationRange, *masterDeviationRange);
             if (auto r = shoot.model(stage / "master_deviation.glb", "master_deviation.png", PictureStyle::Colours, caption, "Scan and master"); !r)
                 return r.error();
+            pictureList.back().scaleMm = *masterDeviationRange;
         }
         for (const auto& l : derived->lods) {
             const auto lod = stage / "derived" / (l.spec.name + ".glb");
@@ -144,6 +145,7 @@ Result<void> runScanChain(const fs::path& stage, const ScanChainInput& input, co
                                      caption, "Derived models");
                 !r)
                 return r.error();
+            pictureList.back().scaleMm = l.colourRangeMm;
         }
     }
 

@@ -2,6 +2,8 @@
 #include "vitrine/pipeline/report/report_html.h"
 
 #include "vitrine/atomic_file.h"
+#include "vitrine/colour.h"
+#include "vitrine/pipeline/derive/deviation.h"
 
 #include <nlohmann/json.hpp>
 
@@ -237,6 +239,22 @@ void verdict(std::string& out, const json& r, const std::vector<ReportFile>& fil
     out += "</section>";
 }
 
+// The deviation pictures' colour bar: the colour map of the deviation maps (derive::deviationColour,
+// linear RGB), sampled at nine points and encoded to sRGB for CSS, whose gradients interpolate encoded
+// values: with the end points alone the bar's half-tones would be darker than the picture's.
+std::string colourBar(double rangeMm) {
+    std::string stops;
+    for (int i = 0; i <= 8; ++i) {
+        const glm::vec4 c = derive::deviationColour((double(i) / 4.0 - 1.0) * rangeMm, rangeMm);
+        char hex[8];
+        std::snprintf(hex, sizeof hex, "#%02x%02x%02x", int(std::lround(255 * colour::srgbEncode(c.r))), int(std::lround(255 * colour::srgbEncode(c.g))),
+                      int(std::lround(255 * colour::srgbEncode(c.b))));
+        stops += (i ? "," : "") + std::string(hex);
+    }
+    return "<div class=\"bar\" style=\"background:linear-gradient(to right," + stops + ")\"></div><div class=\"ticks\"><span>−" + mmText(rangeMm) +
+           "</span><span>0</span><span>+" + mmText(rangeMm) + "</span></div>";
+}
+
 void glossary(std::string& out) {
     out += "<h2>Terms</h2><dl class=\"terms\">";
     for (const Term& t : kTerms) out += std::string("<dt>") + t.name + "</dt><dd>" + t.explanation + "</dd>";
@@ -304,7 +322,8 @@ table{border-collapse:collapse;margin:.5em 0}th,td{border:1px solid #ccc;padding
 table.kv th{background:#f4f4f4;font-weight:normal}table.grid th{background:#eee}
 .scroll{overflow-x:auto;max-width:100%}
 figure{display:inline-block;margin:.5em;max-width:min(380px,100%);vertical-align:top}figure img{max-width:100%;height:auto;border:1px solid #ccc}
-figcaption{font-size:.9em}details{margin:.5em 0}abbr{text-decoration:underline dotted;cursor:help}
+figcaption{font-size:.9em}details{margin:.5em 0}.bar{height:10px;border:1px solid #ccc;margin-top:.2em}
+.ticks{display:flex;justify-content:space-between;gap:.5em;font-size:.8em}abbr{text-decoration:underline dotted;cursor:help}
 .verdict{border:1px solid #ccc;border-radius:6px;padding:.2em 1em;background:#fafafa}.pass{color:#1a7f37;font-weight:bold}.fail{color:#b3261e;font-weight:bold}
 dl.terms dt{font-weight:bold}dl.terms dd{margin:0 0 .4em 1.5em}
 @media (max-width:600px){body{font-size:15px}th,td{padding:.15em .3em}figure{display:block;margin:.5em 0}}
@@ -330,8 +349,8 @@ dl.terms dt{font-weight:bold}dl.terms dd{margin:0 0 .4em 1.5em}
     for (const std::string& s : order) {
         out += "<h3>" + escape(s) + "</h3>";
         for (const Picture* p : bySection[s])
-            out += "<figure><a href=\"" + escape(p->file) + "\"><img src=\"" + escape(p->file) + "\" alt=\"" + escape(p->caption) +
-                   "\"></a><figcaption>" + escape(p->caption) + "</figcaption></figure>";
+            out += "<figure><a href=\"" + escape(p->file) + "\"><img src=\"" + escape(p->file) + "\" alt=\"" + escape(p->caption) + "\"></a>" +
+                   (p->scaleMm > 0 ? colourBar(p->scaleMm) : std::string()) + "<figcaption>" + escape(p->caption) + "</figcaption></figure>";
     }
     out += "<h2>All figures (report.json)</h2>";
     for (auto it = r.begin(); it != r.end(); ++it) {

@@ -5,6 +5,8 @@
 #include "derive_fixtures.h"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include <fstream>
@@ -49,6 +51,14 @@ TEST(DeriveCli, usesMasterRecommendationsAndMergesIntoReport) {
     ASSERT_TRUE(map->deviationRangeMm.has_value());
     const auto derived = nlohmann::json::parse(readText(dir / "report.json"))["derived"];
     EXPECT_NEAR(*map->deviationRangeMm, derived["lods"][1]["deviation_colour_range_mm"].get<double>(), 1e-6);
+    // One scale for every level: 2 sigma of the level that deviates most (the low one), so that the maps
+    // compare by eye.
+    const double sigmaMid = derived["lods"][0]["deviation"]["stddev_mm"], sigmaLow = derived["lods"][1]["deviation"]["stddev_mm"];
+    EXPECT_GT(sigmaLow, sigmaMid);
+    for (const auto& l : derived["lods"]) EXPECT_NEAR(l["deviation_colour_range_mm"].get<double>(), 2.0 * std::max(sigmaMid, sigmaLow), 1e-9);
+    auto midMap = readScene(dir / "derived/mid_deviation.glb");
+    ASSERT_TRUE(midMap.ok() && midMap->deviationRangeMm.has_value());
+    EXPECT_NEAR(*midMap->deviationRangeMm, *map->deviationRangeMm, 1e-9);
     const std::string report = readText(dir / "report.json");
     EXPECT_NE(report.find("\"stage\": \"master\""), std::string::npos) << report; // the master's fields stay
     EXPECT_NE(report.find("\"derived\""), std::string::npos);

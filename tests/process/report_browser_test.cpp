@@ -39,7 +39,7 @@ TEST(ReportHtmlBrowser, readsAtDesktopAndPhoneWidthsWithEveryPictureAndNoSideway
       "process": {"checks_passed": true, "failed_checks": []}})");
     auto page = pipeline::report::writeReportHtml(dir, {{"pictures/master.png", "the master", "Master"},
                                                         {"pictures/low.png", "the low level", "Derived"},
-                                                        {"pictures/low_deviation.png", "its deviation", "Derived"}});
+                                                        {"pictures/low_deviation.png", "its deviation", "Derived", 0.06}});
     ASSERT_TRUE(page) << page.message();
     for (const auto& [w, h] : {std::pair{1280, 900}, std::pair{390, 844}}) {
         SCOPED_TRACE(std::to_string(w) + " px");

@@ -107,6 +107,17 @@ TEST(ReportHtml, opensWithAVerdictTheFilesAndRoundedExplainedFigures) {
     EXPECT_TRUE(has("@media print")) << h;
     EXPECT_TRUE(has("class=\"scroll\"")) << h; // wide tables scroll inside their box at 390 px
 
+    // A deviation picture gets its colour bar in mm: the maps' blue-white-red, end to end.
+    auto withBar = reportHtml(json, {{"pictures/low_deviation.png", "low: deviation", "Derived", 0.06}, {"pictures/low.png", "low", "Derived"}});
+    ASSERT_TRUE(withBar);
+    EXPECT_NE(withBar->find("linear-gradient(to right,#0000ff,"), std::string::npos) << *withBar;
+    EXPECT_NE(withBar->find(",#ffffff,"), std::string::npos);
+    EXPECT_NE(withBar->find(",#ff0000)"), std::string::npos);
+    EXPECT_NE(withBar->find("<span>−0.06 mm</span><span>0</span><span>+0.06 mm</span>"), std::string::npos) << *withBar;
+    size_t bars = 0;
+    for (size_t at = withBar->find("class=\"bar\""); at != std::string::npos; at = withBar->find("class=\"bar\"", at + 1)) ++bars;
+    EXPECT_EQ(bars, 1u); // the plain picture has none
+
     // Every check passed, and no process section: the master's bound decides.
     auto ok = reportHtml(R"({"source": "s.ply", "distance": {"bound_met": true}})", {});
     ASSERT_TRUE(ok);

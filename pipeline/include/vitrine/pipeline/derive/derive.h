@@ -51,8 +51,13 @@ struct DeriveSettings {
     DecimateSettings decimate; // targetTriangles is set per LoD
     quad::QuadRemeshSettings quad; // Method::Quad; targetFaces is set per LoD
     DeviationSettings deviation;
-    double colourRangeMm = 0;  // deviation colour map range; <= 0: sigmaClamp * sigma of each LoD
+    // The deviation colour maps' range (mm); <= 0: sigmaClamp * sigma, of the level with the largest
+    // sigma when commonColourRange, else of each level. A common range lets the maps of the levels be
+    // compared by eye (a lighter level is redder and bluer); each level's own makes each map use its
+    // whole scale.
+    double colourRangeMm = 0;
     double sigmaClamp = 2.0;
+    bool commonColourRange = true;
 };
 
 struct LodResult {

@@ -17,6 +17,7 @@ struct Picture {
     std::string file;    // relative to the package folder, e.g. "pictures/master.png"
     std::string caption; // one line, plain text
     std::string section; // heading it is shown under, e.g. "Master", "Derived", "Maps"
+    double scaleMm = 0;  // a deviation picture's colour scale, blue -scaleMm, white 0, red +scaleMm: a colour bar in mm under it; 0: none
 };
 
 // A file of the package and its size, for the page's list of files and its links.
