@@ -1,5 +1,6 @@
 // `vitrine process` end to end on a generated scan: a coloured sphere with fine bumps that the low-poly
 // model cannot carry in its geometry, so that its maps must bring it measurably closer to the master.
+#include "browser_check.h"
 #include "meshes.h"
 #include "testsupport.h"
 
@@ -234,6 +235,15 @@ void reportHtmlShowsOnlyExistingPictures(const ProcessRun& run) {
     }
     EXPECT_GE(images, 12u);
     EXPECT_NE(html.find("Hausdorff"), std::string::npos);
+    // The real page in a real browser (report_browser_test.cpp): every picture loads, nothing scrolls
+    // sideways, at a desktop's and a phone's width.
+    for (const auto& [w, h] : {std::pair{1280, 900}, std::pair{390, 844}}) {
+        const test::PageCheck c = test::checkPageInChromium(run.dir / "pkg/report.html", w, h);
+        ASSERT_TRUE(c.ran) << c.message;
+        EXPECT_EQ(c.images, int(images)) << w << " px";
+        EXPECT_EQ(c.brokenImages, 0) << w << " px: " << c.broken;
+        EXPECT_EQ(c.overflowPx, 0) << w << " px";
+    }
 }
 
 TEST(Process, coloredBumpySphereEndToEnd) {
