@@ -220,7 +220,11 @@ int main(int argc, char** argv) {
     writeBytes(out / "stl/box_binary.stl", stlBin);
     writeBytes(out / "stl/box_ascii.stl", stlAscii);
 
-    // KTX2: every format the reader takes (ktx2.h), with full mip chains.
+    // KTX2: every format the reader takes (ktx2.h), with full mip chains, Zstandard-supercompressed (the
+    // writer's default), and two raw ones for supercompressionScheme 0.
+    const Ktx2WriteOptions raw{.supercompression = Ktx2Supercompression::None};
+    check(writeKtx2(out / "ktx2/rgba8_raw.ktx2", mips(4, 4, 4, PixelType::U8), Ktx2Encoding::Linear, raw));
+    check(writeKtx2(out / "ktx2/r16_raw.ktx2", mips(4, 2, 1, PixelType::U16), Ktx2Encoding::Linear, raw));
     check(writeKtx2(out / "ktx2/rgba8_srgb.ktx2", mips(8, 4, 4, PixelType::U8), Ktx2Encoding::Srgb));
     check(writeKtx2(out / "ktx2/rgba8.ktx2", mips(4, 4, 4, PixelType::U8), Ktx2Encoding::Linear));
     check(writeKtx2(out / "ktx2/rg8.ktx2", mips(4, 8, 2, PixelType::U8), Ktx2Encoding::Linear));

@@ -4,6 +4,8 @@
 
 #include "vitrine/atomic_file.h"
 
+#include "ktx2_zstd.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -106,9 +108,13 @@ void putKeyValue(std::vector<std::uint8_t>& b, const std::string& key, const std
 
 } // namespace
 
-Result<void> writeKtx2(const std::filesystem::path& path, const std::vector<ImageData>& levels, Ktx2Encoding encoding) {
+Result<void> writeKtx2(const std::filesystem::path& path, const std::vector<ImageData>& levels, Ktx2Encoding encoding,
+                       const Ktx2WriteOptions& options) {
     const std::string name = path.string();
     if (levels.empty()) return makeError(name + ": KTX2: no mip levels to write");
+    const bool zstd = options.supercompression == Ktx2Supercompression::Zstd;
+    if (!zstd && options.supercompression != Ktx2Supercompression::None)
+        return makeError(name + ": KTX2: unknown supercompression scheme " + std::to_string(unsigned(options.supercompression)));
     const ImageData& base = levels[0];
     if (base.empty() || base.width > kMaxImageSide || base.height > kMaxImageSide)
         return makeError(name + ": KTX2: level 0 is " + std::to_string(base.width) + "x" + std::to_string(base.height) +
@@ -145,7 +151,7 @@ Result<void> writeKtx2(const std::filesystem::path& path, const std::vector<Imag
     put32(b, 0); // layerCount: not an array
     put32(b, 1); // faceCount
     put32(b, levelCount);
-    put32(b, 0); // supercompressionScheme: none
+    put32(b, unsigned(options.supercompression)); // supercompressionScheme (§3.1): 0 none, 2 Zstandard
     const size_t indexAt = b.size();
     b.resize(b.size() + 4 * 4 + 2 * 8, 0); // §3.3 index, filled below
     const size_t levelIndexAt = b.size();
@@ -165,16 +171,25 @@ Result<void> writeKtx2(const std::filesystem::path& path, const std::vector<Imag
     set32(b, indexAt + 12, std::uint32_t(kvdBytes));
     // sgdByteOffset / sgdByteLength stay 0: no supercompression global data.
 
-    // §3.10 Mip level array: smallest level first, each aligned (§3.12); the level index points at each.
-    const size_t align = levelAlignment(*f);
+    // §3.10 Mip level array: smallest level first, each aligned (§3.12: lcm(texel bytes, 4) raw, 1 when
+    // supercompressed); the level index (§3.9) points at each: byteLength as stored, uncompressedByteLength raw.
+    const size_t align = zstd ? 1 : levelAlignment(*f);
     for (int i = int(levelCount) - 1; i >= 0; --i) {
         b.resize(alignUp(b.size(), align), 0);
         const size_t at = b.size();
-        b.insert(b.end(), levels[i].bytes.begin(), levels[i].bytes.end());
+        size_t stored = levels[i].bytes.size();
+        if (zstd) {
+            auto frame = ktx2zstd::compressLevel(levels[i].bytes, options.zstdLevel, name + ": KTX2: level " + std::to_string(i));
+            if (!frame) return frame.error();
+            b.insert(b.end(), frame->begin(), frame->end());
+            stored = frame->size();
+        } else {
+            b.insert(b.end(), levels[i].bytes.begin(), levels[i].bytes.end());
+        }
         const size_t entry = levelIndexAt + size_t(i) * 24;
         set64(b, entry, at);
-        set64(b, entry + 8, levels[i].bytes.size());
-        set64(b, entry + 16, levels[i].bytes.size()); // uncompressedByteLength
+        set64(b, entry + 8, stored);
+        set64(b, entry + 16, levels[i].bytes.size());
     }
     return writeFileAtomically(path, std::span<const char>(reinterpret_cast<const char*>(b.data()), b.size()));
 }
@@ -191,8 +206,9 @@ Result<Ktx2Image> readKtx2(const std::filesystem::path& path) {
     const std::uint32_t vkFormat = get32(h), typeSize = get32(h + 4), width = get32(h + 8), height = get32(h + 12),
                         depth = get32(h + 16), layers = get32(h + 20), faces = get32(h + 24), levelCountField = get32(h + 28),
                         scheme = get32(h + 32);
-    if (scheme != 0)
-        return fail("supercompressed (scheme " + std::to_string(scheme) + "); only uncompressed files are supported");
+    if (scheme != unsigned(Ktx2Supercompression::None) && scheme != unsigned(Ktx2Supercompression::Zstd))
+        return fail("supercompression scheme " + std::to_string(scheme) + " is not supported (only 0, none, and 2, Zstandard)");
+    const bool zstd = scheme == unsigned(Ktx2Supercompression::Zstd);
     const FormatInfo* f = findFormat(vkFormat);
     if (!f) return fail("unsupported vkFormat " + std::to_string(vkFormat) + " (block-compressed or not one of R8/RG8/RGBA8[_SRGB]/R16/RG16/RGBA16 UNORM)");
     if (typeSize != bytesPerSample(f->type)) return fail("typeSize " + std::to_string(typeSize) + " does not match vkFormat");
@@ -217,18 +233,26 @@ Result<Ktx2Image> readKtx2(const std::filesystem::path& path) {
     Ktx2Image out;
     out.vkFormat = vkFormat;
     out.encoding = f->srgb ? Ktx2Encoding::Srgb : Ktx2Encoding::Linear;
+    out.supercompression = Ktx2Supercompression(scheme);
     for (std::uint32_t i = 0; i < levelCount; ++i) {
         const char* e = d.data() + kHeaderBytes + size_t(i) * 24;
-        const std::uint64_t offset = get64(e), length = get64(e + 8);
+        // §3.9: byteLength is what is stored (the Zstandard frame), uncompressedByteLength the raw level.
+        const std::uint64_t offset = get64(e), length = get64(e + 8), rawLength = zstd ? get64(e + 16) : length;
         const std::uint32_t w = std::max(1u, width >> i), hh = std::max(1u, height >> i);
-        if (length != levelBytes(*f, w, hh))
-            return fail("level " + std::to_string(i) + " holds " + std::to_string(length) + " bytes, expected " +
+        const std::string level = "level " + std::to_string(i);
+        if (rawLength != levelBytes(*f, w, hh))
+            return fail(level + " holds " + std::to_string(rawLength) + (zstd ? " uncompressed" : "") + " bytes, expected " +
                         std::to_string(levelBytes(*f, w, hh)) + " for " + std::to_string(w) + "x" + std::to_string(hh));
         if (offset > d.size() || length > d.size() - offset)
-            return fail("level " + std::to_string(i) + " (bytes " + std::to_string(offset) + "+" + std::to_string(length) +
-                        ") lies outside the file (" + std::to_string(d.size()) + " bytes): truncated?");
+            return fail(level + " (bytes " + std::to_string(offset) + "+" + std::to_string(length) + ") lies outside the file (" +
+                        std::to_string(d.size()) + " bytes): truncated?");
         ImageData l(int(w), int(hh), f->channels, f->type);
-        std::memcpy(l.bytes.data(), d.data() + offset, length);
+        const std::span<const char> stored(d.data() + offset, size_t(length));
+        if (zstd) {
+            if (auto r = ktx2zstd::decompressLevel(stored, l.bytes, name + ": KTX2: " + level); !r) return r.error();
+        } else {
+            std::memcpy(l.bytes.data(), stored.data(), stored.size());
+        }
         out.levels.push_back(std::move(l));
     }
     return out;

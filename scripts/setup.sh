@@ -12,6 +12,8 @@ packages=(
   # window, maths, glTF, images, UI
   libglfw3-dev libglm-dev libtinygltf-dev nlohmann-json3-dev libopenimageio-dev openimageio-tools
   libimgui-dev libstb-dev libeigen3-dev libx11-dev libxi-dev libxrandr-dev
+  # KTX2 Zstandard supercompression (libzstd-dev); zstd, the command-line decoder the KTX2 tests check with
+  libzstd-dev zstd
   # geometry and image processing
   libtbb-dev libmeshoptimizer-dev libembree-dev libnanoflann-dev libcgal-dev libopencv-dev
   libopencv-contrib-dev libraw-dev liblcms2-dev
