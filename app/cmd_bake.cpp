@@ -18,8 +18,9 @@ Carries the master's detail into a derived model's maps: UV atlas (charts, LSCM,
 normals, then rays from the derived surface to the master (Embree) for the diffuse, tangent-space
 normal, height, gloss and occlusion maps, baked at twice the size and filtered down, dilated, with
 mip chains made here (diffuse in linear light, normals renormalised with their lost variance in the
-gloss). Writes DIR/textures/NAME_{diffuse,normal,height,gloss,occlusion,orm}.{png,ktx2} and the
-textured DIR/derived/NAME.glb (NAME = DERIVED's file stem), and a "bake" section in DIR/report.json.
+gloss). Writes DIR/textures/NAME_{diffuse,normal,height,orm}.{png,ktx2} (level 0 as PNG, the chain
+as Zstandard KTX2; gloss and occlusion packed into orm, the material's metallic-roughness and
+occlusion texture) and the textured DIR/derived/NAME.glb (NAME = DERIVED's file stem), and a "bake" section in DIR/report.json.
 
   --out DIR             the package folder (usually the master's)
   --size auto|N         texture side (default auto: the smallest 2^n, n in [8, 13], with

@@ -41,12 +41,14 @@ Then, from the scan:
   2. derive: mid- and low-poly models by quadric decimation and a quad-dominant one (Instant
      Field-Aligned Meshes; DIR/derived/quad.obj keeps its quads), each measured against the master;
   3. bake: per LoD a UV atlas, hardened normals and baked diffuse, normal, height, gloss and occlusion
-     maps with their mip chains (PNG + KTX2), exported as a textured glb;
+     maps with their mip chains (PNG + Zstandard KTX2; gloss and occlusion packed into one ORM map),
+     exported as a textured glb;
   4. pictures of every stage from one camera, and the evidence: the low-poly model with maps is
      compared with the master (PSNR, CIEDE2000) against the low-poly model without maps; from photos
      also the held-out photos against the textured model rendered from their cameras;
-  5. report.json (every figure, mm; from photos also "colour", "noise", "reconstruct" and
-     "turntable_cut", "texture", "held_out") and report.html (figures and pictures).
+  5. report.json (every figure, mm; "size": every file's bytes and the web download of low and mid;
+     from photos also "colour", "noise", "reconstruct" and "turntable_cut", "texture", "held_out")
+     and report.html (figures and pictures).
 Writes DIR/master.{glb,ply}, DIR/derived/*.glb, DIR/textures/*, DIR/pictures/*.png, DIR/report.{json,html}.
 
   --out DIR               the package folder: a new or empty folder, or an earlier package, which is

@@ -3,8 +3,7 @@
 
 #include "vitrine/atomic_file.h"
 #include "vitrine/gltf_writer.h"
-#include "vitrine/ktx2.h"
-#include "vitrine/material_math.h"
+#include "vitrine/pipeline/bake/orm.h"
 #include "vitrine/tangents.h"
 
 #include <nlohmann/json.hpp>
@@ -15,20 +14,6 @@ namespace vitrine::pipeline::package {
 namespace {
 
 using nlohmann::json;
-
-// glTF's packed occlusion/roughness/metal texture (glTF 2.0 §3.9.2 metallicRoughnessTexture: G roughness,
-// B metalness; §3.9.3 occlusionTexture: R), one level from the same level of the gloss and occlusion chains.
-ImageData ormLevel(const ImageData& gloss, const ImageData& occlusion) {
-    ImageData orm(gloss.width, gloss.height, 4, PixelType::U8);
-    for (int y = 0; y < gloss.height; ++y)
-        for (int x = 0; x < gloss.width; ++x) {
-            orm.set(x, y, 0, occlusion.get(x, y, 0));
-            orm.set(x, y, 1, material::roughnessFromGloss(gloss.get(x, y, 0)));
-            orm.set(x, y, 2, 0.0f);
-            orm.set(x, y, 3, 1.0f);
-        }
-    return orm;
-}
 
 int addTexture(asset::Scene& scene, ImageData level0) {
     scene.images.push_back(std::move(level0));
@@ -64,17 +49,8 @@ Result<TexturedLodResult> bakeTexturedLod(const master::TriMesh& master, const m
     r.heightScaleMm = maps->heightScaleMm;
     r.heightOffsetMm = maps->heightOffsetMm;
     if (auto w = bake::writeMaps(dir, name, *maps); !w) return w.error();
-    for (const char* map : {"diffuse", "normal", "height", "gloss", "occlusion"})
+    for (const char* map : {"diffuse", "normal", "height", "orm"})
         for (const char* ext : {".png", ".ktx2"}) r.files.push_back("textures/" + name + "_" + map + ext);
-
-    // The packed ORM texture, every level.
-    std::vector<ImageData> orm;
-    for (size_t i = 0; i < maps->gloss.size() && i < maps->occlusion.size(); ++i) orm.push_back(ormLevel(maps->gloss[i], maps->occlusion[i]));
-    const auto ormPng = dir / "textures" / (name + "_orm.png"), ormKtx = dir / "textures" / (name + "_orm.ktx2");
-    if (auto w = writeImage(ormPng, orm.front()); !w) return w.error();
-    if (auto w = writeKtx2(ormKtx, orm, Ktx2Encoding::Linear); !w) return w.error();
-    r.files.push_back("textures/" + name + "_orm.png");
-    r.files.push_back("textures/" + name + "_orm.ktx2");
 
     // The textured model, with the tangents written so that every glTF viewer uses the baker's frame
     // (glTF 2.0 §3.7.2.1).
@@ -94,7 +70,8 @@ Result<TexturedLodResult> bakeTexturedLod(const master::TriMesh& master, const m
     m.roughnessFactor = 1.0f; // the ORM texture carries roughness
     m.baseColorTexture.texture = addTexture(scene, maps->diffuse.front());
     m.normalTexture.texture = addTexture(scene, maps->normal.front());
-    const int ormTexture = addTexture(scene, orm.front());
+    // One texture for both (glTF 2.0 §3.9.2, §3.9.3): writeMaps stored gloss and occlusion only in the ORM map.
+    const int ormTexture = addTexture(scene, bake::ormLevel(maps->gloss.front(), maps->occlusion.front()));
     m.metallicRoughnessTexture.texture = ormTexture;
     m.occlusionTexture.texture = ormTexture;
     m.heightTexture.texture = addTexture(scene, maps->height.front());

@@ -3,6 +3,7 @@
 #include "process_internal.h"
 
 #include "vitrine/pipeline/package/output_folder.h"
+#include "vitrine/pipeline/package/package_size.h"
 
 #include <nlohmann/json.hpp>
 
@@ -145,6 +146,15 @@ Result<ProcessResult> runProcess(const Inputs& inputs, const fs::path& out, cons
     }
     std::vector<report::Picture> pictures;
     if (auto r = runScanChain(stage, chain, masterSettings, settings, renderer, callbacks, steps, result, pictures); !r) return r.error();
+
+    // The package's weight, once every file but the report is written (package_size.h, docs/report.md).
+    auto size = package::measurePackage(stage, {"low", "mid"});
+    if (!size) return size.error();
+    if (auto w = package::mergeReportSection(stage, "size", package::packageSizeJson(*size)); !w) return w.error();
+    for (const auto& web : size->web)
+        result.lines.push_back(format("web download of %s (glb + its KTX2 files): %.2f MB", web.lod.c_str(), double(web.bytes) / 1e6));
+    result.lines.push_back(format("package: %zu files, %.2f MB (report.json and report.html not counted)", size->files.size(),
+                                  double(size->totalBytes) / 1e6));
 
     result.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     if (auto w = package::mergeReportSection(stage, "process", processSection(inputs, settings, result, result.seconds)); !w) return w.error();

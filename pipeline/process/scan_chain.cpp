@@ -169,8 +169,10 @@ Result<void> runScanChain(const fs::path& stage, const ScanChainInput& input, co
             if (auto image = shoot.model(glb, l.spec.name + "_maps.png", PictureStyle::Shaded, l.spec.name + " with its baked maps", "Textured models");
                 !image)
                 return image.error();
-            for (const char* map : {"diffuse", "normal", "height", "gloss", "occlusion"})
-                pictureList.push_back({"textures/" + l.spec.name + "_" + map + ".png", l.spec.name + " " + map + " map (level 0)", "Maps"});
+            // Gloss and occlusion are stored once, in the ORM map (bake/orm.h), so the page shows that one.
+            for (const auto& [map, caption] : {std::pair{"diffuse", "diffuse"}, std::pair{"normal", "normal"}, std::pair{"height", "height"},
+                                               std::pair{"orm", "occlusion (R) and roughness = 1 - gloss (G)"}})
+                pictureList.push_back({"textures/" + l.spec.name + "_" + map + ".png", l.spec.name + " " + caption + " map (level 0)", "Maps"});
             if (l.spec.name != evidenceLod) continue;
             // The evidence render leaves the occlusion map out: the renderer computes no ambient occlusion for the
             // master it is compared with, so the baked occlusion would count as a difference although it is the

@@ -4,6 +4,7 @@
 #include "vitrine/image.h"
 #include "vitrine/ktx2.h"
 #include "vitrine/pipeline/bake/bake.h"
+#include "vitrine/pipeline/bake/orm.h"
 
 #include <gtest/gtest.h>
 
@@ -85,27 +86,35 @@ TEST(BakeErrors, writeMapsWritesPngsAndKtx2ChainsOrNothing) {
     ASSERT_TRUE(maps.ok()) << maps.message();
     const auto dir = test::scratchDir("bake_write");
     ASSERT_TRUE(bake::writeMaps(dir, "low", *maps).ok());
-    for (const char* name : {"diffuse", "normal", "height", "gloss", "occlusion"}) {
+    for (const char* name : {"diffuse", "normal", "height", "orm"}) {
         const auto path = dir / "textures" / (std::string("low_") + name + ".png");
         auto img = readImage(path);
         ASSERT_TRUE(img.ok()) << path << ": " << img.message();
         EXPECT_EQ(img->width, 16);
     }
-    const std::pair<const char*, const std::vector<ImageData>*> chains[] = {{"diffuse", &maps->diffuse},
-                                                                            {"normal", &maps->normal},
-                                                                            {"height", &maps->height},
-                                                                            {"gloss", &maps->gloss},
-                                                                            {"occlusion", &maps->occlusion}};
+    // Gloss and occlusion are stored once, in the ORM map (bake/orm.h), never alone.
+    for (const char* name : {"gloss", "occlusion"})
+        for (const char* ext : {".png", ".ktx2"}) EXPECT_FALSE(std::filesystem::exists(dir / "textures" / (std::string("low_") + name + ext)));
+    const std::vector<ImageData> orm = bake::ormChain(maps->gloss, maps->occlusion);
+    const std::pair<const char*, const std::vector<ImageData>*> chains[] = {
+        {"diffuse", &maps->diffuse}, {"normal", &maps->normal}, {"height", &maps->height}, {"orm", &orm}};
     for (const auto& [name, chain] : chains) {
         const auto path = dir / "textures" / (std::string("low_") + name + ".ktx2");
         auto ktx = readKtx2(path);
         ASSERT_TRUE(ktx.ok()) << path << ": " << ktx.message();
         EXPECT_EQ(ktx->encoding, std::string(name) == "diffuse" ? Ktx2Encoding::Srgb : Ktx2Encoding::Linear)
             << name;
+        EXPECT_EQ(ktx->supercompression, Ktx2Supercompression::Zstd) << name;
         ASSERT_EQ(ktx->levels.size(), 5u) << name; // 16, 8, 4, 2, 1
         for (size_t l = 0; l < chain->size(); ++l)
             EXPECT_EQ(ktx->levels[l].bytes, (*chain)[l].bytes) << name << " level " << l;
     }
+    // The packing loses nothing: every level's R is the occlusion, its G 255 minus the 8-bit gloss.
+    for (size_t l = 0; l < orm.size(); ++l)
+        for (size_t t = 0; t < maps->gloss[l].bytes.size(); ++t) {
+            EXPECT_EQ(orm[l].bytes[4 * t + 0], maps->occlusion[l].bytes[t]) << "level " << l << " texel " << t;
+            EXPECT_EQ(orm[l].bytes[4 * t + 1], 255 - maps->gloss[l].bytes[t]) << "level " << l << " texel " << t;
+        }
     auto& diffuse0 = maps->diffuse[0];
     auto back = readImage(dir / "textures" / "low_diffuse.png");
     ASSERT_TRUE(back.ok());

@@ -7,7 +7,7 @@ file(GLOB SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 vitrine_add_test_binary(process_tests SOURCES ${SOURCES} chart_shot.cpp ${PROJECT_SOURCE_DIR}/tests/colour/synthetic_chart.cpp
   LIBS vitrine_photoset vitrine_pipeline vitrine_importer nlohmann_json::nlohmann_json OpenImageIO::OpenImageIO)
 target_include_directories(process_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/colour)
-vitrine_heavy_tests(Process.photosToPackageInMillimetres Process.coloredBumpySphereEndToEnd)
+vitrine_heavy_tests(Process.photosToPackageInMillimetres Process.coloredBumpySphereEndToEnd Process.bunnyPackageSizeAndWebBudget)
 target_compile_definitions(process_tests PRIVATE VITRINE_NODE_MODULES="${PROJECT_SOURCE_DIR}/tests/node_modules")
 
 # The bundled sample's generator (scripts/make-sample-photos.sh writes assets/turntable/ with it): the same photo

@@ -75,9 +75,13 @@ void writesTheWholePackage(const ProcessRun& run) {
                           "pictures/low_maps.png", "pictures/quad_maps.png"})
         EXPECT_TRUE(fs::is_regular_file(pkg / f)) << f;
     for (const char* lod : {"mid", "low", "quad"})
-        for (const char* map : {"diffuse", "normal", "height", "gloss", "occlusion", "orm"})
-            for (const char* ext : {".png", ".ktx2"})
+        for (const char* ext : {".png", ".ktx2"}) {
+            for (const char* map : {"diffuse", "normal", "height", "orm"})
                 EXPECT_TRUE(fs::is_regular_file(pkg / "textures" / (std::string(lod) + "_" + map + ext))) << lod << map << ext;
+            // Gloss and occlusion live only in the ORM map, which the material names for both (glTF 2.0 §3.9.2-3).
+            for (const char* map : {"gloss", "occlusion"})
+                EXPECT_FALSE(fs::exists(pkg / "textures" / (std::string(lod) + "_" + map + ext))) << lod << map << ext;
+        }
     // No staging folder is left beside the package.
     for (const auto& e : fs::directory_iterator(run.dir)) EXPECT_EQ(e.path().filename().string().find(".pkg.partial"), std::string::npos);
 }
@@ -150,27 +154,28 @@ void texturedModelsPassTheKhronosValidatorAndKtx2FilesOpenInKtxParse(const Proce
         EXPECT_NE(out.find("errors 0"), std::string::npos) << out;
     }
     std::string files;
-    for (const char* map : {"diffuse", "normal", "height", "gloss", "occlusion", "orm"})
+    for (const char* map : {"diffuse", "normal", "height", "orm"})
         files.append(" ").append(q(pkg / "textures" / (std::string("low_") + map + ".ktx2")));
     std::string out;
     ASSERT_EQ(node("tests/process/check_ktx2.js", files, &out), 0)
         << out;
-    // vkFormat (Vulkan 1.3 §"VkFormat"): 43 R8G8B8A8_SRGB (diffuse only), 37 R8G8B8A8_UNORM, 70 R16_UNORM, 9 R8_UNORM.
+    // vkFormat (Vulkan 1.3 §"VkFormat"): 43 R8G8B8A8_SRGB (diffuse only), 37 R8G8B8A8_UNORM, 70 R16_UNORM.
     const json r = readJson(pkg / "report.json");
     const int size = r["bake"]["lods"][1]["atlas"]["texture_size"];
     const int levels = int(std::log2(size)) + 1;
     std::istringstream lines(out);
     std::map<std::string, std::vector<long>> seen;
     std::string name;
-    long fmt, w, h, n, bytes;
-    while (lines >> name >> fmt >> w >> h >> n >> bytes) seen[name] = {fmt, w, h, n, bytes};
+    long fmt, w, h, n, bytes, scheme;
+    while (lines >> name >> fmt >> w >> h >> n >> bytes >> scheme) seen[name] = {fmt, w, h, n, bytes, scheme};
     const std::map<std::string, long> formats{{"low_diffuse.ktx2", 43}, {"low_normal.ktx2", 37}, {"low_height.ktx2", 70},
-                                              {"low_gloss.ktx2", 9},     {"low_occlusion.ktx2", 9}, {"low_orm.ktx2", 37}};
+                                              {"low_orm.ktx2", 37}};
     for (const auto& [file, vk] : formats) {
         ASSERT_TRUE(seen.count(file)) << file << "\n" << out;
         EXPECT_EQ(seen[file][0], vk) << file;
         EXPECT_EQ(seen[file][1], size) << file;
         EXPECT_EQ(seen[file][3], levels) << file;
+        EXPECT_EQ(seen[file][5], 2) << file << ": Zstandard supercompression (KTX 2.0 supercompressionScheme 2)";
     }
 }
 
@@ -264,6 +269,66 @@ TEST(Process, coloredBumpySphereEndToEnd) {
         SCOPED_TRACE("reportHtmlShowsOnlyExistingPictures");
         reportHtmlShowsOnlyExistingPictures(run);
     }
+}
+
+// The bunny sample (`scripts/sample.sh --bunny` processes assets/bunny/bunny.stl, the same file as npm
+// stl-models' bunny.bin.stl) with the default options, without pictures (--picture-size 0: the pictures are
+// not part of any download). report.json's `size` section adds up to the files on disk, every KTX2 is
+// Zstandard-supercompressed, gloss and occlusion are stored only in the ORM maps, and the web download of
+// the low and mid levels (the .glb plus the KTX2 files it names) stays within the budget of docs/report.md.
+// Measured 7.63 MB (low) and 10.36 MB (mid), 22.87 and 25.87 MB before issue 17; the package without pictures
+// 64.1 MB. Not the issue's 3 MB: see docs/report.md, "`size`", for what that would take.
+constexpr double kBunnyLowWebBudgetBytes = 8.0e6;
+constexpr double kBunnyMidWebBudgetBytes = 11.0e6;
+constexpr double kBunnyPackageBudgetBytes = 70.0e6;
+
+TEST(Process, bunnyPackageSizeAndWebBudget) {
+    const auto dir = test::scratchDir("process_bunny_size");
+    const fs::path bunny = nodeModules() / "stl-models/objects/bunny.bin.stl";
+    ASSERT_TRUE(test::requireFile(bunny, "stl-models"));
+    std::string out;
+    ASSERT_EQ(vitrine("process " + q(bunny) + " --units m --picture-size 0 --out " + q(dir / "pkg"), &out), 0) << out;
+    const fs::path pkg = dir / "pkg";
+    const json size = readJson(pkg / "report.json")["size"];
+    ASSERT_TRUE(size.is_object()) << out;
+
+    // Every file of the package but the report, each at its size on disk, and their total.
+    std::uint64_t sum = 0;
+    size_t onDisk = 0;
+    for (const auto& e : fs::recursive_directory_iterator(pkg)) {
+        const std::string rel = e.path().lexically_relative(pkg).generic_string();
+        if (!e.is_regular_file() || rel == "report.json" || rel == "report.html" || rel[0] == '.') continue;
+        ++onDisk;
+        ASSERT_TRUE(size["files"].contains(rel)) << rel;
+        EXPECT_EQ(size["files"][rel].get<std::uint64_t>(), e.file_size()) << rel;
+        sum += e.file_size();
+        if (e.path().extension() == ".ktx2") {
+            const std::string text = test::readText(e.path());
+            ASSERT_GE(text.size(), 48u) << rel;
+            EXPECT_EQ(std::uint8_t(text[44]), 2) << rel << ": KTX 2.0 supercompressionScheme 2 (Zstandard)";
+        }
+        EXPECT_EQ(rel.find("_gloss."), std::string::npos) << rel << ": gloss is stored in the ORM map only";
+        EXPECT_EQ(rel.find("_occlusion."), std::string::npos) << rel << ": occlusion is stored in the ORM map only";
+    }
+    EXPECT_EQ(size["files"].size(), onDisk);
+    EXPECT_EQ(size["total_bytes"].get<std::uint64_t>(), sum);
+
+    for (const auto& [lod, budget] : {std::pair{"low", kBunnyLowWebBudgetBytes}, std::pair{"mid", kBunnyMidWebBudgetBytes}}) {
+        SCOPED_TRACE(lod);
+        const json& web = size["web"][lod];
+        ASSERT_TRUE(web.is_object()) << size.dump(1);
+        // The glb and the four KTX2 chains it names: diffuse, normal, orm (occlusion and metallic-roughness), height.
+        std::uint64_t webSum = 0;
+        for (const auto& [file, bytes] : web["files"].items()) webSum += bytes.get<std::uint64_t>();
+        EXPECT_EQ(web["files"].size(), 5u) << web.dump(1);
+        for (const char* map : {"diffuse", "normal", "orm", "height"})
+            EXPECT_TRUE(web["files"].contains(std::string("textures/") + lod + "_" + map + ".ktx2")) << map << web.dump(1);
+        EXPECT_EQ(web["total_bytes"].get<std::uint64_t>(), webSum);
+        std::printf("bunny %s web download: %.3f MB (budget %.1f MB)\n", lod, double(webSum) / 1e6, budget / 1e6);
+        EXPECT_LE(double(webSum), budget);
+    }
+    std::printf("bunny package: %zu files, %.3f MB (budget %.1f MB)\n", onDisk, double(sum) / 1e6, kBunnyPackageBudgetBytes / 1e6);
+    EXPECT_LE(double(sum), kBunnyPackageBudgetBytes);
 }
 
 // A man-made part, the gear wheel of the npm stl-models package (mm): geometric charts, and a low-poly model

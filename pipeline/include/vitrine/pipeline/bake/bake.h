@@ -102,9 +102,10 @@ struct BakedMaps {
 Result<BakedMaps> bakeMaps(const master::TriMesh& master, const asset::Primitive& derived,
                            const BakeSettings& settings, const ProgressFn& progress = {});
 
-// Writes dir/textures/<stem>_{diffuse,normal,height,gloss,occlusion}.png (level 0) and .ktx2 (the whole mip
-// chain; diffuse R8G8B8A8_SRGB, the others linear UNORM). Each file appears atomically; on a failure the
-// files already written by this call are removed and the error names the file.
+// Writes dir/textures/<stem>_{diffuse,normal,height,orm}.png (level 0) and .ktx2 (the whole mip chain,
+// Zstandard-supercompressed; diffuse R8G8B8A8_SRGB, the others linear UNORM). Gloss and occlusion are stored
+// only in the ORM map (orm.h: R occlusion, G 1 - gloss), each texel once. Each file appears atomically; on a
+// failure the files already written by this call are removed and the error names the file.
 Result<void> writeMaps(const std::filesystem::path& dir, const std::string& stem, const BakedMaps& maps);
 
 } // namespace vitrine::pipeline::bake

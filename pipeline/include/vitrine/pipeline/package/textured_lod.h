@@ -4,10 +4,10 @@
 //   DIR/derived/<name>.glb   the LoD with uv0, hardened normals, MikkTSpace tangents and a material that
 //                            references the maps (embedded level-0 PNGs; every image's full KTX2 mip chain
 //                            named in images[i].extras.vitrine_ktx2, docs/gltf-extensions.md)
-//   DIR/textures/<name>_{diffuse,normal,height,gloss,occlusion}.{png,ktx2}  (pipeline/bake writeMaps)
-//   DIR/textures/<name>_orm.{png,ktx2}  glTF's packed occlusion (R) / roughness (G = 1 - gloss) / metal (B = 0),
-//                            built from the gloss and occlusion chains level by level, so the renderer samples
-//                            the Toksvig-filtered gloss of each level.
+//   DIR/textures/<name>_{diffuse,normal,height,orm}.{png,ktx2}  (pipeline/bake writeMaps; KTX2 Zstandard)
+//                            orm: glTF's packed occlusion (R) / roughness (G = 1 - gloss) / metal (B = 0), built
+//                            from the gloss and occlusion chains level by level (bake/orm.h), so the renderer
+//                            samples the Toksvig-filtered gloss of each level; the only copy of either map.
 // The material: metallic-roughness, metallic 0, KHR_materials_specular at the material class's value, the
 // height map as VITRINE_materials_height (scale and offset in mm in the asset model, metres in the file).
 // Every file appears atomically; the glb last.
