@@ -83,7 +83,7 @@ int run(std::span<const std::string> args) {
     return exitCode;
 }
 
-const Registrar kRegistrar{{"reconstruct", "photographs -> COLMAP structure from motion -> sparse model and dense workspace", kUsage, run}};
+const Registrar kRegistrar{{"reconstruct", "photographs -> COLMAP poses -> multi-view stereo -> a scan in mm (scan.ply, sparse model, workspace)", kUsage, run}};
 
 } // namespace
 } // namespace vitrine::app

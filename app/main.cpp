@@ -59,7 +59,10 @@ static void printHelp() {
                 "       vitrine --version\n\ncommands:\n");
     auto cmds = vitrine::app::commands();
     std::sort(cmds.begin(), cmds.end(), [](auto& a, auto& b) { return a.name < b.name; });
-    for (const auto& c : cmds) std::printf("  %-10.*s %.*s\n", int(c.name.size()), c.name.data(), int(c.summary.size()), c.summary.data());
+    int width = 0; // the summaries start in one column, after the longest name
+    for (const auto& c : cmds) width = std::max(width, int(c.name.size()));
+    for (const auto& c : cmds)
+        std::printf("  %-*.*s  %.*s\n", width, int(c.name.size()), c.name.data(), int(c.summary.size()), c.summary.data());
 }
 
 static const vitrine::app::Command* findCommand(std::string_view name) {
