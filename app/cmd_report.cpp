@@ -2,6 +2,7 @@
 #include "args.h"
 #include "command.h"
 
+#include "vitrine/pipeline/package/output_folder.h"
 #include "vitrine/pipeline/report/report_pdf.h"
 
 #include <cstdio>
@@ -35,11 +36,8 @@ int run(std::span<const std::string> args) {
     const fs::path package = parsed->positional[0], out = *pdf;
     std::error_code ec;
     if (!fs::is_directory(package, ec)) return fail(package.string() + ": not a folder");
-    const fs::path inside = fs::weakly_canonical(package, ec), target = fs::weakly_canonical(fs::absolute(out, ec).parent_path(), ec);
-    for (fs::path p = target; !p.empty(); p = p.parent_path()) {
-        if (p == inside) return fail(out.string() + ": inside the package " + package.string() + "; write the PDF outside it");
-        if (p == p.parent_path()) break;
-    }
+    if (pipeline::package::isWithin(pipeline::package::resolvedPath(out), pipeline::package::resolvedPath(package)))
+        return fail(out.string() + ": inside the package " + package.string() + "; write the PDF outside it");
     if (auto r = pipeline::report::printReportPdf(package / "report.html", out); !r) return fail(r.message());
     std::printf("wrote %s\n", out.string().c_str());
     return kExitOk;

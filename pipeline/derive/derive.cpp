@@ -4,6 +4,7 @@
 #include "vitrine/atomic_file.h"
 #include "vitrine/gltf_writer.h"
 #include "vitrine/obj_writer.h"
+#include "vitrine/pipeline/package/output_folder.h"
 
 #include <nlohmann/json.hpp>
 
@@ -208,7 +209,11 @@ Result<std::filesystem::path> writeDerivedPackage(const std::filesystem::path& d
             if (auto w = writeObj(out / (l.spec.name + ".obj"), l.quads.positions, l.quads.colors, sizes, indices, o); !w) return w.error();
         }
     }
-    const json derived = json::parse(derivedReportJson(r, s));
+    json derived = json::parse(derivedReportJson(r, s));
+    // A master inside the package is named by its place there: the package may be built in a staging folder
+    // (vitrine process) and moved, and its report must not name a folder that is gone.
+    if (const std::filesystem::path master = package::resolvedPath(r.masterPath), home = package::resolvedPath(dir); package::isWithin(master, home))
+        derived["master"]["path"] = master.lexically_relative(home).generic_string();
     const auto merged = dir / "report.json";
     if (std::filesystem::is_regular_file(merged, ec)) {
         auto existing = readJson(merged);

@@ -115,27 +115,19 @@ std::string processSection(const Inputs& inputs, const Settings& settings, const
                   r.checksPassed ? "true" : "false", failed.c_str(), seconds);
 }
 
-// report.json's top level describes the whole run, not the master stage that wrote it first (issue 17):
-// `stage` is "process" and `seconds` the run's (the master's own move to master.seconds), and no figure
-// names the staging folder, which is gone once the package is published (derived.master.path becomes
-// the master's path inside the package).
-Result<void> describeTheRun(const fs::path& stage, double seconds) {
+// The run's own section, `process`, and report.json's top level describing the whole run, not the master
+// stage that wrote it first (issue 17): `stage` is "process" and `seconds` the run's (the master's own move
+// to master.seconds). One read and one write of the report.
+Result<void> finishReport(const fs::path& stage, const std::string& processJson, double seconds) {
     const fs::path file = stage / "report.json";
     auto bytes = readFile(file, size_t(64) << 20);
     if (!bytes) return bytes.error();
     nlohmann::json r = nlohmann::json::parse(bytes->begin(), bytes->end(), nullptr, false);
     if (r.is_discarded() || !r.is_object()) return makeError(file.string() + ": not a JSON object (internal)");
+    r["process"] = nlohmann::json::parse(processJson);
     if (r.contains("seconds") && r["master"].is_object()) r["master"]["seconds"] = r["seconds"];
     r["stage"] = "process";
     r["seconds"] = seconds;
-    if (auto* d = r.contains("derived") ? &r["derived"] : nullptr; d && d->is_object() && d->contains("master") && (*d)["master"].is_object()) {
-        auto& path = (*d)["master"]["path"];
-        if (path.is_string()) {
-            std::error_code ec;
-            const fs::path rel = fs::relative(fs::path(path.get<std::string>()), stage, ec);
-            if (!ec && !rel.empty() && *rel.begin() != "..") path = rel.generic_string();
-        }
-    }
     const std::string text = r.dump(2) + "\n";
     return writeFileAtomically(file, std::string_view(text));
 }
@@ -183,9 +175,10 @@ Result<ProcessResult> runProcess(const Inputs& inputs, const fs::path& out, cons
                                   double(size->totalBytes) / 1e6));
 
     result.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    if (auto w = package::mergeReportSection(stage, "process", processSection(inputs, settings, result, result.seconds)); !w) return w.error();
-    if (auto w = describeTheRun(stage, result.seconds); !w) return w.error();
-    if (auto w = report::writeReportHtml(stage, pictures); !w) return w.error();
+    if (auto w = finishReport(stage, processSection(inputs, settings, result, result.seconds), result.seconds); !w) return w.error();
+    std::vector<report::ReportFile> files;
+    for (const auto& [path, bytes] : size->files) files.push_back({path, bytes});
+    if (auto w = report::writeReportHtml(stage, pictures, files); !w) return w.error();
     if (auto w = folder->publish(); !w) return w.error();
     result.out = folder->out();
     return result;

@@ -185,6 +185,23 @@ std::string fileLink(const std::vector<ReportFile>& files, const std::string& pa
     return "<a href=\"" + escape(path) + "\">" + escape(path) + "</a>" + (f ? " (" + bytesText(f->bytes) + ")" : "");
 }
 
+// The files as the page lists them, in path order: the working folders of a run from photos (photos/,
+// reconstruction/: hundreds of files) one entry each, the models, maps and pictures one by one.
+std::vector<ReportFile> listedFiles(const std::vector<ReportFile>& files) {
+    std::map<std::string, std::uintmax_t> listed;
+    for (const ReportFile& f : files) {
+        std::string path = f.path;
+        if (const size_t slash = path.find('/'); slash != std::string::npos) {
+            const std::string top = path.substr(0, slash);
+            if (top != "derived" && top != "textures" && top != "pictures") path = top + "/";
+        }
+        listed[path] += f.bytes;
+    }
+    std::vector<ReportFile> out;
+    for (const auto& [path, bytes] : listed) out.push_back({path, bytes});
+    return out;
+}
+
 // The top of the page: what was made, whether every check passed, what to publish, and the files.
 void verdict(std::string& out, const json& r, const std::vector<ReportFile>& files) {
     out += "<section class=\"verdict\"><h2>At a glance</h2>";
@@ -227,12 +244,12 @@ void verdict(std::string& out, const json& r, const std::vector<ReportFile>& fil
         if (low && mid) out += "; for more detail, " + fileLink(files, "derived/mid.glb");
         out += ". <b>For scholars:</b> " + fileLink(files, "master.ply") + " (millimetres) or " + fileLink(files, "master.glb") + ".</p>";
     }
-    if (!files.empty()) {
+    if (const std::vector<ReportFile> listed = listedFiles(files); !listed.empty()) {
         std::uintmax_t total = 0;
-        for (const ReportFile& f : files) total += f.bytes;
-        out += "<details><summary>The package's files: " + std::to_string(files.size()) + ", " + bytesText(total) +
+        for (const ReportFile& f : listed) total += f.bytes;
+        out += "<details><summary>The package's files: " + std::to_string(listed.size()) + ", " + bytesText(total) +
                " in all</summary><div class=\"scroll\"><table class=\"grid\"><tr><th>file</th><th>size</th></tr>";
-        for (const ReportFile& f : files)
+        for (const ReportFile& f : listed)
             out += "<tr><td><a href=\"" + escape(f.path) + "\">" + escape(f.path) + "</a></td><td>" + bytesText(f.bytes) + "</td></tr>";
         out += "</table></div></details>";
     }
@@ -249,7 +266,8 @@ std::string colourBar(double rangeMm) {
         char hex[8];
         std::snprintf(hex, sizeof hex, "#%02x%02x%02x", int(std::lround(255 * colour::srgbEncode(c.r))), int(std::lround(255 * colour::srgbEncode(c.g))),
                       int(std::lround(255 * colour::srgbEncode(c.b))));
-        stops += (i ? "," : "") + std::string(hex);
+        if (i) stops += ',';
+        stops += hex;
     }
     return "<div class=\"bar\" style=\"background:linear-gradient(to right," + stops + ")\"></div><div class=\"ticks\"><span>−" + mmText(rangeMm) +
            "</span><span>0</span><span>+" + mmText(rangeMm) + "</span></div>";
@@ -363,7 +381,7 @@ dl.terms dt{font-weight:bold}dl.terms dd{margin:0 0 .4em 1.5em}
     return out;
 }
 
-Result<std::filesystem::path> writeReportHtml(const std::filesystem::path& dir, const std::vector<Picture>& pictures) {
+Result<std::filesystem::path> writeReportHtml(const std::filesystem::path& dir, const std::vector<Picture>& pictures, const std::vector<ReportFile>& files) {
     const auto jsonPath = dir / "report.json";
     auto bytes = readFile(jsonPath, size_t(64) << 20);
     if (!bytes) return bytes.error();
@@ -371,29 +389,6 @@ Result<std::filesystem::path> writeReportHtml(const std::filesystem::path& dir, 
     for (const Picture& p : pictures)
         if (!std::filesystem::is_regular_file(dir / p.file, ec))
             return makeError((dir / p.file).string() + ": picture for the report is missing");
-    // The package's files with their sizes: everything under DIR but the page itself and hidden entries
-    // (the manifest, a staging folder's marker), in path order.
-    std::vector<ReportFile> files;
-    for (auto it = std::filesystem::recursive_directory_iterator(dir, ec); !ec && it != std::filesystem::recursive_directory_iterator(); it.increment(ec)) {
-        const std::string name = it->path().filename().string();
-        if (!name.empty() && name[0] == '.') {
-            if (it->is_directory(ec)) it.disable_recursion_pending();
-            continue;
-        }
-        if (!it->is_regular_file(ec) || name == "report.html") continue;
-        std::string rel = std::filesystem::relative(it->path(), dir, ec).generic_string();
-        // The working folders of a run from photos (photos/, reconstruction/: hundreds of files) count as
-        // one entry each; the models, maps and pictures are listed one by one.
-        if (const size_t slash = rel.find('/'); slash != std::string::npos) {
-            const std::string top = rel.substr(0, slash);
-            if (top != "derived" && top != "textures" && top != "pictures") rel = top + "/";
-        }
-        const std::uintmax_t size = it->file_size(ec);
-        auto same = std::find_if(files.begin(), files.end(), [&](const ReportFile& f) { return f.path == rel; });
-        if (same != files.end()) same->bytes += size;
-        else files.push_back({rel, size});
-    }
-    std::sort(files.begin(), files.end(), [](const ReportFile& a, const ReportFile& b) { return a.path < b.path; });
     auto html = reportHtml(std::string(bytes->begin(), bytes->end()), pictures, files);
     if (!html) return makeError(jsonPath.string() + ": " + html.message());
     const auto out = dir / "report.html";

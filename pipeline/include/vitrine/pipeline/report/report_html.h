@@ -33,8 +33,10 @@ struct ReportFile {
 // Error when the text is not a JSON object.
 Result<std::string> reportHtml(const std::string& reportJson, const std::vector<Picture>& pictures, const std::vector<ReportFile>& files = {});
 
-// Reads DIR/report.json and writes DIR/report.html atomically, listing the files under DIR. Pictures that do not exist are an error
-// (a report must not show broken images).
-Result<std::filesystem::path> writeReportHtml(const std::filesystem::path& dir, const std::vector<Picture>& pictures);
+// Reads DIR/report.json and writes DIR/report.html atomically, listing `files` (the package's, as
+// package::measurePackage found them). Pictures that do not exist are an error (a report must not show
+// broken images).
+Result<std::filesystem::path> writeReportHtml(const std::filesystem::path& dir, const std::vector<Picture>& pictures,
+                                              const std::vector<ReportFile>& files = {});
 
 } // namespace vitrine::pipeline::report
